@@ -1,0 +1,13 @@
+add_executable(digihead-cli
+  cli/main.cpp
+  cli/command_info.cpp
+)
+target_include_directories(digihead-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(digihead-cli PRIVATE digihead_core CLI11::CLI11 digihead_warnings)
+install(TARGETS digihead-cli)
+
+if(DIGIHEAD_BUILD_GUI)
+  qt_add_executable(digihead gui/main.cpp)
+  target_link_libraries(digihead PRIVATE digihead_widgets digihead_warnings)
+  install(TARGETS digihead)
+endif()

@@ -1,0 +1,11 @@
+target_sources(digihead_core PRIVATE
+  accel_stream.cpp
+  annotation_store.cpp
+  atomic_file.cpp
+  csv_table.cpp
+  drive.cpp
+  drive_summary.cpp
+  frame_cache.cpp
+  frame_source.cpp
+  number_format.cpp
+)

@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+add_library(digihead_test_support STATIC support/test_support.cpp)
+target_include_directories(digihead_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PRIVATE digihead_warnings)
+
+# One executable for all core tests; each concern's folder adds its files.
+add_executable(digihead_core_tests)
+add_subdirectory(core/drive)
+target_link_libraries(digihead_core_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
+target_compile_definitions(digihead_core_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DIGIHEAD_CLI="$<TARGET_FILE:digihead-cli>")
+add_dependencies(digihead_core_tests digihead-cli)
+gtest_discover_tests(digihead_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+if(DIGIHEAD_BUILD_GUI)
+  add_executable(digihead_widgets_tests
+    widgets/widgets_test_main.cpp
+    widgets/main_window_test.cpp
+  )
+  target_link_libraries(digihead_widgets_tests PRIVATE digihead_widgets digihead_test_support Qt6::Test GTest::gtest digihead_warnings)
+  gtest_discover_tests(digihead_widgets_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS widgets ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+
+namespace digihead::test {
+
+/// A fresh folder under the system temp dir, removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return m_path; }
+  std::filesystem::path operator/(const std::string& s) const { return m_path / s; }
+
+ private:
+  std::filesystem::path m_path;
+};
+
+/// A frame whose pixels encode its number (so tests can tell frames apart).
+cv::Mat numberedFrame(int frame, cv::Size size, bool color = true);
+
+/// Writes a minimal image-sequence drive: drive.json and frames
+/// first..first+count−1 (PNG, lossless, so pixels can be compared exactly).
+void writeImageDrive(const std::filesystem::path& dir, int first, int count, cv::Size size, bool color = true,
+                     const std::string& ext = "png");
+
+void writeText(const std::filesystem::path& path, const std::string& text);
+std::string readText(const std::filesystem::path& path);
+
+/// Result of running a command line through the shell.
+struct CommandResult {
+  int exitCode = -1;
+  std::string out;  ///< standard output
+  std::string err;  ///< standard error
+};
+/// Runs `commandLine` with /bin/sh, capturing both streams.
+CommandResult runCommand(const std::string& commandLine);
+
+}  // namespace digihead::test
