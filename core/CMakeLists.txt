@@ -10,3 +10,4 @@ target_compile_features(digihead_core PUBLIC cxx_std_20)
 
 add_subdirectory(common)
 add_subdirectory(drive)
+add_subdirectory(movement)

@@ -7,6 +7,7 @@ target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PR
 # One executable for all core tests; each concern's folder adds its files.
 add_executable(digihead_core_tests)
 add_subdirectory(core/drive)
+add_subdirectory(core/movement)
 target_link_libraries(digihead_core_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
 target_compile_definitions(digihead_core_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DIGIHEAD_CLI="$<TARGET_FILE:digihead-cli>")

@@ -1,0 +1,3 @@
+target_sources(digihead_core PRIVATE
+  movement_classifier.cpp
+)
