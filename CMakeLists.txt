@@ -17,6 +17,11 @@ option(DIGIHEAD_BUILD_TESTS "Build the GoogleTest suites" ON)
 # Warnings live on an INTERFACE target so third-party code is not affected.
 add_library(digihead_warnings INTERFACE)
 target_compile_options(digihead_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# GCC 12 reports false -Wrestrict/-Wstringop-overflow positives inside libstdc++'s
+# std::string operator+ at -O3 (GCC bug 105329); they are not about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(digihead_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow)
+endif()
 if(DIGIHEAD_WERROR)
   target_compile_options(digihead_warnings INTERFACE -Werror)
 endif()
