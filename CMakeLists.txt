@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(DIGIHEAD_WERROR "Treat compiler warnings as errors" OFF)
 option(DIGIHEAD_BUILD_GUI "Build the Qt workbench and its tests" ON)
 option(DIGIHEAD_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(DIGIHEAD_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (benchmarks/)" OFF)
 
 # Warnings live on an INTERFACE target so third-party code is not affected.
 add_library(digihead_warnings INTERFACE)
@@ -42,6 +43,10 @@ if(DIGIHEAD_BUILD_GUI)
 endif()
 
 add_subdirectory(app)
+
+if(DIGIHEAD_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
 
 if(DIGIHEAD_BUILD_TESTS)
   include(CTest)

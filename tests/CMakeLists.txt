@@ -8,6 +8,11 @@ target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PR
 add_executable(digihead_core_tests)
 add_subdirectory(core/drive)
 add_subdirectory(core/movement)
+add_subdirectory(core/synth)
+add_subdirectory(core/accel)
+add_subdirectory(core/pgrid)
+add_subdirectory(core/record)
+add_subdirectory(core/eval)
 target_link_libraries(digihead_core_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
 target_compile_definitions(digihead_core_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DIGIHEAD_CLI="$<TARGET_FILE:digihead-cli>")
@@ -17,7 +22,14 @@ gtest_discover_tests(digihead_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 if(DIGIHEAD_BUILD_GUI)
   add_executable(digihead_widgets_tests
     widgets/widgets_test_main.cpp
+    widgets/widget_test_support.h
     widgets/main_window_test.cpp
+    widgets/movement_pane_test.cpp
+    widgets/crayon_canvas_test.cpp
+    widgets/crayon_pane_test.cpp
+    widgets/accel_pane_test.cpp
+    widgets/job_runner_test.cpp
+    widgets/workbench_settings_test.cpp
   )
   target_link_libraries(digihead_widgets_tests PRIVATE digihead_widgets digihead_test_support Qt6::Test GTest::gtest digihead_warnings)
   gtest_discover_tests(digihead_widgets_tests DISCOVERY_TIMEOUT 60

@@ -1,6 +1,7 @@
 #include "frame_view.h"
 
 #include <QMouseEvent>
+#include <QPaintEvent>
 #include <QPainter>
 #include <QWheelEvent>
 #include <algorithm>
@@ -44,18 +45,43 @@ QPointF FrameView::toImage(QPointF p) const {
 
 QPointF FrameView::toWidget(QPointF p) const { return (p + QPointF(0.5, 0.5)) * scale() + origin(); }
 
-void FrameView::paintEvent(QPaintEvent*) {
-  QPainter painter(this);
-  painter.fillRect(rect(), QColor(32, 32, 32));
-  if (m_image.isNull()) return;
+QTransform FrameView::imageTransform() const {
   const double s = scale();
-  const QRectF target(origin(), QSizeF(m_image.width() * s, m_image.height() * s));
-  painter.setRenderHint(QPainter::SmoothPixmapTransform, m_zoom < 2.0);
-  painter.drawImage(target, m_image);
+  const QPointF o = origin();
+  return QTransform(s, 0, 0, s, o.x() + 0.5 * s, o.y() + 0.5 * s);
+}
+
+QRect FrameView::widgetRectOf(const QRect& r, int margin) const {
+  const QRectF image(r.x() - 0.5, r.y() - 0.5, r.width(), r.height());
+  return imageTransform().mapRect(image).toAlignedRect().adjusted(-margin, -margin, margin, margin);
+}
+
+void FrameView::updateImageRect(const QRect& imageRect, int margin) {
+  if (!imageRect.isEmpty()) update(widgetRectOf(imageRect, margin));
+}
+
+void FrameView::paintOverlay(QPainter&, const QRect&) {}
+
+void FrameView::paintEvent(QPaintEvent* e) {
+  m_lastPaintRect = e->rect();
+  QPainter painter(this);
+  painter.fillRect(e->rect(), QColor(32, 32, 32));
+  if (m_image.isNull()) return;
+  // Only the image pixels under the exposed rectangle are drawn.
+  const QTransform t = imageTransform();
+  const QRectF exposedF = t.inverted().mapRect(QRectF(e->rect())).translated(0.5, 0.5);
+  const QRect exposed = exposedF.toAlignedRect().adjusted(-1, -1, 1, 1).intersected(m_image.rect());
+  if (exposed.isEmpty()) return;
+  painter.setTransform(t);
+  // Smooth when shrinking; show crisp pixels when magnified (annotators need to see edges).
+  painter.setRenderHint(QPainter::SmoothPixmapTransform, scale() < 1.0);
+  painter.drawImage(QRectF(exposed).translated(-0.5, -0.5), m_image, exposed);
+  painter.setRenderHint(QPainter::Antialiasing, true);
+  paintOverlay(painter, exposed);
 }
 
 void FrameView::wheelEvent(QWheelEvent* e) {
-  if (!(e->modifiers() & Qt::ControlModifier) || m_image.isNull()) {
+  if (m_image.isNull()) {
     e->ignore();
     return;
   }

@@ -8,5 +8,16 @@ namespace digihead::cli {
 // here; the callback runs the command and throws on failure (main() turns
 // exceptions into a message on stderr and a non-zero exit).
 void addInfoCommand(CLI::App& app);
+void addBuildGridsCommand(CLI::App& app);
+void addAnnotateCommand(CLI::App& app);
+void addSweepCommand(CLI::App& app);
+void addCompareGridsCommand(CLI::App& app);
+void addSynthCommand(CLI::App& app);
+void addDetectCommand(CLI::App& app);
+void addEvaluateMovementCommand(CLI::App& app);
+void addTrainAccelCommand(CLI::App& app);
+void addEvaluateFusionCommand(CLI::App& app);
+void addRecordCommand(CLI::App& app);
+void addImportCommand(CLI::App& app);
 
 }  // namespace digihead::cli

@@ -10,6 +10,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "digihead-cli 0.1.0");
   digihead::cli::addInfoCommand(app);
+  digihead::cli::addBuildGridsCommand(app);
+  digihead::cli::addAnnotateCommand(app);
+  digihead::cli::addSweepCommand(app);
+  digihead::cli::addCompareGridsCommand(app);
+  digihead::cli::addSynthCommand(app);
+  digihead::cli::addDetectCommand(app);
+  digihead::cli::addEvaluateMovementCommand(app);
+  digihead::cli::addTrainAccelCommand(app);
+  digihead::cli::addEvaluateFusionCommand(app);
+  digihead::cli::addRecordCommand(app);
+  digihead::cli::addImportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

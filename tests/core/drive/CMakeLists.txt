@@ -2,6 +2,7 @@ target_sources(digihead_core_tests PRIVATE
   accel_stream_test.cpp
   annotation_store_test.cpp
   atomic_file_test.cpp
+  atomic_kill_test.cpp
   cli_info_test.cpp
   csv_table_test.cpp
   drive_test.cpp

@@ -1,3 +1,8 @@
 target_sources(digihead_core_tests PRIVATE
   movement_classifier_test.cpp
+  vector_composition_test.cpp
+  movement_detector_test.cpp
+  drive_movement_detection_test.cpp
+  movement_evaluation_test.cpp
+  cli_movement_test.cpp
 )

@@ -1,0 +1,157 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+#include <memory>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "accel/accel_drive_methods.h"
+#include "commands.h"
+#include "drive/drive.h"
+#include "drive/number_format.h"
+#include "movement/detection_file.h"
+#include "movement/drive_movement_detection.h"
+#include "movement/movement_classifier.h"
+#include "movement/movement_detector.h"
+
+namespace digihead::cli {
+
+namespace {
+
+// "A:B", "A:" or ":B" (inclusive frame numbers).
+FrameRange parseRange(const std::string& text) {
+  FrameRange r;
+  if (text.empty()) return r;
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw std::invalid_argument("--range must look like A:B, A: or :B");
+  auto num = [&](const std::string& s) -> std::optional<int> {
+    if (s.empty()) return std::nullopt;
+    std::size_t used = 0;
+    const int v = std::stoi(s, &used);
+    if (used != s.size()) throw std::invalid_argument("--range: '" + s + "' is not a frame number");
+    return v;
+  };
+  r.first = num(text.substr(0, colon));
+  r.last = num(text.substr(colon + 1));
+  return r;
+}
+
+// Same frames, same workers, same decoding: first decode only, then detect.
+void runBenchmark(const Drive& drive, const std::string& method, const DriveDetectionOptions& o, const FrameRange& range,
+                  bool json) {
+  using Clock = std::chrono::steady_clock;
+  const auto source = drive.openFrames();
+  const FrameMode mode = createMovementDetector(method, defaultMovementDetectorOptions(method))->preferredFrameMode();
+  std::vector<int> frames;
+  for (int f = std::max(range.first.value_or(source->firstFrame()), source->firstFrame());
+       f <= std::min(range.last.value_or(source->lastFrame()), source->lastFrame()); ++f)
+    if (source->has(f)) frames.push_back(f);
+  const int workers = o.workers > 0 ? o.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  auto t0 = Clock::now();
+  {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    for (int w = 0; w < workers; ++w)
+      pool.emplace_back([&] {
+        const auto reader = source->clone();
+        for (std::size_t i = next++; i < frames.size(); i = next++) reader->read(frames[i], mode);
+      });
+    for (auto& t : pool) t.join();
+  }
+  const double decodeSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  t0 = Clock::now();
+  const auto estimates = detectDriveMovement(drive, method, o, std::move(frames), JobControl{});
+  const double detectSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const int lag = o.lag > 0 ? o.lag : drive.movementLag();
+  std::size_t pairs = 0;  // frames that had a partner t−lag, i.e. were detected
+  for (const auto& e : estimates) pairs += source->has(e.frame - lag);
+  const double decodeRate = static_cast<double>(estimates.size()) / decodeSeconds;
+  const double pairRate = static_cast<double>(pairs) / detectSeconds;
+  const cv::Size size = source->frameSize();
+  if (json) {
+    std::cout << nlohmann::json{{"drive", drive.name()}, {"method", method}, {"width", size.width},
+                                {"height", size.height}, {"workers", workers}, {"frames", estimates.size()},
+                                {"pairs", pairs}, {"decode_frames_per_s", decodeRate}, {"pairs_per_s", pairRate}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf("%s %dx%d, %s, %d workers: decode only %.1f frames/s; detection %.1f frame pairs/s (%zu pairs, decoding included)\n",
+                drive.name().c_str(), size.width, size.height, method.c_str(), workers, decodeRate, pairRate, pairs);
+  }
+}
+
+}  // namespace
+
+void addDetectCommand(CLI::App& app) {
+  struct Options {
+    std::string drive, method = "klt", out, range, model;
+    int lag = 0, workers = 0;
+    bool json = false, bench = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("detect", "Detect the movement of every frame visually (thesis 4.6)");
+  cmd->add_option("DRIVE", opt->drive, "Drive folder")->required();
+  cmd->add_option("--method", opt->method, "Detector: thesis, klt, accel-lsq, accel-tree or fused")
+      ->check(CLI::IsMember({"thesis", "klt", "accel-lsq", "accel-tree", "fused"}));
+  cmd->add_option("--model", opt->model, "Accelerometer model (train-accel) for accel-lsq, accel-tree and fused");
+  cmd->add_option("--out", opt->out, "Write the detection CSV here (docs/formats.md) instead of to stdout");
+  cmd->add_option("--range", opt->range, "Frames A:B (inclusive; A: or :B leave an end open)");
+  cmd->add_option("--lag", opt->lag, "Frames between the pair (default: the drive's movement_lag)");
+  cmd->add_option("--workers", opt->workers, "Threads (default: all cores)");
+  cmd->add_flag("--json", opt->json, "Machine-readable output on stdout");
+  cmd->add_flag("--bench", opt->bench,
+                "Print the speed (frame pairs/s, decoding included) beside the decode-only rate of the same frames");
+  cmd->callback([opt] {
+    const Drive drive = Drive::open(opt->drive);
+    DriveDetectionOptions o;
+    o.lag = opt->lag;
+    o.workers = opt->workers;
+    if (opt->bench) {
+      runBenchmark(drive, opt->method, o, parseRange(opt->range), opt->json);
+      return;
+    }
+    AccelMethodOptions accel = accelMethodOptions(opt->model);
+    accel.visual = o;
+    const auto estimates = isAccelMethod(opt->method)
+                               ? accelMethodEstimates(drive, opt->method, parseRange(opt->range), accel, JobControl{})
+                               : detectDriveMovement(drive, opt->method, o, parseRange(opt->range), JobControl{});
+    const int width = drive.openFrames()->frameSize().width;
+    const MovementClassifier classifier;
+    if (!opt->out.empty()) writeDetections(opt->out, estimates, width, classifier);
+    if (opt->json) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const auto& e : estimates) {
+        nlohmann::json r = {{"frame", e.frame}, {"points", e.points}, {"inliers", e.inliers},
+                            {"confidence", e.confidence}, {"flags", e.flags}};
+        if (e.valid()) {
+          const MovementClass c = classifier.classify(e.shiftX, width);
+          r["shift_x"] = e.shiftX;
+          r["shift_y"] = e.shiftY;
+          r["class"] = c;
+          r["class_name"] = classifier.name(c);
+        } else {
+          r["shift_x"] = r["shift_y"] = r["class"] = r["class_name"] = nullptr;
+        }
+        rows.push_back(r);
+      }
+      const nlohmann::json j = {{"drive", drive.name()},
+                                {"method", opt->method},
+                                {"lag", opt->lag > 0 ? opt->lag : drive.movementLag()},
+                                {"width", width},
+                                {"frames", rows}};
+      std::cout << j.dump(2) << "\n";
+    } else if (opt->out.empty()) {
+      std::cout << formatDetections(estimates, width, classifier);
+    } else {
+      std::size_t valid = 0;
+      for (const auto& e : estimates) valid += e.valid();
+      std::cout << "wrote " << opt->out << ": " << estimates.size() << " frames, " << valid << " with an estimate\n";
+    }
+  });
+}
+
+}  // namespace digihead::cli

@@ -1,0 +1,77 @@
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+
+#include "accel/accel_drive_methods.h"
+#include "commands.h"
+#include "common/error.h"
+#include "drive/annotation_store.h"
+#include "drive/drive.h"
+#include "eval/movement_evaluation.h"
+#include "movement/drive_movement_detection.h"
+#include "movement/movement_detector.h"
+
+namespace digihead::cli {
+
+namespace {
+
+// The estimates of `method` on the gold frames of `drive`. The one place a
+// method name becomes estimates: accelerometer and fused methods join here.
+std::vector<MovementEstimate> estimatesFor(const Drive& drive, const std::string& method, const std::vector<int>& frames,
+                                           const AccelMethodOptions& accel) {
+  if (isAccelMethod(method)) return accelMethodEstimates(drive, method, frames, accel, JobControl{});
+  const auto visual = movementDetectorNames();
+  if (std::find(visual.begin(), visual.end(), method) != visual.end())
+    return detectDriveMovement(drive, method, DriveDetectionOptions{}, frames, JobControl{});
+  throw std::invalid_argument("unknown movement method '" + method + "' (known: thesis, klt, accel-lsq, accel-tree, accel-lsq-train, accel-tree-train, fused)");
+}
+
+}  // namespace
+
+void addEvaluateMovementCommand(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> drives;
+    std::vector<std::string> methods{"thesis", "klt"};
+    std::string gold = "auto";
+    std::string model;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate-movement", "Score movement methods against the gold standard (thesis 4.7, Figures 29 and 31)");
+  cmd->add_option("DRIVE", opt->drives, "Drive folders")->required();
+  cmd->add_option("--method", opt->methods, "Methods (columns), e.g. --method thesis klt");
+  cmd->add_option("--gold", opt->gold, "Gold standard: annotations, truth, or auto (annotations if present, else truth)")
+      ->check(CLI::IsMember({"annotations", "truth", "auto"}));
+  cmd->add_flag("--json", opt->json, "Machine-readable output on stdout (schema in docs/movement.md)");
+  cmd->add_option("--model", opt->model,
+                  "Accelerometer model (train-accel) for accel-lsq/accel-tree/fused; without it they are cross-validated "
+                  "per drive (docs/accelerometer.md)");
+  cmd->callback([opt] {
+    std::vector<DriveMethodEstimates> drives;
+    const AccelMethodOptions accel = accelMethodOptions(opt->model, opt->gold);
+    for (const auto& dir : opt->drives) {
+      const Drive drive = Drive::open(dir);
+      const cv::Size size = drive.openFrames()->frameSize();
+      AnnotationStore store(opt->gold == "truth" ? drive.truthDir() : drive.annotationsDir());
+      if (opt->gold == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
+      if (!store.hasMovement())
+        throw InputError(store.movementPath().string(), "", "no movement gold standard (--gold " + opt->gold + ")");
+      DriveMethodEstimates d;
+      d.drive = drive.name();
+      d.style = driveStyle(drive.extra());
+      d.frameWidth = size.width;
+      d.gold = goldFromDots(store.readMovement(size), size);
+      std::vector<int> frames;
+      for (const auto& g : d.gold) frames.push_back(g.frame);
+      for (const auto& m : opt->methods) d.byMethod[m] = estimatesFor(drive, m, frames, accel);
+      drives.push_back(std::move(d));
+    }
+    const MovementEvaluation ev = evaluateMovement(drives, opt->methods);
+    if (opt->json) std::cout << ev.toJson().dump(2) << "\n";
+    else std::cout << ev.toText();
+  });
+}
+
+}  // namespace digihead::cli

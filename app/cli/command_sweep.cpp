@@ -1,0 +1,138 @@
+// digihead-cli sweep: the threshold × sub-sample evaluation of thesis 5.3.2,
+// with repeats, the honest protocol and grid modes compared at equal completeness.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "commands.h"
+#include "drive/atomic_file.h"
+#include "drive/drive.h"
+#include "eval/sweep.h"
+#include "pgrid/class_source.h"
+
+namespace digihead::cli {
+
+namespace {
+
+// "a:b:step" (inclusive, by integer steps so 0.98 stays 0.98) or "x,y,z".
+std::vector<double> parseList(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  try {
+    if (text.find(':') != std::string::npos) {
+      double a, b, s;
+      char c1, c2;
+      std::istringstream in(text);
+      if (!(in >> a >> c1 >> b >> c2 >> s) || c1 != ':' || c2 != ':' || s <= 0 || b < a) throw std::invalid_argument("");
+      const long n = std::lround((b - a) / s);
+      for (long i = 0; i <= n; ++i) out.push_back(std::round((a + static_cast<double>(i) * s) * 1e6) / 1e6);
+    } else {
+      std::istringstream in(text);
+      std::string item;
+      while (std::getline(in, item, ',')) out.push_back(std::stod(item));
+    }
+  } catch (const std::exception&) {
+    throw std::invalid_argument(what + " '" + text + "' is not a list (x,y,z) or a range (from:to:step)");
+  }
+  if (out.empty()) throw std::invalid_argument(what + " is empty");
+  return out;
+}
+
+}  // namespace
+
+void addSweepCommand(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> train, test;
+    std::string thresholds = "0.5:0.98:0.02", subsamples = "0.05,0.1,0.2,0.3,0.4,0.5,0.6,0.7", modes = "thesis,single,shrink";
+    std::string gold = "annotations", trainMasks = "annotations", testFrames = "annotated", testClasses = "klt", trainClasses = "klt", csv, plot;
+    int repeats = 5, cell = 5;
+    double roiTop = 0.5;
+    std::uint64_t seed = 1;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("sweep", "Accuracy and completeness over thresholds x sub-sample rates (thesis 5.3.2)");
+  cmd->add_option("--train", opt->train, "Drives whose hand annotations build the grids")->required();
+  cmd->add_option("--test", opt->test, "Drives whose hand-annotated frames are scored")->required();
+  cmd->add_option("--thresholds", opt->thresholds, "from:to:step or a list")->capture_default_str();
+  cmd->add_option("--subsample", opt->subsamples, "Sub-sample rates, list or range")->capture_default_str();
+  cmd->add_option("--repeats", opt->repeats, "Random draws per rate")->capture_default_str();
+  cmd->add_option("--cell", opt->cell, "Cell size in pixels (1-255)")->capture_default_str();
+  cmd->add_option("--grid-mode", opt->modes, "Comma list of thesis, single, shrink")->capture_default_str();
+  cmd->add_option("--gold", opt->gold, "Gold masks: annotations (hand) or truth")->capture_default_str();
+  cmd->add_option("--test-classes", opt->testClasses,
+                  "Class of a test frame: a detector (klt, thesis), annotations (gold dots), truth, or a CSV")
+      ->capture_default_str();
+  cmd->add_option("--train-classes", opt->trainClasses, "Class of a training frame without a hand dot")->capture_default_str();
+  cmd->add_option("--train-masks", opt->trainMasks, "Masks that build the grids: annotations (hand) or truth (every frame)")
+      ->capture_default_str();
+  cmd->add_option("--test-frames", opt->testFrames, "Frames scored: annotated (hand-annotated ones) or all (every gold mask)")
+      ->capture_default_str();
+  cmd->add_option("--roi-top", opt->roiTop, "Region of interest starts at this fraction of the height")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Sub-sample seed")->capture_default_str();
+  cmd->add_flag("--json", opt->json, "JSON on stdout (schema in docs/pgrid.md)");
+  cmd->add_option("--csv", opt->csv, "Write the points as CSV");
+  cmd->add_option("--plot", opt->plot, "Write accuracy/completeness plots (PNG)");
+  cmd->callback([opt] {
+    SweepOptions so;
+    so.cell = opt->cell;
+    so.roi.top = opt->roiTop;
+    so.thresholds = parseList(opt->thresholds, "--thresholds");
+    so.subsamples = parseList(opt->subsamples, "--subsample");
+    so.repeats = opt->repeats;
+    so.seed = opt->seed;
+    so.modes.clear();
+    {
+      std::istringstream in(opt->modes);
+      std::string m;
+      while (std::getline(in, m, ',')) so.modes.push_back(gridModeFromName(m));
+    }
+    if (opt->gold != "annotations" && opt->gold != "truth") throw std::invalid_argument("--gold must be annotations or truth");
+    std::vector<SweepTrainDrive> train;
+    for (const std::string& t : opt->train) {
+      const Drive d = Drive::open(t);
+      const std::filesystem::path masks = opt->trainMasks == "truth" ? d.truthDir() : d.annotationsDir();
+      const std::vector<int> frames = AnnotationStore(masks).maskFrames();
+      train.push_back({d.dir(), masks, loadShifts(d, "annotations", frames), loadShifts(d, opt->trainClasses, frames)});
+    }
+    std::vector<SweepTestDrive> test;
+    for (const std::string& t : opt->test) {
+      const Drive d = Drive::open(t);
+      const std::vector<int> frames = AnnotationStore(d.annotationsDir()).maskFrames();
+      const std::filesystem::path gold = opt->gold == "truth" ? d.truthDir() : d.annotationsDir();
+      const std::filesystem::path from = opt->testFrames == "all" ? gold : d.annotationsDir();
+      test.push_back({d.dir(), from, gold, loadShifts(d, opt->testClasses, AnnotationStore(from).maskFrames()), {}});
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const SweepData data = SweepData::load(train, test, so);
+    const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const SweepResult r = runSweep(data, so);
+    const std::size_t points = so.subsamples.size() * static_cast<std::size_t>(so.repeats) * so.modes.size();
+    if (!opt->csv.empty()) writeFileAtomically(opt->csv, r.toCsv());
+    if (!opt->plot.empty()) {
+      std::vector<unsigned char> png;
+      cv::imencode(".png", plotSweep(r), png);
+      writeFileAtomically(opt->plot, png);
+    }
+    if (opt->json) {
+      nlohmann::json j = r.toJson();
+      j["load_seconds"] = loadSeconds;
+      j["cell"] = so.cell;
+      j["gold"] = opt->gold;
+      j["test_classes"] = opt->testClasses;
+      j["train_without_class"] = data.trainWithoutClass;
+      j["test_without_class"] = data.testWithoutClass;
+      std::cout << j.dump(1) << "\n";
+    } else {
+      std::cout << r.toText();
+      std::cout << "\nprecompute " << loadSeconds << " s; sweep " << r.seconds << " s for " << points
+                << " (mode, rate, draw) builds x " << so.thresholds.size() << " thresholds ("
+                << 1000 * r.seconds / static_cast<double>(std::max<std::size_t>(1, points)) << " ms per build, all thresholds and the curve included)\n";
+    }
+  });
+}
+
+}  // namespace digihead::cli

@@ -1,0 +1,11 @@
+target_sources(digihead_core PRIVATE
+  tids.cpp
+  accel_features.cpp
+  accel_feature_stream.cpp
+  accel_samples.cpp
+  least_squares_model.cpp
+  decision_tree_model.cpp
+  accel_model.cpp
+  movement_fusion.cpp
+  accel_drive_methods.cpp
+)

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "accel/accel_model.h"
+#include "accel/movement_fusion.h"
+#include "common/progress.h"
+#include "drive/drive.h"
+#include "movement/drive_movement_detection.h"
+#include "movement/movement_estimate.h"
+
+namespace digihead {
+
+/// How the accelerometer methods get their model on a drive.
+struct AccelMethodOptions {
+  /// A trained model (AccelModel::load); without one the methods train on
+  /// the drive's own gold frames (see accelMethodEstimates()).
+  std::optional<AccelModel> model;
+  std::string gold = "auto";                   ///< "annotations", "truth" or "auto" (loadGoldMovement)
+  AccelFeatureOptions features{false, 10};      ///< features when training without a model (thesis: smoothed by 10)
+  CrossValidationOptions cv;                   ///< folds when training without a model
+  std::string visualMethod = "thesis";         ///< the visual detector "fused" starts from
+  DriveDetectionOptions visual;                ///< how that detector runs
+  FusionOptions fusion;
+};
+
+/// The evaluation's accelerometer methods:
+///   accel-lsq, accel-tree    least squares / decision tree
+///   accel-lsq-train, accel-tree-train   the thesis's training-set figure (no model only)
+///   fused                    `visualMethod` with vision-flagged frames from the accelerometer
+///                            (the model's learner; decision tree without a model)
+std::vector<std::string> accelMethodNames();
+bool isAccelMethod(const std::string& method);
+
+/// Estimates of `method` for `frames` of `drive`, following `frames`.
+/// With a model: the model applied to every frame (kNoEstimate where the
+/// frame is too early for a feature row; accel-lsq/accel-tree must match the
+/// model's learner). Without one: the drive's gold frames (from o.gold) are
+/// the training rows; a gold frame gets its 10-fold cross-validated estimate
+/// (…-train: the estimate of the model trained on all rows), any other frame
+/// the estimate of the model trained on all rows.
+/// @throws std::invalid_argument for an unknown method or a learner mismatch;
+///         InputError for a missing accel.csv or gold standard
+std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std::string& method,
+                                                   const std::vector<int>& frames, const AccelMethodOptions& o,
+                                                   const JobControl& job);
+
+/// Same for the present frames of `range` (the `detect` command's frames).
+std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std::string& method, const FrameRange& range,
+                                                   const AccelMethodOptions& o, const JobControl& job);
+
+/// An AccelMethodOptions with the model at `modelPath` loaded (none if empty).
+/// @throws InputError for a bad model file
+AccelMethodOptions accelMethodOptions(const std::string& modelPath, const std::string& gold = "auto");
+
+/// Fusion on one drive, with what the report needs.
+struct DriveFusion {
+  std::vector<MovementEstimate> visual, accel;
+  FusionResult fusion;
+};
+DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const AccelMethodOptions& o, const JobControl& job);
+
+}  // namespace digihead

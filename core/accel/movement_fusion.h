@@ -1,0 +1,50 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "eval/movement_evaluation.h"
+#include "movement/movement_estimate.h"
+
+namespace digihead {
+
+/// When a visual estimate is replaced by the accelerometer's (beyond the
+/// thesis: section 4.7.3 names glare, close uniform walls and too few points
+/// as where vision fails, and those are exactly what the detectors flag).
+struct FusionOptions {
+  /// A visual estimate with any of these flags is "flagged".
+  unsigned flagMask = kTooFewPoints | kUniformTexture | kGlare | kNoEstimate;
+  /// A valid visual estimate below this confidence is flagged too (0 = off).
+  double minConfidence = 0;
+};
+
+struct FusionResult {
+  /// One per visual estimate, same order: the visual estimate, or for a
+  /// flagged frame with a valid accelerometer estimate, the accelerometer's
+  /// shift and confidence with the visual flags kept (kNoEstimate cleared)
+  /// and kFromAccelerometer set.
+  std::vector<MovementEstimate> fused;
+  std::vector<int> flaggedFrames;    ///< frames whose visual estimate was flagged, ascending
+  std::size_t fromAccelerometer = 0; ///< flagged frames that took the accelerometer's estimate
+};
+
+/// Whether fusion treats `visual` as unreliable.
+bool visionFlagged(const MovementEstimate& visual, const FusionOptions& o = {});
+
+/// Fuses per frame; `visual` and `accel` are matched by frame number (any
+/// order; frames only in `accel` are ignored).
+FusionResult fuseMovement(const std::vector<MovementEstimate>& visual, const std::vector<MovementEstimate>& accel,
+                          const FusionOptions& o = {});
+
+/// Error on exactly the vision-flagged frames, before and after fusion.
+struct FlaggedFramesScore {
+  MovementScore visual;  ///< the visual estimates on the flagged gold frames
+  MovementScore fused;   ///< the fused estimates on the same frames
+};
+
+/// Scores both estimate vectors on the gold frames that are in `flaggedFrames`.
+FlaggedFramesScore scoreFlaggedFrames(const std::vector<GoldMovement>& gold, const FusionResult& fusion,
+                                      const std::vector<MovementEstimate>& visual, int frameWidth,
+                                      const MovementClassifier& classifier = MovementClassifier{});
+
+}  // namespace digihead

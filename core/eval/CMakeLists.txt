@@ -1,0 +1,5 @@
+target_sources(digihead_core PRIVATE
+  movement_evaluation.cpp
+  region_evaluation.cpp
+  sweep.cpp
+)

@@ -1,0 +1,100 @@
+#include "movement/drive_movement_detection.h"
+
+#include <algorithm>
+#include <atomic>
+#include <map>
+#include <thread>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace digihead {
+
+MovementDetectorOptions driveDetectorOptions(const Drive& drive, const FrameSource& frames, FrameMode mode,
+                                             MovementDetectorOptions base) {
+  base.inputScale = mode == FrameMode::GrayHalf ? 2.0 : 1.0;
+  base.fullWidth = frames.frameSize().width;
+  if (base.focalPx <= 0) {
+    const auto& x = drive.extra();
+    if (x.contains("intrinsics") && x["intrinsics"].is_object() && x["intrinsics"].contains("fx") &&
+        x["intrinsics"]["fx"].is_number())
+      base.focalPx = x["intrinsics"]["fx"].get<double>();
+  }
+  return base;
+}
+
+std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
+                                                  const DriveDetectionOptions& options, std::vector<int> frames,
+                                                  const JobControl& job) {
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  const std::unique_ptr<FrameSource> source = drive.openFrames();
+  // Created first so an unknown name fails before any work.
+  const FrameMode mode =
+      options.frameMode ? *options.frameMode
+                        : createMovementDetector(method, defaultMovementDetectorOptions(method))->preferredFrameMode();
+  const auto detector = createMovementDetector(method, driveDetectorOptions(drive, *source, mode, options.detector));
+  const int lag = options.lag > 0 ? options.lag : drive.movementLag();
+
+  std::vector<MovementEstimate> out(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    out[i].frame = frames[i];
+    out[i].flags = kNoEstimate;
+  }
+  // Frames that can be estimated: present, with a present partner.
+  std::vector<std::size_t> work;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (source->has(frames[i]) && source->has(frames[i] - lag)) work.push_back(i);
+  if (work.empty()) return out;
+
+  const int workers = options.workers > 0 ? options.workers
+                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::size_t chunks = std::min<std::size_t>(
+      work.size(), options.chunks > 0 ? static_cast<std::size_t>(options.chunks) : static_cast<std::size_t>(workers) * 2);
+  std::atomic<std::size_t> done{0};
+  const std::size_t total = work.size();
+
+  auto runChunk = [&](std::size_t c) {
+    const std::size_t begin = work.size() * c / chunks, end = work.size() * (c + 1) / chunks;
+    const std::unique_ptr<FrameSource> reader = source->clone();
+    std::map<int, cv::Mat> window;  // decoded frames still needed: t−lag … t
+    auto get = [&](int f) -> const cv::Mat& {
+      auto it = window.find(f);
+      if (it == window.end()) it = window.emplace(f, reader->read(f, mode)).first;
+      return it->second;
+    };
+    for (std::size_t k = begin; k < end; ++k) {
+      if (job.stopRequested()) throw JobCancelled{};
+      const std::size_t i = work[k];
+      const int t = frames[i];
+      // Decode in ascending order so a video reader never seeks backwards.
+      const cv::Mat& earlier = get(t - lag);
+      const cv::Mat& later = get(t);
+      MovementEstimate e = detector->estimate(earlier, later);
+      e.frame = t;
+      out[i] = e;
+      const int keepFrom = (k + 1 < end ? frames[work[k + 1]] : t) - lag;
+      window.erase(window.begin(), window.lower_bound(keepFrom));
+      job.report(++done, total);
+    }
+  };
+  tbb::task_arena arena(workers);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) { runChunk(c); }, tbb::simple_partitioner());
+  });
+  return out;
+}
+
+std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
+                                                  const DriveDetectionOptions& options, const FrameRange& range,
+                                                  const JobControl& job) {
+  const std::unique_ptr<FrameSource> source = drive.openFrames();
+  const int first = std::max(range.first.value_or(source->firstFrame()), source->firstFrame());
+  const int last = std::min(range.last.value_or(source->lastFrame()), source->lastFrame());
+  std::vector<int> frames;
+  for (int f = first; f <= last; ++f)
+    if (source->has(f)) frames.push_back(f);
+  return detectDriveMovement(drive, method, options, std::move(frames), job);
+}
+
+}  // namespace digihead

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "drive/drive.h"
+#include "movement/movement_detector.h"
+#include "movement/movement_estimate.h"
+
+namespace digihead {
+
+/// How a whole-drive detection runs. Defaults are what the CLI, the
+/// evaluation and the benchmark use.
+struct DriveDetectionOptions {
+  /// Detector options; inputScale and fullWidth are set from the frame mode
+  /// and the drive, focalPx from drive.json "intrinsics.fx" when it is 0.
+  MovementDetectorOptions detector;
+  /// Decoding; empty = the detector's preferredFrameMode() (thesis: colour,
+  /// klt: GrayHalf, whose estimates are scaled back to full resolution).
+  std::optional<FrameMode> frameMode;
+  int lag = 0;       ///< frames between the pair; 0 = the drive's movement_lag
+  int workers = 0;   ///< threads; 0 = all cores
+  int chunks = 0;    ///< contiguous pieces the frames are split into; 0 = automatic (tests vary it)
+};
+
+/// Inclusive frame range; empty ends mean the drive's first / last frame.
+struct FrameRange {
+  std::optional<int> first, last;
+};
+
+/// The movement of every present frame t in `range`, ascending by frame.
+/// Frames whose partner t−lag is absent (before the drive, or a gap) get an
+/// estimate flagged kNoEstimate. Runs in parallel: each worker walks a
+/// contiguous chunk of frames keeping only the decoded frames t−lag … t it
+/// still needs, so each frame is decoded once per chunk (lag extra decodes
+/// per chunk) and memory stays bounded; since a detection is a pure function
+/// of its pair, the result is the same whatever the chunking.
+/// @throws std::invalid_argument for an unknown method; InputError for a bad
+///         frame; JobCancelled when job.stop is requested
+std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
+                                                  const DriveDetectionOptions& options, const FrameRange& range,
+                                                  const JobControl& job);
+
+/// Same for an explicit list of frames t (e.g. the annotated ones); frames
+/// not present in the drive get kNoEstimate. The result follows the sorted,
+/// de-duplicated list.
+std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
+                                                  const DriveDetectionOptions& options, std::vector<int> frames,
+                                                  const JobControl& job);
+
+/// The detector options a drive run uses (documented on DriveDetectionOptions).
+MovementDetectorOptions driveDetectorOptions(const Drive& drive, const FrameSource& frames, FrameMode mode,
+                                             MovementDetectorOptions base);
+
+}  // namespace digihead

@@ -1,0 +1,225 @@
+#include "movement/klt_detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace digihead {
+
+namespace {
+
+constexpr double kGlareLevel = 250;
+constexpr double kGlareFraction = 0.25;
+constexpr double kRelativeCornerQuality = 0.01;
+constexpr int kCornerSuppression = 2;  // radius of the corner non-maximum suppression
+
+cv::Mat toGrey(const cv::Mat& m) {
+  if (m.channels() == 1) return m;
+  cv::Mat g;
+  cv::cvtColor(m, g, m.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+// Vote weight of a track starting at row y of an h-row frame: full above a
+// little below the middle (horizon and beyond), falling to 0.2 at the bottom
+// edge, where the near road and roadside grass are.
+double rowWeight(double y, int h) {
+  const double knee = 0.55 * h;
+  if (y <= knee) return 1.0;
+  return 1.0 - 0.8 * (y - knee) / (h - knee);
+}
+
+// And towards the centre column: driving forward, horizontal parallax grows
+// with the distance from the focus of expansion (near the centre), so tracks
+// near the centre column move most like the centre's content.
+double columnWeight(double x, int w) {
+  const double u = (x - (w - 1) / 2.0) / (0.25 * w);
+  return 1.0 / (1.0 + u * u);
+}
+
+struct Track {
+  cv::Point2f from, to;
+  double centreShift = 0;  // shift this track predicts for the image centre (work px)
+  double dy = 0;
+  double weight = 1;
+};
+
+// Corners of `grey`, strongest first within each grid cell.
+std::vector<cv::Point2f> findCorners(const cv::Mat& grey, bool& uniform) {
+  cv::Mat eig, dil;
+  cv::cornerMinEigenVal(grey, eig, 3);
+  double maxVal = 0;
+  cv::minMaxLoc(eig, nullptr, &maxVal);
+  uniform = maxVal < KltDetector::kMinCornerStrength;
+  std::vector<cv::Point2f> corners;
+  if (uniform) return corners;
+  const float thr = static_cast<float>(std::max<double>(KltDetector::kMinCornerStrength, kRelativeCornerQuality * maxVal));
+  const int k = 2 * kCornerSuppression + 1;
+  cv::dilate(eig, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  const int border = KltDetector::kLkWindow / 2 + 1;
+  const int cols = KltDetector::kGridColumns, rows = KltDetector::kGridRows;
+  std::vector<std::vector<std::pair<float, cv::Point>>> cells(static_cast<std::size_t>(cols * rows));
+  for (int y = border; y < grey.rows - border; ++y) {
+    const float* e = eig.ptr<float>(y);
+    const float* d = dil.ptr<float>(y);
+    const int cy = y * rows / grey.rows;
+    for (int x = border; x < grey.cols - border; ++x)
+      if (e[x] >= thr && e[x] >= d[x])
+        cells[static_cast<std::size_t>(cy * cols + x * cols / grey.cols)].push_back({e[x], {x, y}});
+  }
+  for (auto& c : cells) {
+    const auto n = std::min<std::size_t>(c.size(), KltDetector::kCornersPerCell);
+    std::partial_sort(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n), c.end(), [](const auto& a, const auto& b) {
+      if (a.first != b.first) return a.first > b.first;
+      return a.second.y != b.second.y ? a.second.y < b.second.y : a.second.x < b.second.x;
+    });
+    for (std::size_t i = 0; i < n; ++i) corners.emplace_back(static_cast<float>(c[i].second.x), static_cast<float>(c[i].second.y));
+  }
+  return corners;
+}
+
+// Global shift of the central part of `a` in `b` (both small), in their pixels.
+cv::Point2f coarseShift(const cv::Mat& a, const cv::Mat& b, double fx, double fy) {
+  const int mx = std::max(1, static_cast<int>(std::lround(fx * a.cols)));
+  const int my = std::max(1, static_cast<int>(std::lround(fy * a.rows)));
+  const int bottom = static_cast<int>(0.75 * a.rows);
+  if (a.cols - 2 * mx < 4 || bottom - my < 4) return {0, 0};
+  cv::Mat templ = a(cv::Rect(mx, my, a.cols - 2 * mx, bottom - my));
+  cv::Mat search = b(cv::Rect(0, 0, b.cols, std::min(b.rows, bottom + my)));
+  cv::Mat score;
+  cv::matchTemplate(search, templ, score, cv::TM_CCOEFF_NORMED);
+  cv::Point best;
+  cv::minMaxLoc(score, nullptr, nullptr, nullptr, &best);
+  return {static_cast<float>(best.x - mx), static_cast<float>(best.y - my)};
+}
+
+}  // namespace
+
+MovementDetection KltDetector::detect(const cv::Mat& earlierIn, const cv::Mat& laterIn) const {
+  checkPair(earlierIn, laterIn);
+  MovementDetection out;
+  MovementEstimate& e = out.estimate;
+  cv::Mat a = toGrey(earlierIn), b = toGrey(laterIn);
+  if (static_cast<double>(cv::countNonZero(b >= kGlareLevel)) > kGlareFraction * static_cast<double>(b.total()))
+    e.flags |= kGlare;
+
+  double scale = m_options.inputScale;  // full-resolution pixels per work pixel
+  while (a.cols > kWorkWidth && a.rows > kWorkHeight) {
+    cv::pyrDown(a, a);
+    cv::pyrDown(b, b);
+    scale *= 2;
+  }
+  bool uniform = false;
+  const std::vector<cv::Point2f> corners = findCorners(a, uniform);
+  if (uniform) {
+    e.flags |= kUniformTexture | kNoEstimate;
+    return out;
+  }
+  if (static_cast<int>(corners.size()) < kMinTracks) {
+    e.flags |= kTooFewPoints | kNoEstimate;
+    e.points = static_cast<int>(corners.size());
+    return out;
+  }
+
+  // Coarse-to-fine: a global guess from a small pyramid level seeds LK.
+  cv::Mat ca = a, cb = b;
+  double coarse = 1;
+  while (ca.cols > kCoarseWidth) {
+    cv::pyrDown(ca, ca);
+    cv::pyrDown(cb, cb);
+    coarse *= 2;
+  }
+  const cv::Point2f guess = coarseShift(ca, cb, m_options.maxShiftFraction, m_options.maxShiftYFraction) * coarse;
+
+  std::vector<cv::Mat> pyrA, pyrB;
+  const cv::Size win(kLkWindow, kLkWindow);
+  cv::buildOpticalFlowPyramid(a, pyrA, win, kLkLevels);
+  cv::buildOpticalFlowPyramid(b, pyrB, win, kLkLevels);
+  std::vector<cv::Point2f> forward(corners.size()), backward;
+  for (std::size_t i = 0; i < corners.size(); ++i) forward[i] = corners[i] + guess;
+  std::vector<unsigned char> okF, okB;
+  std::vector<float> err;
+  const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
+  cv::calcOpticalFlowPyrLK(pyrA, pyrB, corners, forward, okF, err, win, kLkLevels, term, cv::OPTFLOW_USE_INITIAL_FLOW);
+  backward = corners;
+  cv::calcOpticalFlowPyrLK(pyrB, pyrA, forward, backward, okB, err, win, kLkLevels, term, cv::OPTFLOW_USE_INITIAL_FLOW);
+
+  // With a known focal length each track's shift becomes the yaw angle that
+  // explains it; without one the tracks are taken as a plain translation.
+  const double f = m_options.focalPx > 0 ? m_options.focalPx / scale : 0.0;
+  const double cx = (a.cols - 1) / 2.0;
+  std::vector<Track> tracks;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    if (!okF[i] || !okB[i]) continue;
+    const cv::Point2f fb = backward[i] - corners[i];
+    if (fb.x * fb.x + fb.y * fb.y > kForwardBackwardPx * kForwardBackwardPx) continue;
+    Track t;
+    t.from = corners[i];
+    t.to = forward[i];
+    if (f > 0) {
+      const double yaw = std::atan((t.to.x - cx) / f) - std::atan((t.from.x - cx) / f);
+      t.centreShift = f * std::tan(yaw);
+    } else {
+      t.centreShift = t.to.x - t.from.x;
+    }
+    t.dy = t.to.y - t.from.y;
+    t.weight = rowWeight(t.from.y, a.rows) * columnWeight(t.from.x, a.cols);
+    tracks.push_back(t);
+  }
+  e.points = static_cast<int>(tracks.size());
+  if (e.points < kMinTracks) {
+    e.flags |= kTooFewPoints | kNoEstimate;
+    return out;
+  }
+
+  auto agrees = [](const Track& t, double s, double dy) {
+    return std::abs(t.centreShift - s) <= kInlierPx && std::abs(t.dy - dy) <= kInlierYPx;
+  };
+  double bestScore = -1, s = 0, dy = 0;
+  for (const Track& h : tracks) {
+    double score = 0;
+    for (const Track& t : tracks)
+      if (agrees(t, h.centreShift, h.dy)) score += t.weight;
+    if (score > bestScore) {
+      bestScore = score;
+      s = h.centreShift;
+      dy = h.dy;
+    }
+  }
+  // Refine on the agreeing tracks (twice, so the set settles around the mean).
+  std::vector<bool> in(tracks.size());
+  double inWeight = 0, totalWeight = 0;
+  int inCount = 0;
+  for (int iter = 0; iter < 3; ++iter) {
+    double ws = 0, wy = 0, w = 0;
+    inCount = 0;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      in[i] = agrees(tracks[i], s, dy);
+      if (!in[i]) continue;
+      ws += tracks[i].weight * tracks[i].centreShift;
+      wy += tracks[i].weight * tracks[i].dy;
+      w += tracks[i].weight;
+      ++inCount;
+    }
+    if (w <= 0) break;
+    s = ws / w;
+    dy = wy / w;
+    inWeight = w;
+  }
+  for (const Track& t : tracks) totalWeight += t.weight;
+  e.inliers = inCount;
+  // Few agreeing tracks still beat no answer (the thesis's tracker always
+  // answers); the flag and the confidence say how weak it is.
+  if (inCount < kMinInliers) e.flags |= kTooFewPoints;
+  e.shiftX = s * scale;
+  e.shiftY = dy * scale;
+  e.confidence = inWeight / totalWeight * std::min(1.0, inCount / 15.0);
+  auto full = [scale](cv::Point2f p) { return cv::Point2d((p.x + 0.5) * scale - 0.5, (p.y + 0.5) * scale - 0.5); };
+  out.vectors.reserve(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i) out.vectors.push_back({full(tracks[i].from), full(tracks[i].to), in[i]});
+  return out;
+}
+
+}  // namespace digihead

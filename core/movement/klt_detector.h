@@ -1,0 +1,62 @@
+#pragma once
+
+#include "movement/movement_detector.h"
+
+namespace digihead {
+
+/// The modern tracker, registered as "klt": corners tracked with pyramidal
+/// Lucas–Kanade, checked forward–backward, and a robust yaw fit that favours
+/// distant points. Steps (work resolution: the input halved while wider than
+/// kWorkWidth and taller than kWorkHeight px; greyscale):
+///  1. Coarse-to-fine start: at the pyramid level about kCoarseWidth px wide
+///     the central part of frame t−lag is located in frame t by normalised
+///     cross-correlation over ±maxShiftFraction of the width — a shift of a
+///     quarter of the frame is a few pixels there. This global guess seeds LK.
+///  2. Corners (minimum-eigenvalue, spread over a kGridColumns × kGridRows
+///     grid) of frame t−lag are tracked into frame t with pyramidal LK
+///     (kLkLevels levels) from the guess, then back; a point whose
+///     back-tracked position misses its start by > kForwardBackwardPx is dropped.
+///  3. With a known focal length (options.focalPx), each track is turned into
+///     the yaw angle that would explain it (pinhole), i.e. into the shift it
+///     predicts for the image centre; so points at the edge of the frame,
+///     which move further in a turn, agree with the centre. Without one the
+///     track's own horizontal shift is used.
+///  4. Exhaustive one-point consensus (every track is a hypothesis; RANSAC
+///     without the randomness, so results are reproducible): a track agrees
+///     if its centre shift is within kInlierPx and its vertical shift within kInlierYPx. Votes are
+///     weighted towards the upper part of the frame (the horizon and beyond:
+///     distant points; near road, grass and parallax sit low) and towards the
+///     centre column (least horizontal parallax when driving forward). The estimate
+///     is the weighted mean of the best hypothesis's agreeing tracks.
+/// Flags: kUniformTexture (no corner above an absolute strength),
+/// kTooFewPoints (fewer than kMinTracks tracks: no estimate; fewer than
+/// kMinInliers agreeing: an estimate, flagged, with low confidence),
+/// kGlare (over a quarter of frame t saturated).
+class KltDetector final : public MovementDetector {
+ public:
+  static constexpr int kWorkWidth = 400;   ///< halve while wider than this …
+  static constexpr int kWorkHeight = 200;  ///< … and taller than this (wide KITTI frames stay 188 rows)
+  static constexpr int kCoarseWidth = 80;
+  static constexpr int kGridColumns = 8;
+  static constexpr int kGridRows = 6;
+  static constexpr int kCornersPerCell = 4;
+  static constexpr int kLkLevels = 2;
+  static constexpr int kLkWindow = 15;
+  static constexpr double kForwardBackwardPx = 0.5;  ///< work pixels
+  static constexpr double kInlierPx = 1.0;           ///< work pixels, horizontal
+  /// Vertical agreement is looser: driving forward, even fairly distant
+  /// points move vertically by different amounts (expansion from the horizon).
+  static constexpr double kInlierYPx = 3.0;
+  static constexpr int kMinTracks = 8;
+  static constexpr int kMinInliers = 5;
+  /// Minimum-eigenvalue floor (grey levels², 3×3 Sobel window) below which no
+  /// corner counts: noise and JPEG blocks on a blank wall stay below it.
+  static constexpr float kMinCornerStrength = 2e-4f;
+
+  explicit KltDetector(MovementDetectorOptions o) : MovementDetector(o) {}
+  MovementDetection detect(const cv::Mat& earlier, const cv::Mat& later) const override;
+  std::string name() const override { return "klt"; }
+  FrameMode preferredFrameMode() const override { return FrameMode::GrayHalf; }
+};
+
+}  // namespace digihead

@@ -1,0 +1,96 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
+
+#include "drive/frame_source.h"
+#include "movement/movement_estimate.h"
+
+namespace digihead {
+
+/// Options shared by every visual movement detector. Pixel values are in
+/// full-resolution pixels of frame t unless said otherwise.
+struct MovementDetectorOptions {
+  /// How much smaller the frames handed to estimate() are than the drive's
+  /// full-resolution frames: 2 for FrameMode::GrayHalf frames, 1 for full
+  /// size. Every shift, position and threshold the detector reports is
+  /// multiplied back by this, so callers always see full-resolution pixels.
+  double inputScale = 1;
+  /// Width of the full-resolution frame the class bands refer to (0: the
+  /// input width × inputScale). Only used to size search windows.
+  int fullWidth = 0;
+  /// Focal length in full-resolution pixels, if known (drive.json
+  /// "intrinsics.fx"); 0 = unknown. `klt` uses it to turn each point's shift
+  /// into a yaw angle, so points away from the centre (which move further in
+  /// a turn) predict the centre's shift correctly; unknown, it treats the
+  /// shifts as a plain image translation.
+  double focalPx = 0;
+  /// Largest horizontal shift searched, as a fraction of the frame width
+  /// (the issue asks for a quarter; a little more leaves a margin).
+  double maxShiftFraction = 0.3;
+  /// Largest vertical shift searched, as a fraction of the frame height.
+  double maxShiftYFraction = 0.1;
+};
+
+/// One matched point pair, for drawing (GUI) and for tests: `from` in frame
+/// t−lag, `to` in frame t, both in full-resolution pixels.
+struct MotionVector {
+  cv::Point2d from;
+  cv::Point2d to;
+  bool inlier = false;  ///< kept by the detector's outlier rejection
+  cv::Point2d shift() const { return to - from; }
+};
+
+/// An estimate together with the vectors it was computed from.
+struct MovementDetection {
+  MovementEstimate estimate;
+  std::vector<MotionVector> vectors;
+};
+
+/// A visual movement detector (thesis 4.6): from frame t−lag and frame t it
+/// estimates where the content at the centre of frame t−lag is seen in frame
+/// t (MovementEstimate; sign convention there: shiftX = dot_x − centre_x, a
+/// left turn gives positive shifts). A detection is a pure function of the two
+/// frames and the options — no state is carried between calls, so frames can
+/// be processed in any order, alone or in parallel (estimate() is const and
+/// thread-safe).
+class MovementDetector {
+ public:
+  virtual ~MovementDetector() = default;
+
+  /// @param earlier frame t−lag, @param later frame t: same size, CV_8UC1 or
+  ///        CV_8UC3 (BGR), any size (reduced by options().inputScale).
+  /// @throws std::invalid_argument if the frames are empty or differ in size/type
+  virtual MovementDetection detect(const cv::Mat& earlier, const cv::Mat& later) const = 0;
+
+  MovementEstimate estimate(const cv::Mat& earlier, const cv::Mat& later) const { return detect(earlier, later).estimate; }
+
+  /// The registered name ("thesis", "klt").
+  virtual std::string name() const = 0;
+  /// The decoding the detector was designed for (what batch runs should feed it).
+  virtual FrameMode preferredFrameMode() const = 0;
+  const MovementDetectorOptions& options() const { return m_options; }
+
+ protected:
+  explicit MovementDetector(MovementDetectorOptions o) : m_options(o) {}
+  /// Checks the pair; throws std::invalid_argument naming the problem.
+  static void checkPair(const cv::Mat& earlier, const cv::Mat& later);
+  MovementDetectorOptions m_options;
+};
+
+/// Names accepted by createMovementDetector(), in a stable order.
+std::vector<std::string> movementDetectorNames();
+
+/// Default options for `name` as batch runs use them (e.g. `klt` on
+/// half-size greyscale frames: inputScale 2).
+MovementDetectorOptions defaultMovementDetectorOptions(const std::string& name);
+
+/// The detector called `name` ("thesis" or "klt").
+/// @throws std::invalid_argument for an unknown name (the message lists the known ones)
+std::unique_ptr<MovementDetector> createMovementDetector(const std::string& name, const MovementDetectorOptions& options);
+
+}  // namespace digihead

@@ -1,0 +1,28 @@
+#include "pgrid/class_source.h"
+
+#include <algorithm>
+
+#include "drive/annotation_store.h"
+#include "movement/drive_movement_detection.h"
+#include "movement/movement_detector.h"
+
+namespace digihead {
+
+FrameShifts loadShifts(const Drive& drive, const std::string& source, const std::vector<int>& frames, const JobControl& job) {
+  const cv::Size size = drive.openFrames()->frameSize();
+  if (source == "annotations") return shiftsFromDots(AnnotationStore(drive.annotationsDir()).readMovement(size), size);
+  if (source == "truth") return shiftsFromDots(AnnotationStore(drive.truthDir()).readMovement(size), size);
+  const auto names = movementDetectorNames();
+  if (std::find(names.begin(), names.end(), source) != names.end()) {
+    const DriveDetectionOptions opt;
+    const std::vector<MovementEstimate> est =
+        frames.empty() ? detectDriveMovement(drive, source, opt, FrameRange{}, job) : detectDriveMovement(drive, source, opt, frames, job);
+    FrameShifts out;
+    for (const MovementEstimate& e : est)
+      if (e.valid()) out[e.frame] = e.shiftX;
+    return out;
+  }
+  return readDetectionShifts(source, size);
+}
+
+}  // namespace digihead

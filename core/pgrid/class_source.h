@@ -1,0 +1,23 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/progress.h"
+#include "drive/drive.h"
+#include "pgrid/frame_classes.h"
+
+namespace digihead {
+
+/// Horizontal shifts (FrameShifts) of a drive's frames from a named source:
+///  - "annotations": the hand-placed dots (annotations/movement.csv);
+///  - "truth": the exact dots (truth/movement.csv);
+///  - a detector name ("thesis", "klt"): the detector is run on `frames`
+///    (all present frames if `frames` is empty); estimates flagged
+///    kNoEstimate are left out;
+///  - anything else: a detection CSV file (readDetectionShifts()).
+/// @throws InputError for a bad file, JobCancelled when stopped
+FrameShifts loadShifts(const Drive& drive, const std::string& source, const std::vector<int>& frames,
+                       const JobControl& job = {});
+
+}  // namespace digihead

@@ -1,0 +1,113 @@
+#include "pgrid/drive_annotation.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "drive/atomic_file.h"
+
+namespace fs = std::filesystem;
+
+namespace digihead {
+
+namespace {
+
+std::string frameName(int frame, const char* ext) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06d.%s", frame, ext);
+  return buf;
+}
+
+}  // namespace
+
+DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, const FrameShifts& shifts, const fs::path& out,
+                                    const DriveAnnotationOptions& options, const JobControl& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::unique_ptr<FrameSource> source = drive.openFrames();
+  const cv::Size size = source->frameSize();
+  if (set.empty()) throw std::invalid_argument("the grid set is empty: no hand-annotated frame with a class to build it from");
+  if (set.size() != size)
+    throw std::invalid_argument("the grids are " + std::to_string(set.size().width) + "x" + std::to_string(set.size().height) +
+                                " but the drive's frames are " + std::to_string(size.width) + "x" + std::to_string(size.height));
+  const ThresholdRule rule(options.threshold);
+  const CellLayout layout{size, options.cell};
+  const MovementClassifier& classifier = set.classifier();
+  const int nc = classifier.classCount();
+
+  // Each class's mask (and confidence image) is encoded once.
+  std::vector<std::vector<unsigned char>> maskPng(static_cast<std::size_t>(nc)), confPng(static_cast<std::size_t>(nc));
+  std::vector<cv::Mat> labels(static_cast<std::size_t>(nc));
+  for (int i = 0; i < nc; ++i) {
+    const auto cells = set.effectiveCells(classifier.fromIndex(i), options.cell);
+    labels[static_cast<std::size_t>(i)] = expandCells(classifyCells(cells, layout, rule, options.weights), layout);
+    cv::imencode(".png", labels[static_cast<std::size_t>(i)], maskPng[static_cast<std::size_t>(i)],
+                 {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
+    if (options.confidence)
+      cv::imencode(".png", expandCells(confidenceImage(cellValues(cells, layout, options.weights)), layout),
+                   confPng[static_cast<std::size_t>(i)], {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
+  }
+  fs::create_directories(out / "regions");
+  if (options.confidence) fs::create_directories(out / "confidence");
+  if (options.overlay) fs::create_directories(out / "overlay");
+
+  const std::vector<int> frames = source->presentFrames();
+  DriveAnnotationResult result;
+  result.frames = frames.size();
+  std::vector<int> classIndex(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    auto it = shifts.find(frames[k]);
+    MovementClass c = 0;
+    if (it == shifts.end()) ++result.framesWithoutClass;
+    else c = classifier.classify(it->second, size.width);
+    classIndex[k] = classifier.index(c);
+    ++result.framesPerClass[c];
+  }
+
+  std::optional<tbb::global_control> limit;
+  if (options.workers > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.workers));
+  std::atomic<std::size_t> done{0};
+  std::mutex errMutex;
+  std::exception_ptr error;
+  // Chunks of frames per task; an overlay needs a frame reader per task.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frames.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::unique_ptr<FrameSource> reader;
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      if (job.stopRequested()) return;
+      try {
+        const std::size_t ci = static_cast<std::size_t>(classIndex[k]);
+        writeFileAtomically(out / "regions" / frameName(frames[k], "png"), maskPng[ci]);
+        if (options.confidence) writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), confPng[ci]);
+        if (options.overlay) {
+          if (!reader) reader = source->clone();
+          cv::Mat img = reader->read(frames[k], FrameMode::Color);
+          cv::Mat tint(img.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+          tint.setTo(cv::Scalar(255, 0, 0), labels[ci] == 1);
+          tint.setTo(cv::Scalar(0, 0, 255), labels[ci] == 2);
+          cv::Mat blended;
+          cv::addWeighted(img, 0.6, tint, 0.4, 0, blended);
+          img.copyTo(blended, labels[ci] == 0);
+          std::vector<unsigned char> jpg;
+          cv::imencode(".jpg", blended, jpg, {cv::IMWRITE_JPEG_QUALITY, 85});
+          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), jpg);
+        }
+        job.report(++done, frames.size());
+      } catch (...) {
+        std::lock_guard lock(errMutex);
+        if (!error) error = std::current_exception();
+        return;
+      }
+    }
+  });
+  if (error) std::rethrow_exception(error);
+  if (job.stopRequested()) throw JobCancelled{};
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace digihead

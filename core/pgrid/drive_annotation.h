@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+
+#include "common/progress.h"
+#include "drive/drive.h"
+#include "pgrid/frame_classes.h"
+#include "pgrid/pgrid_set.h"
+
+namespace digihead {
+
+struct DriveAnnotationOptions {
+  int cell = 5;            ///< cell size in pixels
+  double threshold = 0.9;  ///< ThresholdRule
+  GridWeights weights;
+  bool confidence = false;  ///< also write OUT/confidence/NNNNNN.png (8-bit grid value, 255 = safe)
+  bool overlay = false;     ///< also write OUT/overlay/NNNNNN.jpg (frame blended with the classes)
+  int pngCompression = 1;   ///< masks are tiny either way; 1 is the fastest
+  int workers = 0;          ///< 0 = all cores
+};
+
+struct DriveAnnotationResult {
+  std::size_t frames = 0;
+  std::size_t framesWithoutClass = 0;  ///< no movement estimate: the Center grid was applied
+  std::map<MovementClass, std::size_t> framesPerClass;
+  double seconds = 0;
+};
+
+/// Auto-annotates every present frame of a drive (thesis 5.2): the frame's
+/// class (from `shifts`) picks the set's grid, which is thresholded into a
+/// 0/1/2 mask written as OUT/regions/NNNNNN.png — the layout of a drive's
+/// annotation folder, so AnnotationStore(OUT) reads the result. Since every
+/// frame of one class gets the same mask, each class's PNG is encoded once;
+/// frames are only decoded for the overlay. Every file is written atomically,
+/// so a cancelled run (JobCancelled) leaves only whole files.
+/// @throws std::invalid_argument if the set's size differs from the drive's frames
+DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, const FrameShifts& shifts,
+                                    const std::filesystem::path& out, const DriveAnnotationOptions& options,
+                                    const JobControl& job = {});
+
+}  // namespace digihead

@@ -1,0 +1,11 @@
+target_sources(digihead_core PRIVATE
+  accel_line.cpp
+  accel_port.cpp
+  csv_appender.cpp
+  drive_importer.cpp
+  drive_recorder.cpp
+  frame_writer.cpp
+  lateral_axis.cpp
+  sample_frame_assigner.cpp
+  sensor_log.cpp
+)

@@ -1,0 +1,27 @@
+#include "synth/mip_texture.h"
+
+#include <stdexcept>
+
+namespace digihead {
+
+MipTexture::MipTexture(int size, int channels, std::vector<float> data, double texelMetres)
+    : m_size(size), m_channels(channels), m_texel(texelMetres) {
+  if (size < 1 || (size & (size - 1)) != 0 || data.size() != static_cast<std::size_t>(size) * size * channels)
+    throw std::invalid_argument("MipTexture: size must be a power of two and match the data");
+  m_levels.push_back(std::move(data));
+  for (int n = size / 2; n >= 1; n /= 2) {
+    const std::vector<float>& src = m_levels.back();
+    std::vector<float> dst(static_cast<std::size_t>(n) * n * channels);
+    const int m = n * 2;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        for (int k = 0; k < channels; ++k) {
+          auto at = [&](int yy, int xx) { return src[(static_cast<std::size_t>(yy) * m + xx) * channels + k]; };
+          dst[(static_cast<std::size_t>(y) * n + x) * channels + k] =
+              0.25f * (at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) + at(2 * y + 1, 2 * x + 1));
+        }
+    m_levels.push_back(std::move(dst));
+  }
+}
+
+}  // namespace digihead

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace digihead {
+
+/// A tileable texture with a mip pyramid (box-filtered halvings), float
+/// values, 1…4 channels interleaved. Coordinates are in texels of level 0 and
+/// wrap around; `level` picks how blurred the lookup is (footprint ≈ 2^level
+/// texels), which is how the renderer avoids aliasing and imitates motion blur.
+class MipTexture {
+ public:
+  MipTexture() = default;
+  /// `data` holds size·size·channels values of level 0 (size a power of two).
+  MipTexture(int size, int channels, std::vector<float> data, double texelMetres);
+
+  int size() const { return m_size; }
+  int channels() const { return m_channels; }
+  int levels() const { return static_cast<int>(m_levels.size()); }
+  /// Metres (or radians, for sky textures) per level-0 texel.
+  double texel() const { return m_texel; }
+
+  /// Bilinear lookup at level-0 texel coordinates (u, v), into out[0..channels).
+  void sample(double u, double v, int level, float* out) const {
+    level = std::clamp(level, 0, levels() - 1);
+    const int n = m_size >> level;
+    const double scale = 1.0 / (1 << level);
+    const double x = u * scale - 0.5, y = v * scale - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    const float tx = static_cast<float>(x - fx), ty = static_cast<float>(y - fy);
+    const int mask = n - 1;
+    const int x0 = static_cast<int>(static_cast<long long>(fx) & mask), y0 = static_cast<int>(static_cast<long long>(fy) & mask);
+    const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
+    const float* base = m_levels[static_cast<std::size_t>(level)].data();
+    const float* a = base + (static_cast<std::size_t>(y0) * n + x0) * m_channels;
+    const float* b = base + (static_cast<std::size_t>(y0) * n + x1) * m_channels;
+    const float* c = base + (static_cast<std::size_t>(y1) * n + x0) * m_channels;
+    const float* d = base + (static_cast<std::size_t>(y1) * n + x1) * m_channels;
+    for (int k = 0; k < m_channels; ++k) {
+      const float top = a[k] + (b[k] - a[k]) * tx, bottom = c[k] + (d[k] - c[k]) * tx;
+      out[k] = top + (bottom - top) * ty;
+    }
+  }
+  /// Mip level for a footprint of `metres` per pixel.
+  int levelFor(double metres) const {
+    const double t = metres / m_texel;
+    if (t <= 1.4142) return 0;
+    return std::min(levels() - 1, std::ilogb(t * 1.4142135623730951));  // round(log2 t), cheaply
+  }
+
+ private:
+  int m_size = 0, m_channels = 0;
+  double m_texel = 1;
+  std::vector<std::vector<float>> m_levels;
+};
+
+}  // namespace digihead

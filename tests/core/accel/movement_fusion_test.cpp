@@ -1,0 +1,58 @@
+#include "accel/movement_fusion.h"
+
+#include <gtest/gtest.h>
+
+namespace digihead {
+namespace {
+
+MovementEstimate est(int frame, double shift, unsigned flags = kMovementOk, double confidence = 0.9) {
+  MovementEstimate e;
+  e.frame = frame;
+  e.shiftX = shift;
+  e.shiftY = 0;
+  e.flags = flags;
+  e.confidence = confidence;
+  if (flags & kNoEstimate) e.shiftX = e.shiftY = NAN;
+  return e;
+}
+
+TEST(MovementFusion, TakesTheAccelerometerExactlyWhereVisionIsFlagged) {
+  const std::vector<MovementEstimate> visual = {
+      est(10, 5), est(20, 0, kTooFewPoints | kNoEstimate), est(30, -3, kGlare), est(40, 44, kUniformTexture),
+      est(50, 8, kMovementOk, 0.1), est(60, 0, kNoEstimate)};
+  const std::vector<MovementEstimate> accel = {est(60, 1, kNoEstimate), est(10, 99), est(20, 31), est(30, -25),
+                                               est(40, 41), est(50, 70)};
+  const FusionResult r = fuseMovement(visual, accel);
+  ASSERT_EQ(r.fused.size(), 6u);
+  EXPECT_EQ(r.flaggedFrames, (std::vector<int>{20, 30, 40, 60}));
+  EXPECT_EQ(r.fromAccelerometer, 3u);  // frame 60: the accelerometer has nothing either
+  EXPECT_EQ(r.fused[0].shiftX, 5);
+  EXPECT_EQ(r.fused[1].shiftX, 31);
+  EXPECT_TRUE(r.fused[1].valid());
+  EXPECT_EQ(r.fused[1].flags, kTooFewPoints | kFromAccelerometer);
+  EXPECT_EQ(r.fused[2].shiftX, -25);
+  EXPECT_EQ(r.fused[2].shiftY, 0);  // the visual vertical shift is kept where there is one
+  EXPECT_EQ(r.fused[4].shiftX, 8);  // confidence threshold off by default
+  EXPECT_FALSE(r.fused[5].valid());
+
+  FusionOptions o;
+  o.minConfidence = 0.5;
+  const FusionResult low = fuseMovement(visual, accel, o);
+  EXPECT_EQ(low.fromAccelerometer, 4u);
+  EXPECT_EQ(low.fused[4].shiftX, 70);
+}
+
+TEST(MovementFusion, ScoresTheFlaggedFramesBeforeAndAfter) {
+  const std::vector<MovementEstimate> visual = {est(10, 5), est(20, 0, kNoEstimate), est(30, -3, kGlare)};
+  const std::vector<MovementEstimate> accel = {est(20, 31), est(30, -25)};
+  const std::vector<GoldMovement> gold = {{10, 4}, {20, 30}, {30, -60}};
+  const FusionResult r = fuseMovement(visual, accel);
+  const FlaggedFramesScore s = scoreFlaggedFrames(gold, r, visual, 640);
+  EXPECT_EQ(s.visual.frames, 2);
+  EXPECT_EQ(s.visual.missesAdjacent, 2);  // no estimate; Center vs Left6
+  EXPECT_EQ(s.fused.frames, 2);
+  EXPECT_EQ(s.fused.missesAdjacent, 1);   // Right3 = gold; Left2 vs Left6 still a miss
+}
+
+}  // namespace
+}  // namespace digihead

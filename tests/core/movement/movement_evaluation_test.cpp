@@ -1,0 +1,102 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eval/movement_evaluation.h"
+
+using namespace digihead;
+
+namespace {
+
+MovementEstimate est(int frame, double shift) {
+  MovementEstimate e;
+  e.frame = frame;
+  e.shiftX = shift;
+  e.shiftY = 0;
+  return e;
+}
+
+// Five gold frames at 640 px: Center, Left1, Right3, Right6, Center.
+std::vector<GoldMovement> gold() { return {{1, 0}, {2, -19}, {3, 35}, {4, 100}, {5, 5}}; }
+
+// Method A: exact, adjacent (Left2 for Left1), off by two classes (Right5 for
+// Right3), a frame without an estimate, and a frame missing altogether.
+std::vector<MovementEstimate> methodA() {
+  MovementEstimate none;
+  none.frame = 4;
+  none.flags = kUniformTexture | kNoEstimate;
+  return {est(3, 58), est(1, 3), est(2, -21), none};
+}
+
+}  // namespace
+
+TEST(MovementEvaluation, ScoresAHandMadeGoldStandard) {
+  const MovementClassifier c;
+  const MovementScore s = scoreMovement(gold(), methodA(), 640, c);
+  EXPECT_EQ(s.frames, 5);
+  EXPECT_EQ(s.missesAdjacent, 3);  // frames 3, 4, 5
+  EXPECT_EQ(s.missesExact, 4);     // frames 2, 3, 4, 5
+  EXPECT_EQ(s.noEstimate, 2);
+  EXPECT_DOUBLE_EQ(s.errorAdjacent, 0.6);
+  EXPECT_DOUBLE_EQ(s.errorExact, 0.8);
+  EXPECT_DOUBLE_EQ(s.maePx, 28.0 / 3);  // (3 + 2 + 23) / 3
+  const auto at = [&](MovementClass g, int e) { return s.confusion[c.index(g)][e]; };
+  EXPECT_EQ(at(0, c.index(0)), 1);
+  EXPECT_EQ(at(0, 13), 1);  // last column: no estimate
+  EXPECT_EQ(at(-1, c.index(-2)), 1);
+  EXPECT_EQ(at(3, c.index(5)), 1);
+  EXPECT_EQ(at(6, 13), 1);
+}
+
+TEST(MovementEvaluation, Figure29And31Statistics) {
+  DriveMethodEstimates city{"town", "city", 640, gold(), {}};
+  city.byMethod["a"] = methodA();  // 60 % adjacent error
+  city.byMethod["b"] = {est(1, 0), est(2, -19), est(3, 35), est(4, 100), est(5, 5)};
+  DriveMethodEstimates hills{"pass", "mountain", 640, gold(), {}};
+  hills.byMethod["a"] = {est(1, 0), est(2, -19), est(3, 35), est(4, 100), est(5, 40)};  // 20 %
+  // "b" has no estimates on this drive: every frame is a miss.
+  const MovementEvaluation ev = evaluateMovement({city, hills}, {"a", "b"});
+  ASSERT_EQ(ev.results.size(), 4u);
+  EXPECT_EQ(ev.results[0].drive, "town");
+  EXPECT_EQ(ev.results[1].method, "b");
+  EXPECT_DOUBLE_EQ(ev.results[2].errorAdjacent, 0.2);
+  EXPECT_DOUBLE_EQ(ev.results[3].errorAdjacent, 1.0);
+  const auto& a = ev.overallAdjacent.at("a");
+  EXPECT_DOUBLE_EQ(a.max, 0.6);
+  EXPECT_DOUBLE_EQ(a.min, 0.2);
+  EXPECT_DOUBLE_EQ(a.mean, 0.4);
+  EXPECT_NEAR(a.stddev, std::sqrt(0.08), 1e-12);  // sample deviation of {0.6, 0.2}
+  EXPECT_EQ(a.drives, 2);
+  EXPECT_DOUBLE_EQ(ev.styleAdjacent.at("city").at("a").mean, 0.6);
+  EXPECT_DOUBLE_EQ(ev.styleAdjacent.at("mountain").at("a").mean, 0.2);
+  EXPECT_DOUBLE_EQ(ev.styleAdjacent.at("mountain").at("a").stddev, 0.0);
+  EXPECT_DOUBLE_EQ(ev.overallMae.at("b").mean, 0.0);  // the drive without estimates has no MAE
+  EXPECT_EQ(ev.overallMae.at("b").drives, 1);
+
+  const nlohmann::json j = ev.toJson();
+  ASSERT_EQ(j["results"].size(), 4u);
+  EXPECT_EQ(j["results"][0]["drive"], "town");
+  EXPECT_EQ(j["results"][0]["method"], "a");
+  EXPECT_EQ(j["results"][0]["frames"], 5);
+  EXPECT_DOUBLE_EQ(j["results"][0]["error_adjacent"].get<double>(), 0.6);
+  EXPECT_DOUBLE_EQ(j["results"][0]["error_exact"].get<double>(), 0.8);
+  EXPECT_TRUE(j["results"][3]["mae_px"].is_null());
+  EXPECT_DOUBLE_EQ(j["summary"]["a"]["error_adjacent"]["mean"].get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(j["by_style"]["city"]["a"]["error_adjacent"]["mean"].get<double>(), 0.6);
+  const std::string text = ev.toText();
+  EXPECT_NE(text.find("Standard Deviation"), std::string::npos);
+  EXPECT_NE(text.find("60.00%"), std::string::npos);
+  EXPECT_NE(text.find("mountain Mean"), std::string::npos);
+}
+
+TEST(MovementEvaluation, GoldFromDotsAndStyle) {
+  MovementDots dots;
+  dots.set({7, 300.5, 200, {}});
+  const auto g = goldFromDots(dots, {640, 480});
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_DOUBLE_EQ(g[0].shiftX, -19.0);  // 19 px left of the centre 319.5: Left1
+  EXPECT_EQ(driveStyle(nlohmann::json{{"style", "city"}}), "city");
+  EXPECT_EQ(driveStyle(nlohmann::json{{"synth", {{"style", "mountain"}}}}), "mountain");
+  EXPECT_EQ(driveStyle(nlohmann::json::parse(R"({"generator": {"options": {"style": "mountain"}}})")), "mountain");
+  EXPECT_EQ(driveStyle(nlohmann::json::object()), "");
+}

@@ -1,0 +1,7 @@
+target_sources(digihead_core_tests PRIVATE
+  accel_line_test.cpp
+  cli_import_test.cpp
+  recorder_test.cpp
+  sample_frame_assigner_test.cpp
+  sensor_log_test.cpp
+)

@@ -1,0 +1,7 @@
+target_sources(digihead_core_tests PRIVATE
+  synth_annotation_test.cpp
+  synth_drive_test.cpp
+  synth_regions_test.cpp
+  synth_truth_test.cpp
+  synth_test_scene.cpp
+)

@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "accel_pane.h"
+#include "overlay_colors.h"
+#include "widget_test_support.h"
+
+using namespace digihead;
+
+namespace {
+AccelStream stream(int frames, double (*f)(int)) {
+  AccelStream s;
+  for (int i = 0; i < frames; ++i) s.append({i, f(i), {}});
+  return s;
+}
+}  // namespace
+
+TEST(AccelPane, SmoothsWithTheMeanOfItselfAndTheTenSamplesBefore) {
+  AccelPane pane;
+  pane.setStream(stream(30, [](int i) { return double(i); }));
+  ASSERT_EQ(pane.sampleCount(), 30u);
+  EXPECT_DOUBLE_EQ(pane.smoothed(0), 0);
+  EXPECT_DOUBLE_EQ(pane.smoothed(4), 2);         // fewer than 11 so far: mean of what there is
+  EXPECT_DOUBLE_EQ(pane.smoothed(20), 15);       // mean of 10 … 20
+  EXPECT_DOUBLE_EQ(pane.smoothed(29), 24);
+}
+
+TEST(AccelPane, DrawsBaselineStreamAndCurrentFrame) {
+  AccelPane pane;
+  pane.resize(600, 220);
+  pane.setStream(stream(400, [](int i) { return i >= 200 ? 2.0 : 0.0; }));
+  pane.setCurrent(200);
+  pane.setHalfWindow(100);
+  pane.show();
+  const QImage img = pane.grab().toImage();
+  // The zero baseline is white where the stream is not (frames after 200 sit at +2).
+  const int y0 = static_cast<int>(std::floor(pane.yOfValue(0)));
+  const int xAfter = static_cast<int>(pane.xOfFrame(260));
+  const int xBefore = static_cast<int>(pane.xOfFrame(150));
+  auto brightness = [](QRgb c) { return qRed(c) + qGreen(c) + qBlue(c); };
+  EXPECT_GT(brightness(img.pixel(xAfter, y0)), 500);
+  // The stream at +2: green line well above the baseline.
+  const int y2 = static_cast<int>(std::round(pane.yOfValue(2)));
+  bool green = false;
+  for (int dy = -2; dy <= 2; ++dy) {
+    const QRgb c = img.pixel(xAfter, y2 + dy);
+    green |= qGreen(c) > 200 && qRed(c) < 160;
+  }
+  EXPECT_TRUE(green);
+  // Nothing at +2 before frame 200.
+  const QRgb empty = img.pixel(xBefore, y2);
+  EXPECT_LT(qGreen(empty), 120);
+}
+
+TEST(AccelPane, ClickRequestsTheFrameUnderTheCursor) {
+  AccelPane pane;
+  pane.resize(600, 200);
+  pane.setStream(stream(500, [](int) { return 0.3; }));
+  pane.setCurrent(250);
+  pane.setHalfWindow(100);
+  pane.show();
+  int requested = -1;
+  QObject::connect(&pane, &AccelPane::frameRequested, [&](int f) { requested = f; });
+  QTest::mouseClick(&pane, Qt::LeftButton, {}, QPoint(static_cast<int>(std::round(pane.xOfFrame(300))), 100));
+  EXPECT_EQ(requested, 300);
+}

@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <QTabWidget>
+#include <QUndoStack>
+
+#include "crayon_pane.h"
+#include "drive/annotation_store.h"
+#include "main_window.h"
+#include "test_support.h"
+#include "widget_test_support.h"
+#include "workbench_settings.h"
+
+using namespace digihead;
+using digihead::test::qpath;
+
+namespace {
+
+struct PaneFixture {
+  digihead::test::TempDir tmp;
+  AnnotationStore store{tmp / "annotations"};
+  AnnotationStore recovery{tmp / "annotations" / "recovery"};
+  CrayonPane pane;
+  QImage frame{120, 80, QImage::Format_RGB32};
+  PaneFixture() {
+    frame.fill(Qt::darkGray);
+    pane.setStore(store, recovery, frame.size());
+    pane.setFrame(7, frame);
+    pane.canvas()->setFixedSize(120, 80);
+    pane.canvas()->setBrushSize(11);
+    pane.show();
+  }
+  void stroke(QPoint a, QPoint b) {
+    QTest::mousePress(pane.canvas(), Qt::LeftButton, {}, a);
+    QTest::mouseMove(pane.canvas(), b);
+    QTest::mouseRelease(pane.canvas(), Qt::LeftButton, {}, b);
+  }
+};
+
+}  // namespace
+
+TEST(CrayonPane, SavesTheMaskAsAValidRegionPng) {
+  PaneFixture f;
+  f.stroke({10, 40}, {100, 40});
+  EXPECT_TRUE(f.pane.hasUnsavedChanges());
+  ASSERT_TRUE(f.pane.save());
+  EXPECT_FALSE(f.pane.hasUnsavedChanges());
+  const cv::Mat saved = readRegionMask(f.store.maskPath(7), cv::Size(120, 80));
+  EXPECT_EQ(cv::countNonZero(saved != f.pane.canvas()->mask()), 0);
+  EXPECT_EQ(saved.at<uchar>(40, 50), kSafe);
+  EXPECT_EQ(f.store.maskFrames(), std::vector<int>{7});
+}
+
+TEST(CrayonPane, MovingToAnotherFrameSavesAndComingBackLoads) {
+  PaneFixture f;
+  f.stroke({10, 40}, {100, 40});
+  f.pane.setFrame(8, f.frame);
+  EXPECT_EQ(cv::countNonZero(f.pane.canvas()->mask()), 0);
+  EXPECT_EQ(f.pane.undoStack()->count(), 0);
+  EXPECT_TRUE(std::filesystem::exists(f.store.maskPath(7)));
+  f.pane.setFrame(7, f.frame);
+  EXPECT_EQ(f.pane.canvas()->mask().at<uchar>(40, 50), kSafe);
+  EXPECT_FALSE(f.pane.hasUnsavedChanges());
+}
+
+TEST(CrayonPane, CopiesThePreviousAnnotatedFramesMask) {
+  PaneFixture f;
+  cv::Mat m = cv::Mat::zeros(80, 120, CV_8UC1);
+  m(cv::Rect(0, 40, 120, 40)).setTo(kSafe);
+  m(cv::Rect(0, 0, 20, 40)).setTo(kUnsafe);
+  f.store.writeMask(3, m);
+  f.store.writeMask(9, cv::Mat::ones(80, 120, CV_8UC1));  // later frame: not the one to copy
+  f.pane.setFrame(6, f.frame);
+  ASSERT_TRUE(f.pane.copyPreviousMask());
+  EXPECT_EQ(cv::countNonZero(f.pane.canvas()->mask() != m), 0);
+  EXPECT_EQ(f.pane.undoStack()->count(), 1);
+  f.pane.undoStack()->undo();
+  EXPECT_EQ(cv::countNonZero(f.pane.canvas()->mask()), 0);
+  f.pane.setFrame(2, f.frame);
+  EXPECT_FALSE(f.pane.copyPreviousMask());
+}
+
+TEST(CrayonPane, UnsavedWorkIsWrittenToARecoveryFileAndOfferedBack) {
+  cv::Mat painted;
+  digihead::test::TempDir keep;
+  {
+    PaneFixture f;
+    f.stroke({10, 20}, {60, 20});
+    f.pane.writeRecovery();
+    ASSERT_TRUE(std::filesystem::exists(f.recovery.maskPath(7)));
+    EXPECT_FALSE(std::filesystem::exists(f.store.maskPath(7)));  // not saved for real
+    painted = f.pane.canvas()->mask().clone();
+    // "Crash": a new pane on the same folders finds the recovery copy.
+    CrayonPane next;
+    next.setStore(f.store, f.recovery, f.frame.size());
+    EXPECT_EQ(next.recoverableFrames(), std::vector<int>{7});
+    next.setFrame(7, f.frame);
+    ASSERT_TRUE(next.restoreRecovery());
+    EXPECT_EQ(cv::countNonZero(next.canvas()->mask() != painted), 0);
+    EXPECT_TRUE(next.hasUnsavedChanges());
+    ASSERT_TRUE(next.save());
+    EXPECT_TRUE(next.recoverableFrames().empty());  // saving removes the recovery copy
+  }
+}
+
+TEST(CrayonPane, ClosingWithUnsavedChangesAsks) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "d", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  w.show();
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
+  w.showPane(1);
+  w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
+  w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
+  ASSERT_TRUE(w.crayonPane()->hasUnsavedChanges());
+  int asked = 0;
+  w.setUnsavedPrompt([&](const QString&) {
+    ++asked;
+    return QMessageBox::Cancel;
+  });
+  EXPECT_FALSE(w.close());
+  EXPECT_EQ(asked, 1);
+  EXPECT_TRUE(w.isVisible());
+  w.setUnsavedPrompt([&](const QString&) {
+    ++asked;
+    return QMessageBox::Save;
+  });
+  EXPECT_TRUE(w.close());
+  EXPECT_EQ(asked, 2);
+  const cv::Mat saved = AnnotationStore(tmp / "d" / "annotations").readMask(0, cv::Size(64, 48));
+  EXPECT_EQ(saved.at<uchar>(10, 15), kSafe);
+}
+
+TEST(CrayonPane, ToolKeysBrushKeysAndHideKeyWorkInTheWindow) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "d", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
+  w.showPane(1);
+  CrayonCanvas* c = w.crayonPane()->canvas();
+  QTest::keyClick(&w, Qt::Key_2);
+  EXPECT_EQ(c->label(), kUnsafe);
+  QTest::keyClick(&w, Qt::Key_E);
+  EXPECT_EQ(c->label(), kUnannotated);
+  QTest::keyClick(&w, Qt::Key_1);
+  EXPECT_EQ(c->label(), kSafe);
+  c->setBrushSize(24);
+  QTest::keyClick(&w, Qt::Key_BracketRight);
+  EXPECT_EQ(c->brushSize(), 27);
+  QTest::keyClick(&w, Qt::Key_BracketLeft);
+  EXPECT_EQ(c->brushSize(), 24);
+  EXPECT_EQ(settings.brushSize(), 24);  // persisted
+  QTest::keyClick(&w, Qt::Key_H);
+  EXPECT_FALSE(c->overlayVisible());
+  QTest::keyClick(&w, Qt::Key_H);
+  EXPECT_TRUE(c->overlayVisible());
+  QTest::keyClick(&w, Qt::Key_F);
+  EXPECT_TRUE(c->fillClosedStrokes());
+}

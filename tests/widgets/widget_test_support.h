@@ -1,0 +1,38 @@
+#pragma once
+
+#include <QImage>
+#include <QString>
+#include <QTest>
+#include <QWidget>
+#include <filesystem>
+
+#include <opencv2/core.hpp>
+
+namespace digihead::test {
+
+inline QString qpath(const std::filesystem::path& p) { return QString::fromStdString(p.string()); }
+
+/// Shows `w` and waits until it is the active window, so window shortcuts fire.
+inline bool showActive(QWidget& w) {
+  w.show();
+  w.activateWindow();
+  return QTest::qWaitForWindowActive(&w);
+}
+
+/// Pixels of `m` equal to `value`.
+inline int countValue(const cv::Mat& m, int value) {
+  int n = 0;
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x) n += m.at<uchar>(y, x) == value;
+  return n;
+}
+
+/// Whether every pixel is 0, 1 or 2.
+inline bool onlyLabels(const cv::Mat& m) {
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x)
+      if (m.at<uchar>(y, x) > 2) return false;
+  return true;
+}
+
+}  // namespace digihead::test

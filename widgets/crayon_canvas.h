@@ -1,0 +1,90 @@
+#pragma once
+
+#include <QUndoStack>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "drive/annotation_store.h"
+#include "frame_view.h"
+
+namespace digihead {
+
+/// The crayon canvas (thesis Figures 3, 35): paints a region mask over a
+/// frame. The mask is the truth — CV_8UC1, every pixel exactly 0
+/// (unannotated), 1 (safe) or 2 (unsafe); strokes are hard-edged discs swept
+/// along the segment between consecutive mouse positions, so fast strokes
+/// leave no holes and the eraser writes 0. The overlay (a translucent fill
+/// with opaque region outlines) is recomputed and repainted only inside each
+/// change's dirty rectangle. Each stroke is one MaskStrokeCommand on the undo
+/// stack, holding only the dirty rectangle's before/after pixels.
+class CrayonCanvas : public FrameView {
+  Q_OBJECT
+ public:
+  explicit CrayonCanvas(QWidget* parent = nullptr);
+
+  /// Shows `frame` with `mask` (empty = all unannotated). Clears the undo stack.
+  void setFrame(const QImage& frame, const cv::Mat& mask);
+  const cv::Mat& mask() const { return m_mask; }
+  QUndoStack* undoStack() const { return m_undo; }
+
+  /// The label strokes write: kSafe, kUnsafe or kUnannotated (eraser).
+  void setLabel(RegionLabel l) { m_label = l; }
+  RegionLabel label() const { return m_label; }
+  /// Brush diameter in frame pixels.
+  void setBrushSize(int px);
+  int brushSize() const { return m_brush; }
+  /// When on, a stroke is closed on release and its inside filled with the label.
+  void setFillClosedStrokes(bool on) { m_fill = on; }
+  bool fillClosedStrokes() const { return m_fill; }
+  /// Opacity of the fill (0 … 1); outlines stay opaque.
+  void setOverlayOpacity(double opacity);
+  double overlayOpacity() const { return m_opacity; }
+  void setOverlayVisible(bool on);
+  bool overlayVisible() const { return m_overlayVisible; }
+
+  /// Replaces the whole mask as one undoable action (copy previous, recovery).
+  void replaceMask(const cv::Mat& mask, const QString& text);
+
+  /// Paints a segment from `a` to `b` (image coordinates) with the current
+  /// brush and label, without an undo step (strokes use it between press and release).
+  QRect paintSegment(QPointF a, QPointF b);
+
+ signals:
+  void maskEdited();
+  void brushSizeChanged(int px);
+
+ protected:
+  void paintOverlay(QPainter& p, const QRect& exposed) override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void leaveEvent(QEvent* e) override;
+
+ private:
+  QPointF imagePointOf(const QPointF& widgetPos) const;
+  void applyPatch(const QRect& rect, const cv::Mat& pixels);
+  void refreshOverlay(const QRect& imageRect);
+  void finishStroke();
+  void moveCursorMark(std::optional<QPointF> p);
+  QRect cursorRect(QPointF p) const;
+
+  cv::Mat m_mask;
+  QImage m_overlay;  // ARGB32 premultiplied, frame-sized
+  QUndoStack* m_undo;
+  RegionLabel m_label = kSafe;
+  int m_brush = 24;
+  bool m_fill = false;
+  double m_opacity = 0.45;
+  bool m_overlayVisible = true;
+
+  bool m_stroking = false;
+  cv::Mat m_strokeBefore;
+  QRect m_strokeRect;
+  std::vector<QPointF> m_strokePoints;
+  std::optional<QPointF> m_cursor;
+};
+
+}  // namespace digihead

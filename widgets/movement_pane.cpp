@@ -1,0 +1,192 @@
+#include "movement_pane.h"
+
+#include <QCheckBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSplitter>
+#include <QUndoStack>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+#include "commands/movement_dot_command.h"
+#include "common/image_geometry.h"
+
+namespace digihead {
+
+namespace {
+double roundCentipixel(double v) { return std::round(v * 100.0) / 100.0; }
+}  // namespace
+
+MovementPane::MovementPane(QWidget* parent) : QWidget(parent) {
+  setObjectName("movementPane");
+  m_undo = new QUndoStack(this);
+  m_previous = new MovementFrameView(false, this);
+  m_previous->setObjectName("movementPreviousView");
+  m_current = new MovementFrameView(true, this);
+  m_current->setObjectName("movementCurrentView");
+  auto* split = new QSplitter(Qt::Horizontal, this);
+  split->addWidget(m_previous);
+  split->addWidget(m_current);
+  split->setChildrenCollapsible(false);
+
+  m_info = new QLabel(this);
+  m_info->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  m_bandsBox = new QCheckBox(tr("Class bands"), this);
+  m_bandsBox->setObjectName("movementShowBands");
+  m_bandsBox->setChecked(true);
+  m_bandsBox->setFocusPolicy(Qt::NoFocus);
+  m_suggestionBox = new QCheckBox(tr("Detector suggestion"), this);
+  m_suggestionBox->setObjectName("movementShowSuggestion");
+  m_suggestionBox->setChecked(true);
+  m_suggestionBox->setFocusPolicy(Qt::NoFocus);
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(m_info, 1);
+  bar->addWidget(m_bandsBox);
+  bar->addWidget(m_suggestionBox);
+
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->addWidget(split, 1);
+  layout->addLayout(bar);
+
+  connect(m_current, &MovementFrameView::dotEdited, this, &MovementPane::placeDot);
+  connect(m_bandsBox, &QCheckBox::toggled, this, &MovementPane::setShowBands);
+  connect(m_suggestionBox, &QCheckBox::toggled, this, &MovementPane::setShowSuggestion);
+  m_current->setBands(&m_classifier);
+  refresh();
+}
+
+void MovementPane::setStore(std::optional<AnnotationStore> store, QSize frameSize, int lag) {
+  MovementDots dots;
+  if (store) dots = store->readMovement(cv::Size(frameSize.width(), frameSize.height()));
+  m_store = std::move(store);
+  m_dots = std::move(dots);
+  m_frameSize = frameSize;
+  m_lag = lag;
+  m_suggestions.clear();
+  m_undo->clear();
+  refresh();
+  emit dotsChanged();
+}
+
+void MovementPane::setFrames(int frame, const QImage& previous, const QImage& current) {
+  m_frame = frame;
+  m_previous->setImage(previous);
+  m_current->setImage(current);
+  m_previous->setCaption(previous.isNull() ? tr("t − %1: not in the drive").arg(m_lag)
+                                           : tr("t − %1 = frame %2").arg(m_lag).arg(frame - m_lag));
+  m_current->setCaption(tr("t = frame %1").arg(frame));
+  refresh();
+}
+
+void MovementPane::setClassifier(const MovementClassifier& c) {
+  m_classifier = c;
+  refresh();
+}
+
+void MovementPane::setSuggestion(int frame, const MovementSuggestion& s) {
+  m_suggestions[frame] = s;
+  if (frame == m_frame) refresh();
+}
+
+void MovementPane::clearSuggestions() {
+  m_suggestions.clear();
+  refresh();
+}
+
+bool MovementPane::hasSuggestion() const {
+  auto it = m_suggestions.find(m_frame);
+  return it != m_suggestions.end() && it->second.estimate.valid();
+}
+
+void MovementPane::setShowBands(bool on) {
+  if (m_bandsBox->isChecked() != on) m_bandsBox->setChecked(on);
+  m_current->setBands(on ? &m_classifier : nullptr);
+}
+
+void MovementPane::setShowSuggestion(bool on) {
+  if (m_suggestionBox->isChecked() != on) m_suggestionBox->setChecked(on);
+  m_current->setShowSuggestion(on);
+}
+
+bool MovementPane::showBands() const { return m_bandsBox->isChecked(); }
+
+void MovementPane::placeDot(QPointF dot) {
+  if (!m_store || m_current->image().isNull()) return;
+  MovementDot d;
+  d.frame = m_frame;
+  d.x = roundCentipixel(dot.x());
+  d.y = roundCentipixel(dot.y());
+  std::optional<MovementDot> before;
+  if (const MovementDot* old = m_dots.find(m_frame)) {
+    before = *old;
+    d.extras = old->extras;
+  }
+  d.extras.resize(m_dots.extraColumns().size(), 0.0);
+  m_undo->push(new MovementDotCommand([this](int f, const std::optional<MovementDot>& v) { apply(f, v); }, m_frame,
+                                      before, d, before ? tr("Move dot") : tr("Place dot")));
+}
+
+bool MovementPane::deleteDot() {
+  const MovementDot* old = m_dots.find(m_frame);
+  if (!m_store || !old) return false;
+  m_undo->push(new MovementDotCommand([this](int f, const std::optional<MovementDot>& v) { apply(f, v); }, m_frame,
+                                      *old, std::nullopt, tr("Delete dot")));
+  return true;
+}
+
+bool MovementPane::acceptSuggestion() {
+  if (!hasSuggestion() || m_current->image().isNull()) return false;
+  const MovementEstimate& e = m_suggestions.at(m_frame).estimate;
+  const cv::Point2d c = imageCentre(cv::Size(m_frameSize.width(), m_frameSize.height()));
+  const double sy = e.shiftY == e.shiftY ? e.shiftY : 0.0;
+  placeDot(QPointF(std::clamp(c.x + e.shiftX, 0.0, m_frameSize.width() - 1.0),
+                   std::clamp(c.y + sy, 0.0, m_frameSize.height() - 1.0)));
+  emit advanceRequested();
+  return true;
+}
+
+void MovementPane::apply(int frame, const std::optional<MovementDot>& dot) {
+  if (dot) m_dots.set(*dot);
+  else m_dots.remove(frame);
+  save();
+  refresh();
+  emit dotsChanged();
+}
+
+void MovementPane::save() {
+  if (!m_store) return;
+  try {
+    m_store->writeMovement(m_dots);
+  } catch (const std::exception& e) {
+    emit saveFailed(QString::fromLocal8Bit(e.what()));
+  }
+}
+
+void MovementPane::refresh() {
+  const MovementDot* d = m_dots.find(m_frame);
+  m_current->setDot(d ? std::optional<QPointF>(QPointF(d->x, d->y)) : std::nullopt);
+  auto it = m_suggestions.find(m_frame);
+  m_current->setSuggestion(it == m_suggestions.end() ? std::nullopt : std::optional<MovementSuggestion>(it->second));
+  QString text;
+  if (!m_store) {
+    text = tr("Open a drive to annotate movement.");
+  } else if (d && m_frameSize.width() > 0) {
+    const double shift = d->x - imageCentre(cv::Size(m_frameSize.width(), m_frameSize.height())).x;
+    const MovementClass cls = m_classifier.classify(shift, m_frameSize.width());
+    text = tr("Dot (%1, %2) · shift %3 px · %4")
+               .arg(d->x, 0, 'f', 1)
+               .arg(d->y, 0, 'f', 1)
+               .arg(shift >= 0 ? "+" + QString::number(shift, 'f', 1) : QString::number(shift, 'f', 1))
+               .arg(QString::fromStdString(m_classifier.name(cls)));
+  } else {
+    text = tr("Click frame t where the centre of frame t − %1 is now seen.").arg(m_lag);
+  }
+  if (it != m_suggestions.end() && it->second.estimate.valid())
+    text += tr("  ·  suggestion %1 px (A accepts)").arg(it->second.estimate.shiftX, 0, 'f', 1);
+  text += tr("  ·  %n frame(s) annotated", nullptr, static_cast<int>(m_dots.size()));
+  m_info->setText(text);
+}
+
+}  // namespace digihead

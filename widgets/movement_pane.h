@@ -1,0 +1,86 @@
+#pragma once
+
+#include <QImage>
+#include <QWidget>
+#include <map>
+#include <optional>
+
+#include "drive/annotation_store.h"
+#include "movement/movement_classifier.h"
+#include "movement_frame_view.h"
+
+class QCheckBox;
+class QLabel;
+class QUndoStack;
+
+namespace digihead {
+
+/// The movement-dot pane (thesis Figures 11 and 13): frame t−lag beside frame
+/// t, each with its centre line. A click on frame t places the aqua dot where
+/// the centre of frame t−lag is now seen; drag adjusts it, deleteDot()
+/// removes it. Every change is one undo step and is saved at once to
+/// annotations/movement.csv (atomically, through AnnotationStore), so there is
+/// never unsaved dot work to lose.
+class MovementPane : public QWidget {
+  Q_OBJECT
+ public:
+  explicit MovementPane(QWidget* parent = nullptr);
+
+  /// Loads the drive's dots. @throws InputError if movement.csv is malformed.
+  void setStore(std::optional<AnnotationStore> store, QSize frameSize, int lag);
+  /// Shows frame t and frame t−lag (a null image when t−lag is not in the drive).
+  void setFrames(int frame, const QImage& previous, const QImage& current);
+  void setClassifier(const MovementClassifier& c);
+
+  int frame() const { return m_frame; }
+  const MovementDots& dots() const { return m_dots; }
+  QUndoStack* undoStack() const { return m_undo; }
+  MovementFrameView* previousView() const { return m_previous; }
+  MovementFrameView* currentView() const { return m_current; }
+
+  /// Slot for a movement detector: its estimate for frame `frame` and the
+  /// point vectors behind it. Shown while that frame is current.
+  void setSuggestion(int frame, const MovementSuggestion& s);
+  void clearSuggestions();
+  bool hasSuggestion() const;
+
+  void setShowBands(bool on);
+  void setShowSuggestion(bool on);
+  bool showBands() const;
+
+  /// Places the dot of the current frame (image coordinates), as a click does.
+  void placeDot(QPointF dot);
+  /// Removes the current frame's dot; false if it had none.
+  bool deleteDot();
+  /// Takes the suggestion as the dot and asks to move on; false if there is none.
+  bool acceptSuggestion();
+
+ signals:
+  /// The set of annotated frames changed (timeline markers).
+  void dotsChanged();
+  /// The user accepted a suggestion: go to the next frame to annotate.
+  void advanceRequested();
+  /// Saving failed; the message names the file.
+  void saveFailed(const QString& message);
+
+ private:
+  void apply(int frame, const std::optional<MovementDot>& dot);
+  void refresh();
+  void save();
+
+  std::optional<AnnotationStore> m_store;
+  MovementDots m_dots;
+  MovementClassifier m_classifier;
+  QSize m_frameSize;
+  int m_lag = 10;
+  int m_frame = 0;
+  std::map<int, MovementSuggestion> m_suggestions;
+  MovementFrameView* m_previous;
+  MovementFrameView* m_current;
+  QLabel* m_info;
+  QCheckBox* m_bandsBox;
+  QCheckBox* m_suggestionBox;
+  QUndoStack* m_undo;
+};
+
+}  // namespace digihead

@@ -1,0 +1,86 @@
+#include "workbench_actions.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QIcon>
+#include <QUndoGroup>
+
+namespace digihead {
+
+QAction* WorkbenchActions::make(const char* objectName, const QString& text, const QKeySequence& key, const QString& icon) {
+  auto* a = new QAction(text, this);
+  a->setObjectName(QString::fromLatin1(objectName));
+  if (!key.isEmpty()) {
+    a->setShortcut(key);
+    a->setToolTip(QStringLiteral("%1 (%2)").arg(QString(text).remove('&'), key.toString(QKeySequence::NativeText)));
+  }
+  if (!icon.isEmpty()) a->setIcon(QIcon(icon));
+  m_all.push_back(a);
+  return a;
+}
+
+WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QObject(parent) {
+  openDrive = make("actionOpenDrive", tr("&Open Drive…"), QKeySequence::Open, ":/icons/open.svg");
+  saveMask = make("actionSaveMask", tr("&Save Region Mask"), QKeySequence::Save, ":/icons/save.svg");
+  quit = make("actionQuit", tr("&Quit"), QKeySequence::Quit);
+
+  undo = undoGroup->createUndoAction(this, tr("&Undo"));
+  undo->setObjectName("actionUndo");
+  undo->setShortcut(QKeySequence::Undo);
+  undo->setIcon(QIcon(":/icons/undo.svg"));
+  redo = undoGroup->createRedoAction(this, tr("&Redo"));
+  redo->setObjectName("actionRedo");
+  redo->setShortcuts(QKeySequence::Redo);
+  redo->setIcon(QIcon(":/icons/redo.svg"));
+  m_all << undo << redo;
+
+  nextFrame = make("actionNextFrame", tr("Next Frame"), Qt::Key_Right);
+  previousFrame = make("actionPreviousFrame", tr("Previous Frame"), Qt::Key_Left);
+  forward10 = make("actionForward10", tr("Forward 10 Frames"), Qt::SHIFT | Qt::Key_Right);
+  back10 = make("actionBack10", tr("Back 10 Frames"), Qt::SHIFT | Qt::Key_Left);
+  forward100 = make("actionForward100", tr("Forward 100 Frames"), Qt::Key_PageDown);
+  back100 = make("actionBack100", tr("Back 100 Frames"), Qt::Key_PageUp);
+  firstFrame = make("actionFirstFrame", tr("First Frame"), Qt::Key_Home);
+  lastFrame = make("actionLastFrame", tr("Last Frame"), Qt::Key_End);
+  nextAnnotated = make("actionNextAnnotated", tr("Next Annotated Frame"), Qt::CTRL | Qt::Key_Right);
+  previousAnnotated = make("actionPreviousAnnotated", tr("Previous Annotated Frame"), Qt::CTRL | Qt::Key_Left);
+
+  showMovementPane = make("actionShowMovementPane", tr("&Movement Dots"), Qt::CTRL | Qt::Key_1);
+  showRegionsPane = make("actionShowRegionsPane", tr("&Regions (Crayon)"), Qt::CTRL | Qt::Key_2);
+  resetZoom = make("actionResetZoom", tr("Reset &Zoom"), Qt::CTRL | Qt::Key_0);
+
+  deleteDot = make("actionDeleteDot", tr("Delete Dot"), QKeySequence::Delete);
+  acceptSuggestion = make("actionAcceptSuggestion", tr("Accept Suggestion and Move On"), Qt::Key_A, ":/icons/accept.svg");
+  showBands = make("actionShowBands", tr("Show Class &Bands"), Qt::Key_B);
+  showBands->setCheckable(true);
+  showBands->setChecked(true);
+
+  toolSafe = make("actionToolSafe", tr("Safe"), Qt::Key_1, ":/icons/safe.svg");
+  toolUnsafe = make("actionToolUnsafe", tr("Unsafe"), Qt::Key_2, ":/icons/unsafe.svg");
+  toolEraser = make("actionToolEraser", tr("Eraser"), Qt::Key_E, ":/icons/eraser.svg");
+  auto* tools = new QActionGroup(this);
+  for (QAction* a : {toolSafe, toolUnsafe, toolEraser}) {
+    a->setCheckable(true);
+    tools->addAction(a);
+  }
+  toolSafe->setChecked(true);
+  fillClosedStrokes = make("actionFillClosedStrokes", tr("Fill"), Qt::Key_F, ":/icons/fill.svg");
+  fillClosedStrokes->setCheckable(true);
+  fillClosedStrokes->setStatusTip(tr("Close each stroke and fill its inside"));
+  hideOverlay = make("actionHideOverlay", tr("Hide Overlay"), Qt::Key_H, ":/icons/hide.svg");
+  hideOverlay->setCheckable(true);
+  brushSmaller = make("actionBrushSmaller", tr("Smaller Brush"), Qt::Key_BracketLeft);
+  brushLarger = make("actionBrushLarger", tr("Larger Brush"), Qt::Key_BracketRight);
+  copyPreviousMask = make("actionCopyPreviousMask", tr("Copy Previous Mask"), Qt::Key_P, ":/icons/copy.svg");
+}
+
+QList<QAction*> WorkbenchActions::all() const { return m_all; }
+
+QList<QAction*> WorkbenchActions::movementActions() const { return {deleteDot, acceptSuggestion, showBands}; }
+
+QList<QAction*> WorkbenchActions::crayonActions() const {
+  return {toolSafe, toolUnsafe, toolEraser, fillClosedStrokes, hideOverlay, brushSmaller, brushLarger, copyPreviousMask,
+          saveMask};
+}
+
+}  // namespace digihead

@@ -1,0 +1,64 @@
+#pragma once
+
+#include <QObject>
+
+class QAction;
+class QUndoGroup;
+
+namespace digihead {
+
+/// Every action of the workbench, created in one place with its standard
+/// shortcut and a stable objectName (so shortcuts can be overridden and
+/// saved, and tests can find them). The main window adds them to menus and
+/// wires them; all are window-wide shortcuts.
+class WorkbenchActions : public QObject {
+  Q_OBJECT
+ public:
+  WorkbenchActions(QUndoGroup* undoGroup, QObject* parent);
+
+  // File
+  QAction* openDrive;
+  QAction* saveMask;
+  QAction* quit;
+  // Edit
+  QAction* undo;
+  QAction* redo;
+  // Navigate
+  QAction* nextFrame;
+  QAction* previousFrame;
+  QAction* forward10;
+  QAction* back10;
+  QAction* forward100;
+  QAction* back100;
+  QAction* firstFrame;
+  QAction* lastFrame;
+  QAction* nextAnnotated;
+  QAction* previousAnnotated;
+  // View
+  QAction* showMovementPane;
+  QAction* showRegionsPane;
+  QAction* resetZoom;
+  // Movement pane
+  QAction* deleteDot;
+  QAction* acceptSuggestion;
+  QAction* showBands;
+  // Crayon pane
+  QAction* toolSafe;
+  QAction* toolUnsafe;
+  QAction* toolEraser;
+  QAction* fillClosedStrokes;
+  QAction* hideOverlay;
+  QAction* brushSmaller;
+  QAction* brushLarger;
+  QAction* copyPreviousMask;
+
+  QList<QAction*> all() const;
+  QList<QAction*> movementActions() const;
+  QList<QAction*> crayonActions() const;
+
+ private:
+  QAction* make(const char* objectName, const QString& text, const QKeySequence& key, const QString& icon = {});
+  QList<QAction*> m_all;
+};
+
+}  // namespace digihead
