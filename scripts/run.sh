@@ -4,4 +4,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh dev
-./build/app/digihead-cli info sample_drives/city_short
+./build/app/digihead-cli info sample_drives/city
