@@ -1,5 +1,6 @@
 add_executable(digihead-cli
   cli/main.cpp
+  cli/interrupt_guard.cpp
   cli/command_info.cpp
   cli/command_train_accel.cpp
   cli/command_build_grids.cpp

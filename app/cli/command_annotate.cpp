@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "interrupt_guard.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
 #include "pgrid/class_source.h"
@@ -22,8 +23,6 @@ namespace digihead::cli {
 
 namespace {
 
-volatile std::sig_atomic_t g_interrupted = 0;
-void onAnnotateInterrupt(int) { g_interrupted = 1; }
 
 }  // namespace
 
@@ -63,29 +62,23 @@ void addAnnotateCommand(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     const Drive drive = Drive::open(opt->drive);
     std::stop_source stopper;
-    g_interrupted = 0;
-    struct sigaction sa {}, oldInt {};
-    sa.sa_handler = onAnnotateInterrupt;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &oldInt);
+    const InterruptGuard interrupt;
     // A signal handler may only set a flag; this thread turns it into a stop request.
     std::atomic<bool> finished{false};
     std::thread watcher([&] {
       while (!finished) {
-        if (g_interrupted) stopper.request_stop();
+        if (interrupt.interrupted()) stopper.request_stop();
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
     });
     struct Restore {
       std::atomic<bool>& finished;
       std::thread& watcher;
-      struct sigaction old;
       ~Restore() {
         finished = true;
         watcher.join();
-        sigaction(SIGINT, &old, nullptr);
       }
-    } restore{finished, watcher, oldInt};
+    } restore{finished, watcher};
 
     const bool tty = isatty(STDERR_FILENO);
     auto makeJob = [&](const std::string& stage) {

@@ -8,15 +8,12 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "commands.h"
+#include "interrupt_guard.h"
 #include "common/error.h"
 #include "record/drive_recorder.h"
 
 namespace digihead::cli {
 namespace {
-
-std::atomic<bool> gInterrupted{false};
-
-extern "C" void onInterrupt(int) { gInterrupted.store(true); }
 
 cv::Size parseSize(const std::string& s) {
   const auto x = s.find('x');
@@ -69,17 +66,11 @@ void addRecordCommand(CLI::App& app) {
     // GStreamer pipelines make OpenCV warn about positions a live source has not got.
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
     DriveRecorder recorder(p);
-    gInterrupted.store(false);
     // Ctrl-C and SIGTERM end the recording cleanly; the drive stays valid either way.
-    struct sigaction sa {};
-    sa.sa_handler = onInterrupt;
-    sigemptyset(&sa.sa_mask);
-    struct sigaction oldInt {}, oldTerm {};
-    sigaction(SIGINT, &sa, &oldInt);
-    sigaction(SIGTERM, &sa, &oldTerm);
+    const InterruptGuard interrupt(/*alsoTerm=*/true);
     recorder.start();
     auto lastPrint = std::chrono::steady_clock::now();
-    while (recorder.stats().running && !gInterrupted.load()) {
+    while (recorder.stats().running && !interrupt.interrupted()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       if (!opt->quiet && std::chrono::steady_clock::now() - lastPrint > std::chrono::seconds(1)) {
         const RecordStats s = recorder.stats();
@@ -89,8 +80,6 @@ void addRecordCommand(CLI::App& app) {
       }
     }
     recorder.stop();
-    sigaction(SIGINT, &oldInt, nullptr);
-    sigaction(SIGTERM, &oldTerm, nullptr);
     const RecordStats s = recorder.stats();
     if (!opt->quiet) std::cerr << "\n";
     if (opt->json) {
