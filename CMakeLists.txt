@@ -14,6 +14,7 @@ option(DIGIHEAD_WERROR "Treat compiler warnings as errors" OFF)
 option(DIGIHEAD_BUILD_GUI "Build the Qt workbench and its tests" ON)
 option(DIGIHEAD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DIGIHEAD_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (benchmarks/)" OFF)
+option(DIGIHEAD_BUILD_FUZZERS "Build the libFuzzer targets of the loaders (tests/fuzz/; Clang only)" OFF)
 
 # Warnings live on an INTERFACE target so third-party code is not affected.
 add_library(digihead_warnings INTERFACE)
@@ -37,7 +38,7 @@ find_package(TBB REQUIRED)
 add_subdirectory(core)
 
 if(DIGIHEAD_BUILD_GUI)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Concurrent Test Charts Svg)
   qt_standard_project_setup()
   add_subdirectory(widgets)
 endif()
@@ -46,6 +47,13 @@ add_subdirectory(app)
 
 if(DIGIHEAD_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+if(DIGIHEAD_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DIGIHEAD_BUILD_FUZZERS needs Clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(DIGIHEAD_BUILD_TESTS)

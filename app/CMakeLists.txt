@@ -6,12 +6,16 @@ add_executable(digihead-cli
   cli/command_build_grids.cpp
   cli/command_annotate.cpp
   cli/command_sweep.cpp
+  cli/command_evaluate_grids.cpp
+  cli/command_bench.cpp
   cli/command_compare_grids.cpp
   cli/command_synth.cpp
   cli/command_detect.cpp
   cli/command_evaluate_movement.cpp
   cli/command_record.cpp
   cli/command_import.cpp
+  cli/command_train_appearance.cpp
+  cli/command_evaluate_appearance.cpp
 )
 target_include_directories(digihead-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(digihead-cli PRIVATE digihead_core CLI11::CLI11 digihead_warnings)

@@ -13,6 +13,7 @@ packages=(
   libopencv-dev libeigen3-dev libtbb-dev
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  parallel  # the sharded-annotate test runs GNU parallel
 )
 
 missing=()

@@ -13,6 +13,9 @@ add_subdirectory(core/accel)
 add_subdirectory(core/pgrid)
 add_subdirectory(core/record)
 add_subdirectory(core/eval)
+add_subdirectory(core/bench)
+add_subdirectory(core/appearance)
+add_subdirectory(core/reliability)
 target_link_libraries(digihead_core_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
 target_compile_definitions(digihead_core_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DIGIHEAD_CLI="$<TARGET_FILE:digihead-cli>")
@@ -30,6 +33,11 @@ if(DIGIHEAD_BUILD_GUI)
     widgets/accel_pane_test.cpp
     widgets/job_runner_test.cpp
     widgets/workbench_settings_test.cpp
+    widgets/frame_loading_test.cpp
+    widgets/evaluate_pane_test.cpp
+    widgets/grids_pane_test.cpp
+    widgets/workbench_guidance_test.cpp
+    widgets/record_dialog_test.cpp
   )
   target_link_libraries(digihead_widgets_tests PRIVATE digihead_widgets digihead_test_support Qt6::Test GTest::gtest digihead_warnings)
   gtest_discover_tests(digihead_widgets_tests DISCOVERY_TIMEOUT 60

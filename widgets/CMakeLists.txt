@@ -4,6 +4,7 @@ qt_add_library(digihead_widgets STATIC
   image_convert.cpp image_convert.h
   overlay_colors.h
   frame_view.cpp frame_view.h
+  frame_loader.cpp frame_loader.h
   workbench_settings.cpp workbench_settings.h
   workbench_actions.cpp workbench_actions.h
   job_runner.cpp job_runner.h
@@ -14,6 +15,10 @@ qt_add_library(digihead_widgets STATIC
   crayon_canvas.cpp crayon_canvas.h
   crayon_pane.cpp crayon_pane.h
   accel_pane.cpp accel_pane.h
+  label_overlay.cpp label_overlay.h
+  evaluate_pane.cpp evaluate_pane.h
+  grids_pane.cpp grids_pane.h
+  record_dialog.cpp record_dialog.h
   main_window.cpp main_window.h
   commands/movement_dot_command.cpp commands/movement_dot_command.h
   commands/mask_stroke_command.cpp commands/mask_stroke_command.h
@@ -28,5 +33,5 @@ qt_add_resources(digihead_widgets "digihead_icons"
   FILES ${digihead_icons})
 target_include_directories(digihead_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(digihead_widgets
-  PUBLIC digihead_core Qt6::Widgets Qt6::Concurrent
+  PUBLIC digihead_core Qt6::Widgets Qt6::Concurrent Qt6::Charts Qt6::Svg
   PRIVATE digihead_warnings)

@@ -144,6 +144,40 @@ bool CrayonPane::copyPreviousMask() {
   return true;
 }
 
+int CrayonPane::previousMaskFrame() const {
+  int previous = -1;
+  if (m_store)
+    for (int f : m_store->maskFrames())
+      if (f < m_frame) previous = f;
+  return previous;
+}
+
+bool CrayonPane::carryPreviousMask(const std::function<double(int from, int to)>& shiftBetween) {
+  if (!m_store || m_canvas->mask().empty()) return false;
+  const int previous = previousMaskFrame();
+  if (previous < 0) return false;
+  try {
+    const cv::Size size(m_canvas->mask().cols, m_canvas->mask().rows);
+    const cv::Mat m = m_store->readMask(previous, size);
+    const int dx = static_cast<int>(std::lround(shiftBetween ? shiftBetween(previous, m_frame) : 0.0));
+    // A whole-pixel translation: labels move unchanged (never blended); what slides in is unannotated.
+    cv::Mat carried = cv::Mat::zeros(m.size(), CV_8UC1);
+    const int w = m.cols - std::abs(dx);
+    if (w > 0) m(cv::Rect(std::max(0, -dx), 0, w, m.rows)).copyTo(carried(cv::Rect(std::max(0, dx), 0, w, m.rows)));
+    m_canvas->replaceMask(carried, tr("Carry mask of frame %1 (shifted %2 px)").arg(previous).arg(dx));
+  } catch (const std::exception& e) {
+    emit saveFailed(QString::fromLocal8Bit(e.what()));
+    return false;
+  }
+  return true;
+}
+
+bool CrayonPane::startFrom(const cv::Mat& mask, const QString& what) {
+  if (m_canvas->mask().empty() || mask.size() != m_canvas->mask().size() || mask.type() != CV_8UC1) return false;
+  m_canvas->replaceMask(mask, what);
+  return true;
+}
+
 std::vector<int> CrayonPane::recoverableFrames() const { return m_recovery ? m_recovery->maskFrames() : std::vector<int>{}; }
 
 bool CrayonPane::restoreRecovery() {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QWidget>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -47,6 +48,15 @@ class CrayonPane : public QWidget {
 
   /// Copies the mask of the nearest earlier frame that has one (one undo step).
   bool copyPreviousMask();
+  /// The nearest earlier frame with a saved mask, or −1.
+  int previousMaskFrame() const;
+  /// Carries the nearest earlier mask to this frame shifted sideways by
+  /// `shiftBetween(thatFrame, thisFrame)` frame pixels (positive = right, as the
+  /// content moves when shiftX > 0), rounded to whole pixels; vacated pixels are
+  /// unannotated. One undo step; false if there is no earlier mask.
+  bool carryPreviousMask(const std::function<double(int from, int to)>& shiftBetween);
+  /// Replaces the mask with `mask` (CV_8UC1 labels of the frame size) as one undo step.
+  bool startFrom(const cv::Mat& mask, const QString& what);
 
   /// Frames with a recovery copy left by an earlier session.
   std::vector<int> recoverableFrames() const;

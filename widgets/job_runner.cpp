@@ -8,7 +8,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cerrno>
 #include <exception>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace digihead {
 
@@ -19,6 +26,25 @@ struct JobRunner::Job {
   std::unique_ptr<QFutureWatcher<QVariant>> watcher;
   Done done;
 };
+
+namespace {
+
+/// Job threads yield to the GUI thread when the cores are busy: on Linux a
+/// thread has its own nice value, raised here once per pool thread (QThread
+/// priorities do nothing under SCHED_OTHER).
+void lowerThisThreadsPriority() {
+#ifdef __linux__
+  thread_local bool lowered = false;
+  if (lowered) return;
+  lowered = true;
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int nice = getpriority(PRIO_PROCESS, tid);
+  if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, nice + 5));
+#endif
+}
+
+}  // namespace
 
 JobRunner::JobRunner(QObject* parent, int maxWorkers) : QObject(parent) {
   const int workers = maxWorkers > 0 ? maxWorkers : std::max(1, QThread::idealThreadCount() - 1);
@@ -46,6 +72,7 @@ int JobRunner::start(const QString& title, Work work, Done done) {
 
   const auto stop = job->stop;
   QFuture<QVariant> future = QtConcurrent::run(&m_pool, [work = std::move(work), stop, total](QPromise<QVariant>& promise) {
+    lowerThisThreadsPriority();
     JobControl control;
     control.stop = stop->get_token();
     control.progress = [&promise, total](std::size_t doneUnits, std::size_t totalUnits) {

@@ -6,6 +6,8 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QEventLoop>
+#include <QTimer>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
@@ -23,11 +25,16 @@
 #include "accel_pane.h"
 #include "common/image_geometry.h"
 #include "crayon_pane.h"
+#include "evaluate_pane.h"
+#include "grids_pane.h"
+#include "movement/drive_movement_detection.h"
+#include "frame_loader.h"
 #include "frame_view.h"
 #include "image_convert.h"
 #include "job_runner.h"
 #include "job_status_widget.h"
 #include "movement_pane.h"
+#include "record_dialog.h"
 #include "timeline_widget.h"
 #include "workbench_actions.h"
 #include "workbench_settings.h"
@@ -38,6 +45,7 @@ namespace {
 constexpr std::size_t kCacheFrames = 64;  // ~60 MB of 640×480 colour frames
 /// Accepting a suggestion moves on by the thesis's sampling step while turning.
 constexpr int kAcceptStep = 10;
+constexpr int kGrabWidth = 960;
 }  // namespace
 
 MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
@@ -51,7 +59,15 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_undoGroup = new QUndoGroup(this);
   m_actions = new WorkbenchActions(m_undoGroup, this);
   m_jobs = new JobRunner(this);
-  m_prefetchPool.setMaxThreadCount(1);
+  m_loader = new FrameLoader(kCacheFrames, this);
+  auto arrived = [this](int f) {
+    if (m_cache && m_shownFrame != m_frame && (f == m_frame || f == m_frame - m_drive->movementLag())) refreshFrames();
+  };
+  connect(m_loader, &FrameLoader::frameReady, this, arrived);
+  connect(m_loader, &FrameLoader::frameFailed, this, [this, arrived](int f, const QString& message) {
+    if (f == m_frame) statusBar()->showMessage(message, 10000);
+    arrived(f);
+  });
 
   auto* central = new QWidget(this);
   auto* layout = new QVBoxLayout(central);
@@ -65,6 +81,12 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_crayon = new CrayonPane(m_tabs);
   m_tabs->addTab(m_movement, QIcon(":/icons/dot.svg"), tr("Movement dots"));
   m_tabs->addTab(m_crayon, QIcon(":/icons/safe.svg"), tr("Regions"));
+  m_grids = new GridsPane(m_tabs);
+  m_grids->setJobRunner(m_jobs);
+  m_evaluate = new EvaluatePane(m_tabs);
+  m_evaluate->setJobRunner(m_jobs);
+  m_tabs->addTab(m_grids, tr("Grids"));
+  m_tabs->addTab(m_evaluate, tr("Evaluate"));
   m_timeline = new TimelineWidget(central);
   m_timeline->setObjectName("timeline");
   layout->addWidget(m_tabs, 1);
@@ -86,7 +108,12 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_classLabel = new QLabel(this);
   m_classLabel->setObjectName("statusClass");
   m_jobStatus = new JobStatusWidget(m_jobs, this);
+  m_dueLabel = new QLabel(this);
+  m_dueLabel->setObjectName("statusDue");
+  m_dueLabel->setToolTip(tr("Frames the thesis's sampling still asks for (every 100th; every 10th while turning). "
+                            "N goes to the next one."));
   statusBar()->addWidget(m_frameLabel, 1);
+  statusBar()->addPermanentWidget(m_dueLabel);
   statusBar()->addPermanentWidget(m_jobStatus);
   statusBar()->addPermanentWidget(m_classLabel);
 
@@ -100,38 +127,13 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   updateStatus();
 }
 
-MainWindow::~MainWindow() { stopPrefetch(); }
-
-void MainWindow::stopPrefetch() {
-  ++*m_prefetchGeneration;
-  m_prefetchPool.waitForDone();
-}
-
-void MainWindow::prefetchAround(int frame) {
-  if (!m_cache) return;
-  const int generation = ++*m_prefetchGeneration;
-  const int lag = m_drive->movementLag();
-  // Next frames first (the usual direction), then the other ways a key can go.
-  const std::vector<int> frames = {frame + 1, frame + 2, frame - 1, frame + 1 - lag, frame + 10, frame + 10 - lag, frame - 10};
-  FrameCache* cache = m_cache.get();
-  auto current = m_prefetchGeneration;
-  m_prefetchPool.start([cache, frames, generation, current] {
-    for (int f : frames) {
-      if (current->load() != generation) return;  // the user moved on: these guesses are stale
-      if (!cache->source().has(f)) continue;
-      try {
-        cache->get(f, FrameMode::Color);
-      } catch (const std::exception&) {
-        // The GUI reports a bad frame when it is shown; a guess stays silent.
-      }
-    }
-  });
-}
+MainWindow::~MainWindow() = default;
 
 void MainWindow::createMenus() {
   WorkbenchActions* a = m_actions;
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(a->openDrive);
+  file->addAction(a->recordDrive);
   m_recentMenu = file->addMenu(tr("Open &Recent"));
   m_recentMenu->setObjectName("menuRecentDrives");
   file->addSeparator();
@@ -146,15 +148,26 @@ void MainWindow::createMenus() {
   edit->addAction(a->deleteDot);
   edit->addAction(a->acceptSuggestion);
   edit->addAction(a->copyPreviousMask);
+  edit->addAction(a->carryMask);
+  edit->addAction(a->startFromGrid);
 
   QMenu* nav = menuBar()->addMenu(tr("&Navigate"));
   for (QAction* x : {a->previousFrame, a->nextFrame, a->back10, a->forward10, a->back100, a->forward100, a->firstFrame,
                      a->lastFrame, a->previousAnnotated, a->nextAnnotated})
     nav->addAction(x);
+  nav->addSeparator();
+  nav->addAction(a->nextDue);
+
+  QMenu* jobs = menuBar()->addMenu(tr("&Jobs"));
+  jobs->addAction(a->detectMovement);
+  jobs->addSeparator();
+  jobs->addAction(a->cancelJobs);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(a->showMovementPane);
   view->addAction(a->showRegionsPane);
+  view->addAction(a->showGridsPane);
+  view->addAction(a->showEvaluatePane);
   view->addAction(m_accelDock->toggleViewAction());
   view->addSeparator();
   view->addAction(a->showBands);
@@ -166,7 +179,8 @@ void MainWindow::createMenus() {
     crayon->addAction(x);
 
   QToolBar* tools = m_crayon->toolBar();
-  for (QAction* x : {a->toolSafe, a->toolUnsafe, a->toolEraser, a->fillClosedStrokes, a->hideOverlay, a->copyPreviousMask})
+  for (QAction* x : {a->toolSafe, a->toolUnsafe, a->toolEraser, a->fillClosedStrokes, a->hideOverlay, a->copyPreviousMask,
+                     a->carryMask, a->startFromGrid})
     tools->addAction(x);
 
   // Menu-less actions still need a widget to be active as shortcuts.
@@ -178,6 +192,11 @@ void MainWindow::wireActions() {
   WorkbenchActions* a = m_actions;
   connect(a->openDrive, &QAction::triggered, this, &MainWindow::chooseDrive);
   connect(a->quit, &QAction::triggered, this, &QWidget::close);
+  connect(a->recordDrive, &QAction::triggered, this, [this] {
+    RecordDialog* d = recordDialog();
+    d->show();
+    d->raise();
+  });
   connect(a->saveMask, &QAction::triggered, this, [this] { m_crayon->save(); });
   connect(a->nextFrame, &QAction::triggered, this, [this] { step(1); });
   connect(a->previousFrame, &QAction::triggered, this, [this] { step(-1); });
@@ -195,6 +214,22 @@ void MainWindow::wireActions() {
   connect(a->previousAnnotated, &QAction::triggered, this, [this] { jumpAnnotated(-1); });
   connect(a->showMovementPane, &QAction::triggered, this, [this] { showPane(0); });
   connect(a->showRegionsPane, &QAction::triggered, this, [this] { showPane(1); });
+  connect(a->showGridsPane, &QAction::triggered, this, [this] { showPane(kGridsPane); });
+  connect(a->showEvaluatePane, &QAction::triggered, this, [this] { showPane(kEvaluatePane); });
+  connect(a->detectMovement, &QAction::triggered, this, [this] { detectMovement(); });
+  connect(a->cancelJobs, &QAction::triggered, m_jobs, &JobRunner::cancelAll);
+  connect(a->nextDue, &QAction::triggered, this, [this] {
+    if (!goToNextDue()) statusBar()->showMessage(tr("No frame due: the sampling schedule is complete."), 5000);
+  });
+  connect(a->carryMask, &QAction::triggered, this, [this] {
+    if (!m_crayon->carryPreviousMask([this](int from, int to) { return shiftBetween(from, to); }))
+      statusBar()->showMessage(tr("No earlier region mask to carry."), 5000);
+  });
+  connect(a->startFromGrid, &QAction::triggered, this, [this] {
+    if (!startMaskFromGrid()) statusBar()->showMessage(tr("No grids of this frame size yet: build them in the Grids tab."), 5000);
+  });
+  connect(m_grids, &GridsPane::buildFailed, this, &MainWindow::reportError);
+  connect(m_evaluate, &EvaluatePane::loadFailed, this, &MainWindow::reportError);
   connect(a->resetZoom, &QAction::triggered, this, [this] {
     m_movement->previousView()->resetView();
     m_movement->currentView()->resetView();
@@ -208,6 +243,7 @@ void MainWindow::wireActions() {
   connect(m_movement, &MovementPane::dotsChanged, this, [this] {
     updateMarkers();
     updateStatus();
+    updateGuidance();
   });
   connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
 
@@ -222,7 +258,10 @@ void MainWindow::wireActions() {
   connect(a->brushLarger, &QAction::triggered, this,
           [canvas] { canvas->setBrushSize(canvas->brushSize() + std::max(1, canvas->brushSize() / 8)); });
   connect(a->copyPreviousMask, &QAction::triggered, m_crayon, &CrayonPane::copyPreviousMask);
-  connect(m_crayon, &CrayonPane::masksChanged, this, &MainWindow::updateMarkers);
+  connect(m_crayon, &CrayonPane::masksChanged, this, [this] {
+    updateMarkers();
+    updateGuidance();
+  });
   connect(m_crayon, &CrayonPane::saveFailed, this, &MainWindow::reportError);
   connect(m_crayon, &CrayonPane::brushSizeChanged, m_settings, &WorkbenchSettings::setBrushSize);
   connect(m_crayon, &CrayonPane::overlayOpacityChanged, m_settings, &WorkbenchSettings::setOverlayOpacity);
@@ -246,10 +285,13 @@ void MainWindow::applySettings() {
 
 void MainWindow::showPane(int index) {
   if (m_tabs->currentIndex() != index) m_tabs->setCurrentIndex(index);
-  const bool movement = index == 0;
+  const bool movement = index == kMovementPane;
+  const bool regions = index == kRegionsPane;
   for (QAction* x : m_actions->movementActions()) x->setEnabled(movement);
-  for (QAction* x : m_actions->crayonActions()) x->setEnabled(!movement);
-  m_undoGroup->setActiveStack(movement ? m_movement->undoStack() : m_crayon->undoStack());
+  for (QAction* x : m_actions->crayonActions()) x->setEnabled(regions);
+  m_undoGroup->setActiveStack(regions ? m_crayon->undoStack() : m_movement->undoStack());
+  updateSidePanes();
+  updateGuidance();
 }
 
 void MainWindow::rebuildRecentMenu() {
@@ -291,6 +333,30 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
     if (!quiet) QMessageBox::critical(this, tr("Cannot open drive"), m_lastError);
     return false;
   }
+  // The drive lock: another live workbench holding it is asked about (quiet: refused).
+  std::optional<DriveLock> lock;
+  std::error_code ec;
+  const bool sameDrive = m_drive && std::filesystem::equivalent(m_drive->dir(), drive->dir(), ec);
+  if (!sameDrive) {
+    try {
+      DriveLock l = DriveLock::acquire(drive->dir(), "digihead workbench");
+      if (!l.held()) {
+        const QString who = l.holder() ? QString::fromStdString(l.holder()->describe()) : tr("another program");
+        m_lastError = tr("The drive is open in another workbench: %1.").arg(who);
+        if (quiet || QMessageBox::question(this, tr("Drive in use"),
+                                           tr("%1\nOpen it anyway? Two workbenches saving the same annotations "
+                                              "overwrite each other's work.")
+                                               .arg(m_lastError)) != QMessageBox::Yes) {
+          statusBar()->showMessage(m_lastError, 10000);
+          return false;
+        }
+        l = DriveLock::acquire(drive->dir(), "digihead workbench", true);
+      }
+      lock = std::move(l);
+    } catch (const std::exception& e) {  // a read-only folder: open it unlocked
+      statusBar()->showMessage(tr("Opened without a lock: %1").arg(QString::fromLocal8Bit(e.what())), 10000);
+    }
+  }
   const cv::Size size = cache->source().frameSize();
   const QSize qsize(size.width, size.height);
   const AnnotationStore store(drive->annotationsDir());
@@ -302,18 +368,29 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   }
   m_crayon->setStore(store, AnnotationStore(drive->annotationsDir() / "recovery"), qsize);
   m_lastError.clear();
-  stopPrefetch();  // the worker holds the old cache
   m_drive = std::move(drive);
   m_cache = std::move(cache);
+  if (!sameDrive) m_lock = std::move(lock);  // releases the previous drive's lock
+  m_loader->setSource(m_cache->source());
   m_settings->addRecentDrive(dir);
+  m_detected.clear();
+  if (m_detectJob) m_jobs->cancel(m_detectJob);
+  m_detectJob = 0;
+  m_movement->clearSuggestions();
+  m_timeline->setDetectedClasses({}, m_classifier.bandsPerSide());
+  m_grids->setDrive(QString::fromStdString(m_drive->dir().string()));
+  for (const QString& d : m_settings->recentDrives()) m_evaluate->addDriveChoice(d);
+  m_evaluate->setTrainDrive(QString::fromStdString(m_drive->dir().string()));
+  m_evaluate->setTestDrive(QString::fromStdString(m_drive->dir().string()));
   setWindowTitle(tr("DigiHead Workbench — %1").arg(QString::fromStdString(m_drive->name())));
   const FrameSource& src = m_cache->source();
   m_timeline->setRange(src.firstFrame(), src.lastFrame());
   m_accel->setStream(AccelStream{});
   loadAccelerometer();
-  m_frame = src.firstFrame() - 1;  // force a full refresh
+  m_frame = m_shownFrame = src.firstFrame() - 1;  // force a full refresh
   showFrame(src.firstFrame());
   updateMarkers();
+  updateGuidance();
 
   const std::vector<int> recoverable = m_crayon->recoverableFrames();
   if (!recoverable.empty() && !quiet) {
@@ -324,6 +401,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
                                   .arg(f)) == QMessageBox::Yes) {
       showPane(1);
       showFrame(f);
+      waitForFrame();  // the pane must be on frame f before the recovery copy is loaded
       m_crayon->restoreRecovery();
     } else {
       m_crayon->discardRecovery();
@@ -357,24 +435,165 @@ void MainWindow::showFrame(int frame) {
   frame = std::clamp(frame, src.firstFrame(), src.lastFrame());
   if (frame == m_frame) return;
   m_frame = frame;
-  auto load = [&](int f) -> QImage {
-    if (!src.has(f)) return {};
-    try {
-      return toQImage(m_cache->get(f, FrameMode::Color));
-    } catch (const std::exception& e) {
-      statusBar()->showMessage(QString::fromLocal8Bit(e.what()), 10000);
-      return {};
-    }
-  };
-  const QImage current = load(frame);
-  const int lag = m_drive->movementLag();
-  const QImage previous = frame - lag >= src.firstFrame() ? load(frame - lag) : QImage();
-  m_movement->setFrames(frame, previous, current);
-  m_crayon->setFrame(frame, current);
   m_timeline->setCurrent(frame);
   m_accel->setCurrent(frame);
   updateStatus();
-  prefetchAround(frame);
+  refreshFrames();
+}
+
+void MainWindow::refreshFrames() {
+  const FrameSource& src = m_cache->source();
+  const int frame = m_frame;
+  const int lag = m_drive->movementLag();
+  const int before = frame - lag;
+  // A frame is ready when it is decoded, absent from the drive, or failed to decode (shown blank).
+  auto ready = [&](int f) { return f < src.firstFrame() || !src.has(f) || m_loader->isCached(f) || !m_loader->error(f).isEmpty(); };
+  // Next frames first (the usual direction), then the other ways a key can go.
+  const std::vector<int> guesses = {frame + 1, frame + 1 - lag, frame + 2, frame + 2 - lag, frame - 1, frame - 1 - lag,
+                                    frame + 10, frame + 10 - lag, frame - 10, frame - 10 - lag};
+  if (!ready(frame) || !ready(before)) {
+    // Keep showing the previous frame; the loader calls back when these arrive.
+    m_loader->request({frame, before}, guesses);
+    return;
+  }
+  const QImage current = m_loader->cached(frame);
+  const QImage previous = before >= src.firstFrame() ? m_loader->cached(before) : QImage();
+  m_shownFrame = frame;
+  m_movement->setFrames(frame, previous, current);
+  m_crayon->setFrame(frame, current);
+  m_shownImage = current;
+  updateSidePanes();
+  m_loader->request({}, guesses);
+  emit frameShown(frame);
+}
+
+void MainWindow::updateSidePanes() {
+  if (!m_cache) return;
+  // Only the visible one: recolouring a grid costs a few milliseconds.
+  if (m_tabs->currentIndex() == kGridsPane) m_grids->setCurrentFrame(m_shownFrame, m_shownImage, shiftOf(m_shownFrame));
+  if (m_tabs->currentIndex() == kEvaluatePane) m_evaluate->setPreviewFrame(m_shownFrame, m_shownImage, shiftOf(m_shownFrame));
+}
+
+std::optional<double> MainWindow::shiftOf(int frame) const {
+  if (!m_cache) return std::nullopt;
+  if (const MovementDot* d = m_movement->dots().find(frame)) return d->x - imageCentre(m_cache->source().frameSize()).x;
+  const auto it = m_detected.find(frame);
+  if (it != m_detected.end() && it->second.valid()) return it->second.shiftX;
+  return std::nullopt;
+}
+
+double MainWindow::shiftBetween(int from, int to) const {
+  if (!m_drive || to <= from) return 0;
+  const double lag = std::max(1, m_drive->movementLag());
+  double dx = 0;
+  for (auto it = m_detected.upper_bound(from); it != m_detected.end() && it->first <= to; ++it)
+    if (it->second.valid()) dx += it->second.shiftX / lag;
+  return dx;
+}
+
+void MainWindow::setDetectedMovement(const std::vector<MovementEstimate>& estimates) {
+  m_detected.clear();
+  m_movement->clearSuggestions();
+  std::map<int, MovementClass> classes;
+  const int width = m_cache ? m_cache->source().frameSize().width : 640;
+  for (const MovementEstimate& e : estimates) {
+    m_detected[e.frame] = e;
+    if (!e.valid()) continue;
+    classes[e.frame] = m_classifier.classify(e.shiftX, width);
+    m_movement->setSuggestion(e.frame, MovementSuggestion{e, {}});
+  }
+  m_timeline->setDetectedClasses(std::move(classes), m_classifier.bandsPerSide());
+  updateGuidance();
+  updateStatus();
+  updateSidePanes();
+}
+
+int MainWindow::detectMovement(const std::string& method) {
+  if (!m_drive) return 0;
+  if (m_detectJob) m_jobs->cancel(m_detectJob);
+  const Drive drive = *m_drive;
+  DriveDetectionOptions options;
+  options.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
+  auto out = std::make_shared<std::vector<MovementEstimate>>();
+  const std::filesystem::path dir = m_drive->dir();
+  m_detectJob = m_jobs->start(
+      tr("Detecting movement"),
+      [drive, method, options, out](const JobControl& job) {
+        *out = detectDriveMovement(drive, method, options, FrameRange{}, job);
+        return QVariant(static_cast<qulonglong>(out->size()));
+      },
+      [this, out, dir](const JobResult& r) {
+        m_detectJob = 0;
+        if (!m_drive || m_drive->dir() != dir) return;  // another drive was opened meanwhile
+        if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
+        if (r.outcome != JobResult::Outcome::Finished) return;
+        setDetectedMovement(*out);
+        statusBar()->showMessage(tr("Movement detected on %1 frames.").arg(out->size()), 5000);
+      });
+  return m_detectJob;
+}
+
+std::vector<int> MainWindow::framesDue(bool regions) const {
+  if (!m_cache) return {};
+  std::map<int, MovementClass> classes;
+  const int width = m_cache->source().frameSize().width;
+  for (const auto& [f, e] : m_detected)
+    if (e.valid()) classes[f] = m_classifier.classify(e.shiftX, width);
+  const std::vector<int> due = m_schedule.dueFrames(m_cache->source().presentFrames(), m_cache->source().firstFrame(), classes);
+  std::set<int> done;
+  if (regions) {
+    const std::vector<int> masks = AnnotationStore(m_drive->annotationsDir()).maskFrames();
+    done.insert(masks.begin(), masks.end());
+  } else {
+    for (const auto& [f, d] : m_movement->dots().dots()) done.insert(f);
+  }
+  return AnnotationSchedule::remaining(due, done);
+}
+
+bool MainWindow::goToNextDue() {
+  const std::optional<int> f = AnnotationSchedule::next(framesDue(m_tabs->currentIndex() == kRegionsPane), m_frame);
+  if (!f) return false;
+  showFrame(*f);
+  return true;
+}
+
+QString MainWindow::guidanceText() const { return m_dueLabel->text(); }
+
+void MainWindow::updateGuidance() {
+  if (!m_cache) {
+    m_dueLabel->clear();
+    return;
+  }
+  const std::size_t dots = framesDue(false).size(), regions = framesDue(true).size();
+  m_dueLabel->setText(tr("Due: %1 dots, %2 regions%3")
+                          .arg(dots)
+                          .arg(regions)
+                          .arg(m_detected.empty() ? tr(" (detect movement for the turns)") : QString()));
+}
+
+bool MainWindow::startMaskFromGrid() {
+  const std::optional<PGridSet>& set = m_grids->grids();
+  if (!m_cache || !set || set->empty() || set->size() != m_cache->source().frameSize()) return false;
+  const cv::Size size = set->size();
+  const MovementClass c = set->classifier().classify(shiftOf(m_crayon->frame()).value_or(0.0), size.width);
+  const CellLayout layout{size, m_grids->cellSize()};
+  const cv::Mat labels =
+      expandCells(classifyCells(set->effectiveCells(c, layout.cell), layout, ThresholdRule(0.9), GridWeights{}), layout);
+  return m_crayon->startFrom(labels, tr("Start from the %1 grid").arg(QString::fromStdString(set->classifier().name(c))));
+}
+
+bool MainWindow::waitForFrame(int timeoutMs) {
+  if (!framePending()) return true;
+  QEventLoop loop;
+  QTimer timer;
+  timer.setSingleShot(true);
+  connect(&timer, &QTimer::timeout, &loop, &QEventLoop::quit);
+  connect(this, &MainWindow::frameShown, &loop, [this, &loop] {
+    if (!framePending()) loop.quit();
+  });
+  timer.start(timeoutMs);
+  loop.exec();
+  return !framePending();
 }
 
 void MainWindow::step(int frames) { showFrame(m_frame + frames); }
@@ -425,6 +644,14 @@ void MainWindow::updateStatus() {
   }
 }
 
+RecordDialog* MainWindow::recordDialog() {
+  if (!m_record) {
+    m_record = new RecordDialog(this);
+    connect(m_record, &RecordDialog::recorded, this, [this](const QString& dir) { openDrive(dir); });
+  }
+  return m_record;
+}
+
 QString MainWindow::statusText() const { return m_frameLabel->text(); }
 
 FrameView* MainWindow::frameView() const { return m_movement->currentView(); }
@@ -456,6 +683,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   m_jobs->cancelAll();
+  if (m_lock) m_lock->release();
   m_settings->setWindowGeometry(saveGeometry());
   m_settings->setWindowState(saveState());
   m_settings->sync();
@@ -487,10 +715,16 @@ void MainWindow::dropEvent(QDropEvent* e) {
 QStringList MainWindow::grabPanes(const QString& dir) {
   QDir().mkpath(dir);
   QStringList written;
+  // Screenshots go into the documentation: at most 960 px wide and palette
+  // colours (8-bit), which keeps a pane to a few hundred kB.
   auto save = [&](QWidget* w, const QString& name) {
     const QString path = QDir(dir).filePath(name);
-    if (w->grab().save(path)) written << path;
+    QImage img = w->grab().toImage();
+    if (img.width() > kGrabWidth) img = img.scaledToWidth(kGrabWidth, Qt::SmoothTransformation);
+    img = img.convertToFormat(QImage::Format_Indexed8, Qt::DiffuseDither | Qt::PreferDither);
+    if (img.save(path, "PNG", 0)) written << path;
   };
+  waitForFrame();
   const int tab = m_tabs->currentIndex();
   showPane(0);
   save(m_movement, "movement.png");
@@ -498,6 +732,10 @@ QStringList MainWindow::grabPanes(const QString& dir) {
   save(m_crayon, "regions.png");
   save(m_accel, "accelerometer.png");
   save(m_timeline, "timeline.png");
+  showPane(kGridsPane);
+  save(m_grids, "grids.png");
+  showPane(kEvaluatePane);
+  save(m_evaluate, "evaluate.png");
   showPane(tab);
   save(this, "window.png");
   return written;

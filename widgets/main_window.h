@@ -6,12 +6,16 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <map>
 #include <optional>
 
 #include "drive/accel_stream.h"
 #include "drive/drive.h"
+#include "drive/drive_lock.h"
 #include "drive/frame_cache.h"
+#include "movement/annotation_schedule.h"
 #include "movement/movement_classifier.h"
+#include "movement/movement_estimate.h"
 
 class QLabel;
 class QTabWidget;
@@ -24,10 +28,14 @@ namespace digihead {
 
 class AccelPane;
 class CrayonPane;
+class EvaluatePane;
+class GridsPane;
+class FrameLoader;
 class FrameView;
 class JobRunner;
 class JobStatusWidget;
 class MovementPane;
+class RecordDialog;
 class TimelineWidget;
 class WorkbenchActions;
 class WorkbenchSettings;
@@ -50,7 +58,16 @@ class MainWindow : public QMainWindow {
   /// leaving the previous drive open.
   bool openDrive(const QString& dir, bool quiet = false);
   int currentFrame() const { return m_frame; }
+  /// Makes `frame` current. Frames are decoded off the GUI thread: the panes
+  /// keep showing the previous frame until the new one arrives (framePending()),
+  /// then frameShown() is emitted. Cached frames show at once.
   void showFrame(int frame);
+  /// The frame the panes show (differs from currentFrame() while a decode is pending).
+  int shownFrame() const { return m_shownFrame; }
+  bool framePending() const { return m_cache && m_shownFrame != m_frame; }
+  /// Runs the event loop until the current frame is shown (tests, grabs); false on timeout.
+  bool waitForFrame(int timeoutMs = 5000);
+  FrameLoader* frameLoader() const { return m_loader; }
   const Drive* drive() const { return m_drive ? &*m_drive : nullptr; }
   QString lastError() const { return m_lastError; }
 
@@ -59,21 +76,52 @@ class MainWindow : public QMainWindow {
   MovementPane* movementPane() const { return m_movement; }
   CrayonPane* crayonPane() const { return m_crayon; }
   AccelPane* accelPane() const { return m_accel; }
+  GridsPane* gridsPane() const { return m_grids; }
+  EvaluatePane* evaluatePane() const { return m_evaluate; }
   TimelineWidget* timeline() const { return m_timeline; }
   JobRunner* jobs() const { return m_jobs; }
   JobStatusWidget* jobStatus() const { return m_jobStatus; }
   WorkbenchActions* actions() const { return m_actions; }
   WorkbenchSettings* settings() const { return m_settings; }
+  /// The Record dialog (created on first use); a finished recording is opened.
+  RecordDialog* recordDialog();
   QTabWidget* tabs() const { return m_tabs; }
   QString statusText() const;
 
-  /// Shows the movement (0) or regions (1) tab.
+  /// Pane tabs, in order.
+  enum Pane { kMovementPane = 0, kRegionsPane = 1, kGridsPane = 2, kEvaluatePane = 3 };
+  /// Shows a tab (Pane).
   void showPane(int index);
+
+  /// Runs the movement detector over the whole drive in a background job:
+  /// fills the timeline's class strip, the movement pane's suggestions and the
+  /// "turning" part of the annotation schedule. Returns the job id (0: no drive).
+  int detectMovement(const std::string& method = "klt");
+  /// Detected movement per frame (after detectMovement()).
+  const std::map<int, MovementEstimate>& detectedMovement() const { return m_detected; }
+  /// Uses these estimates as the detection (tests; a detection loaded elsewhere).
+  void setDetectedMovement(const std::vector<MovementEstimate>& estimates);
+  /// The frame's shift (dot_x − centre_x): the hand dot, else the detection, else none.
+  std::optional<double> shiftOf(int frame) const;
+  /// Frames the sampling schedule still asks for: movement dots (pane 0) or region masks (pane 1).
+  std::vector<int> framesDue(bool regions) const;
+  /// Goes to the next frame due for the current pane's kind of annotation; false if none is left.
+  bool goToNextDue();
+  QString guidanceText() const;
+  /// Fills the region mask with the grid suggestion for this frame's class (Grids pane's set, threshold 0.9).
+  bool startMaskFromGrid();
+  /// Horizontal content shift (frame px) between two frames, from the detection (shiftX / lag per frame).
+  double shiftBetween(int from, int to) const;
   /// Saves a PNG of each pane (movement.png, regions.png, accelerometer.png,
-  /// window.png) into `dir`; returns the files written.
+  /// timeline.png, grids.png, evaluate.png, window.png) into `dir`, at most
+  /// 960 px wide with an 8-bit palette; returns the files written.
   QStringList grabPanes(const QString& dir);
 
   void setUnsavedPrompt(UnsavedPrompt p) { m_unsavedPrompt = std::move(p); }
+
+ signals:
+  /// The panes now show `frame` (after showFrame(), once its images are decoded).
+  void frameShown(int frame);
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -91,10 +139,11 @@ class MainWindow : public QMainWindow {
   void updateMarkers();
   void updateStatus();
   void loadAccelerometer();
+  void refreshFrames();
+  void updateSidePanes();
+  void updateGuidance();
   void reportError(const QString& message);
   bool resolveUnsaved();
-  void prefetchAround(int frame);
-  void stopPrefetch();
   static QString driveDirOf(const QMimeData* mime);
 
   WorkbenchSettings* m_settings;
@@ -105,25 +154,31 @@ class MainWindow : public QMainWindow {
   QMenu* m_recentMenu = nullptr;
 
   std::optional<Drive> m_drive;
+  std::optional<DriveLock> m_lock;  // so two workbenches do not edit one drive
   std::unique_ptr<FrameCache> m_cache;
   MovementClassifier m_classifier;
   QTabWidget* m_tabs = nullptr;
   MovementPane* m_movement = nullptr;
   CrayonPane* m_crayon = nullptr;
   AccelPane* m_accel = nullptr;
+  GridsPane* m_grids = nullptr;
+  EvaluatePane* m_evaluate = nullptr;
+  QLabel* m_dueLabel = nullptr;
+  RecordDialog* m_record = nullptr;
+  std::map<int, MovementEstimate> m_detected;
+  AnnotationSchedule m_schedule;
+  int m_detectJob = 0;
+  QImage m_shownImage;
   QDockWidget* m_accelDock = nullptr;
   TimelineWidget* m_timeline = nullptr;
   QLabel* m_frameLabel = nullptr;
   QLabel* m_classLabel = nullptr;
   int m_frame = 0;
+  int m_shownFrame = 0;
   int m_accelJob = 0;
   QString m_lastError;
   UnsavedPrompt m_unsavedPrompt;
-  // Decodes the frames a step is likely to ask for next into m_cache, so
-  // stepping shows cached frames. Declared after m_cache: destroyed (and
-  // waited for) before it.
-  QThreadPool m_prefetchPool;
-  std::shared_ptr<std::atomic<int>> m_prefetchGeneration = std::make_shared<std::atomic<int>>(0);
+  FrameLoader* m_loader = nullptr;  // decodes frames off the GUI thread, prefetches neighbours
 };
 
 }  // namespace digihead

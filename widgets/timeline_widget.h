@@ -27,6 +27,7 @@ class TimelineWidget : public QWidget {
   void setRegionMarks(std::set<int> frames);
   /// Detected class per frame (the movement detector fills this in); `bands` sets the colour scale.
   void setDetectedClasses(std::map<int, MovementClass> classes, int bands);
+  const std::map<int, MovementClass>& detectedClasses() const { return m_classes; }
 
   /// x (widget px) of a frame's centre on the track, and the inverse.
   double xOf(int frame) const;

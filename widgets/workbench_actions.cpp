@@ -21,6 +21,8 @@ QAction* WorkbenchActions::make(const char* objectName, const QString& text, con
 
 WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QObject(parent) {
   openDrive = make("actionOpenDrive", tr("&Open Drive…"), QKeySequence::Open, ":/icons/open.svg");
+  recordDrive = make("actionRecordDrive", tr("&Record Drive…"), Qt::CTRL | Qt::Key_R);
+  recordDrive->setStatusTip(tr("Record a new drive from a camera and an accelerometer"));
   saveMask = make("actionSaveMask", tr("&Save Region Mask"), QKeySequence::Save, ":/icons/save.svg");
   quit = make("actionQuit", tr("&Quit"), QKeySequence::Quit);
 
@@ -47,6 +49,8 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
 
   showMovementPane = make("actionShowMovementPane", tr("&Movement Dots"), Qt::CTRL | Qt::Key_1);
   showRegionsPane = make("actionShowRegionsPane", tr("&Regions (Crayon)"), Qt::CTRL | Qt::Key_2);
+  showGridsPane = make("actionShowGridsPane", tr("&Grids"), Qt::CTRL | Qt::Key_3);
+  showEvaluatePane = make("actionShowEvaluatePane", tr("&Evaluate"), Qt::CTRL | Qt::Key_4);
   resetZoom = make("actionResetZoom", tr("Reset &Zoom"), Qt::CTRL | Qt::Key_0);
 
   deleteDot = make("actionDeleteDot", tr("Delete Dot"), QKeySequence::Delete);
@@ -72,6 +76,18 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   brushSmaller = make("actionBrushSmaller", tr("Smaller Brush"), Qt::Key_BracketLeft);
   brushLarger = make("actionBrushLarger", tr("Larger Brush"), Qt::Key_BracketRight);
   copyPreviousMask = make("actionCopyPreviousMask", tr("Copy Previous Mask"), Qt::Key_P, ":/icons/copy.svg");
+  carryMask = make("actionCarryMask", tr("Carry Previous Mask (Shifted by Movement)"), Qt::Key_C);
+  carryMask->setIconText(tr("Carry Mask"));
+  carryMask->setStatusTip(tr("The nearest earlier mask, shifted sideways by the detected movement since its frame"));
+  startFromGrid = make("actionStartFromGrid", tr("Start From Grid Suggestion"), Qt::Key_G);
+  startFromGrid->setIconText(tr("From Grid"));
+  startFromGrid->setStatusTip(tr("Replace the mask with the grid of this frame's movement class (Grids tab)"));
+
+  nextDue = make("actionNextDue", tr("Next Frame &Due"), Qt::Key_N);
+  nextDue->setStatusTip(tr("The next frame the thesis's sampling asks for (every 100th; every 10th while turning)"));
+  detectMovement = make("actionDetectMovement", tr("&Detect Movement"), Qt::CTRL | Qt::Key_D);
+  detectMovement->setStatusTip(tr("Run the movement detector over the whole drive (background job)"));
+  cancelJobs = make("actionCancelJobs", tr("&Cancel Jobs"), Qt::Key_Escape, ":/icons/cancel.svg");
 }
 
 QList<QAction*> WorkbenchActions::all() const { return m_all; }
@@ -79,8 +95,8 @@ QList<QAction*> WorkbenchActions::all() const { return m_all; }
 QList<QAction*> WorkbenchActions::movementActions() const { return {deleteDot, acceptSuggestion, showBands}; }
 
 QList<QAction*> WorkbenchActions::crayonActions() const {
-  return {toolSafe, toolUnsafe, toolEraser, fillClosedStrokes, hideOverlay, brushSmaller, brushLarger, copyPreviousMask,
-          saveMask};
+  return {toolSafe,    toolUnsafe,       toolEraser, fillClosedStrokes, hideOverlay, brushSmaller,
+          brushLarger, copyPreviousMask, carryMask,  startFromGrid,     saveMask};
 }
 
 }  // namespace digihead

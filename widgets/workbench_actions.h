@@ -18,6 +18,7 @@ class WorkbenchActions : public QObject {
 
   // File
   QAction* openDrive;
+  QAction* recordDrive;
   QAction* saveMask;
   QAction* quit;
   // Edit
@@ -37,6 +38,8 @@ class WorkbenchActions : public QObject {
   // View
   QAction* showMovementPane;
   QAction* showRegionsPane;
+  QAction* showGridsPane;
+  QAction* showEvaluatePane;
   QAction* resetZoom;
   // Movement pane
   QAction* deleteDot;
@@ -51,6 +54,12 @@ class WorkbenchActions : public QObject {
   QAction* brushSmaller;
   QAction* brushLarger;
   QAction* copyPreviousMask;
+  QAction* carryMask;
+  QAction* startFromGrid;
+  // Guidance and jobs
+  QAction* nextDue;
+  QAction* detectMovement;
+  QAction* cancelJobs;
 
   QList<QAction*> all() const;
   QList<QAction*> movementActions() const;

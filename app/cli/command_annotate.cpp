@@ -4,6 +4,7 @@
 #include <chrono>
 #include <csignal>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -11,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "appearance/appearance_annotation.h"
+#include "appearance/appearance_model.h"
 #include "commands.h"
 #include "interrupt_guard.h"
 #include "drive/atomic_file.h"
@@ -23,17 +26,38 @@ namespace digihead::cli {
 
 namespace {
 
+// "A:B" → [A, B); an empty end is open.
+std::pair<int, int> parseFrameRange(const std::string& text) {
+  const auto colon = text.find(':');
+  auto number = [&](const std::string& part, int empty) {
+    if (part.empty()) return empty;
+    std::size_t n = 0;
+    int v = 0;
+    try {
+      v = std::stoi(part, &n);
+    } catch (const std::exception&) {
+      n = 0;
+    }
+    if (n != part.size()) throw std::invalid_argument("--range '" + text + "' is not A:B (frame numbers)");
+    return v;
+  };
+  if (colon == std::string::npos) throw std::invalid_argument("--range '" + text + "' is not A:B (half-open)");
+  const int a = number(text.substr(0, colon), std::numeric_limits<int>::min());
+  const int b = number(text.substr(colon + 1), std::numeric_limits<int>::max());
+  if (b <= a) throw std::invalid_argument("--range '" + text + "' is empty (B must be greater than A)");
+  return {a, b};
+}
 
 }  // namespace
 
 void addAnnotateCommand(CLI::App& app) {
   struct Options {
-    std::string drive, pgrids, out, classes = "klt", trainClasses = "klt", mode = "shrink";
+    std::string drive, pgrids, out, classes = "klt", trainClasses = "klt", mode = "shrink", range, annotator = "grid", model;
     std::vector<std::string> train;
     int cell = 5, workers = 0;
     double threshold = 0.9, subsample = 1.0;
     std::uint64_t seed = 1;
-    bool confidence = false, overlay = false, json = false, quiet = false;
+    bool confidence = false, overlay = false, json = false, quiet = false, strict = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("annotate", "Auto-annotate every frame of a drive with Probability Grids (thesis 5.2)");
@@ -48,17 +72,33 @@ void addAnnotateCommand(CLI::App& app) {
                   "With --train: class of a training frame without a hand dot (detector, truth or CSV)")
       ->capture_default_str();
   cmd->add_option("--grid-mode", opt->mode, "With --train: thesis, single or shrink")->capture_default_str();
-  cmd->add_option("--cell", opt->cell, "Cell size in pixels")->capture_default_str();
+  cmd->add_option("--annotator", opt->annotator,
+                  "grid (Probability Grids), classifier or combined (an appearance model from train-appearance)")
+      ->capture_default_str();
+  cmd->add_option("--model", opt->model, "With --annotator classifier|combined: the model file");
+  cmd->add_option("--cell", opt->cell, "Cell size in pixels (1-255)")->capture_default_str();
   cmd->add_option("--threshold", opt->threshold, "Threshold T in [0.5, 1)")->capture_default_str();
-  cmd->add_option("--subsample", opt->subsample, "With --train: per-class sub-sample rate")->capture_default_str();
+  cmd->add_option("--subsample", opt->subsample, "With --train: per-class sub-sample rate in (0, 1]")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "With --train: sub-sample seed")->capture_default_str();
   cmd->add_option("--out", opt->out, "Output folder (gets regions/NNNNNN.png)")->required();
   cmd->add_flag("--confidence", opt->confidence, "Also write confidence/NNNNNN.png (grid value × 255)");
   cmd->add_flag("--overlay", opt->overlay, "Also write overlay/NNNNNN.jpg previews");
   cmd->add_option("--workers", opt->workers, "Threads (0 = all cores)");
+  cmd->add_option("--range", opt->range,
+                  "Only frames A..B-1 (half-open A:B, either end may be empty): shards that tile a drive give exactly "
+                  "the files of one run");
   cmd->add_flag("--json", opt->json, "Progress as JSON lines and the summary as JSON on stdout");
   cmd->add_flag("--quiet", opt->quiet, "No progress on stderr");
+  cmd->add_flag("--strict", opt->strict,
+                "A frame that cannot be decoded is fatal (default: it is reported, its movement and preview are skipped, "
+                "and it gets the Center grid)");
   cmd->callback([opt] {
+    // Checked before any work, naming the option (exit 1 like every other error).
+    if (!(opt->threshold >= 0.5 && opt->threshold < 1))
+      throw std::invalid_argument("--threshold " + std::to_string(opt->threshold) + " is outside [0.5, 1)");
+    if (opt->cell < 1 || opt->cell > 255) throw std::invalid_argument("--cell must be 1 to 255 pixels");
+    if (!(opt->subsample > 0 && opt->subsample <= 1)) throw std::invalid_argument("--subsample must be in (0, 1]");
+    if (opt->workers < 0) throw std::invalid_argument("--workers must be 0 (all cores) or more");
     const auto t0 = std::chrono::steady_clock::now();
     const Drive drive = Drive::open(opt->drive);
     std::stop_source stopper;
@@ -105,6 +145,43 @@ void addAnnotateCommand(CLI::App& app) {
       return job;
     };
 
+    const Annotator annotator = annotatorFromName(opt->annotator);
+    if (annotator != Annotator::Grid) {
+      if (opt->model.empty()) throw std::invalid_argument("--annotator " + opt->annotator + " needs --model FILE (from train-appearance)");
+      if (!opt->pgrids.empty() || !opt->train.empty())
+        throw std::invalid_argument("--annotator " + opt->annotator + " takes --model, not --pgrids or --train");
+      if (!opt->range.empty()) throw std::invalid_argument("--range works with --annotator grid only");
+      const AppearanceModel model = AppearanceModel::load(opt->model);
+      UnreadableFrames unreadable(opt->strict ? UnreadableFramePolicy::Fail : UnreadableFramePolicy::Skip);
+      const FrameShifts shifts = loadShifts(drive, opt->classes, {}, makeJob("movement"), &unreadable);
+      if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
+      AppearanceDriveOptions ao;
+      ao.threshold = opt->threshold;
+      ao.annotator = annotator;
+      ao.confidence = opt->confidence;
+      ao.overlay = opt->overlay;
+      ao.workers = opt->workers;
+      const AppearanceDriveResult r = annotateDriveWithAppearance(drive, model, shifts, opt->out, ao, makeJob("annotate"));
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const nlohmann::json summary{{"drive", drive.name()},
+                                   {"frames", r.frames},
+                                   {"frames_without_class", r.framesWithoutClass},
+                                   {"classes_from", opt->classes},
+                                   {"annotator", opt->annotator},
+                                   {"model", opt->model},
+                                   {"threshold", opt->threshold},
+                                   {"annotate_seconds", r.seconds},
+                                   {"total_seconds", seconds},
+                                   {"frames_per_second", r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0}};
+      writeFileAtomically(std::filesystem::path(opt->out) / "annotate.json", summary.dump(2) + "\n");
+      if (opt->json) std::cout << summary.dump() << "\n";
+      else
+        std::cout << "annotated " << r.frames << " frames of " << drive.name() << " with the " << opt->annotator << " into "
+                  << opt->out << "/regions; " << static_cast<long long>(r.seconds > 0 ? r.frames / r.seconds : 0)
+                  << " frames/s, " << seconds << " s in all\n";
+      return;
+    }
+
     PGridSet set;
     nlohmann::json training;
     if (!opt->pgrids.empty()) {
@@ -128,8 +205,19 @@ void addAnnotateCommand(CLI::App& app) {
       training = {{"frames", r.framesUsed}, {"frames_without_class", r.framesWithoutClass}, {"mode", opt->mode},
                   {"shrink_frames", set.shrinkFrames()}};
     }
-    const FrameShifts shifts = loadShifts(drive, opt->classes, {}, makeJob("movement"));
     DriveAnnotationOptions ao;
+    std::vector<int> rangeFrames;  // empty = the whole drive
+    if (!opt->range.empty()) {
+      const auto [a, b] = parseFrameRange(opt->range);
+      ao.rangeBegin = a;
+      ao.rangeEnd = b;
+      for (int f : drive.openFrames()->presentFrames())
+        if (f >= a && f < b) rangeFrames.push_back(f);
+      if (rangeFrames.empty()) throw std::invalid_argument("--range " + opt->range + " holds none of the drive's frames");
+    }
+    UnreadableFrames unreadable(opt->strict ? UnreadableFramePolicy::Fail : UnreadableFramePolicy::Skip);
+    const FrameShifts shifts = loadShifts(drive, opt->classes, rangeFrames, makeJob("movement"), &unreadable);
+    ao.unreadable = &unreadable;
     ao.cell = opt->cell;
     ao.threshold = opt->threshold;
     ao.confidence = opt->confidence;
@@ -152,7 +240,15 @@ void addAnnotateCommand(CLI::App& app) {
                            {"total_seconds", seconds},
                            {"frames_per_second", r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0}};
     if (!training.is_null()) summary["training"] = training;
-    writeFileAtomically(std::filesystem::path(opt->out) / "annotate.json", summary.dump(2) + "\n");
+    if (!opt->range.empty()) summary["range"] = opt->range;
+    nlohmann::json skipped = nlohmann::json::array();
+    for (const auto& f : unreadable.skipped()) skipped.push_back({{"frame", f.frame}, {"file", f.file}, {"reason", f.reason}});
+    summary["skipped_frames"] = skipped;
+    if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
+    // Shards write side by side into one folder: each its own summary.
+    const std::string summaryName =
+        opt->range.empty() ? "annotate.json" : "annotate-" + std::to_string(ao.rangeBegin) + "-" + std::to_string(ao.rangeEnd) + ".json";
+    writeFileAtomically(std::filesystem::path(opt->out) / summaryName, summary.dump(2) + "\n");
     if (opt->json) std::cout << summary.dump() << "\n";
     else
       std::cout << "annotated " << r.frames << " frames of " << drive.name() << " into " << opt->out << "/regions ("

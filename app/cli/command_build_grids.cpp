@@ -1,4 +1,5 @@
 // digihead-cli build-grids: Probability Grids from hand annotations (thesis 5.1).
+#include <stdexcept>
 #include <iostream>
 #include <memory>
 
@@ -36,6 +37,8 @@ void addBuildGridsCommand(CLI::App& app) {
   cmd->add_option("--render", opt->render, "Write one PNG per class (red 0, purple 0.5, blue 1) into this folder");
   cmd->add_flag("--json", opt->json, "Summary as JSON on stdout");
   cmd->callback([opt] {
+    if (opt->cell < 1 || opt->cell > 255) throw std::invalid_argument("--cell must be 1 to 255");
+    if (!(opt->subsample > 0 && opt->subsample <= 1)) throw std::invalid_argument("--subsample must be in (0, 1]");
     std::vector<GridTrainingDrive> drives;
     for (const std::string& t : opt->drives) {
       const Drive d = Drive::open(t);

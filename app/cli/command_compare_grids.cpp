@@ -1,4 +1,5 @@
 // digihead-cli compare-grids: where two grid sets disagree (thesis Figures 53-54).
+#include <stdexcept>
 #include <iostream>
 #include <memory>
 
@@ -8,6 +9,7 @@
 #include "commands.h"
 #include "drive/atomic_file.h"
 #include "eval/region_evaluation.h"
+#include "pgrid/grid_comparison.h"
 #include "pgrid/pgrid_set.h"
 
 namespace digihead::cli {
@@ -30,27 +32,16 @@ void addCompareGridsCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Image to write (PNG)")->required();
   cmd->add_flag("--json", opt->json, "Result as JSON on stdout");
   cmd->callback([opt] {
+    if (!(opt->threshold >= 0.5 && opt->threshold < 1)) throw std::invalid_argument("--threshold must be in [0.5, 1)");
+    if (opt->cell < 1 || opt->cell > 255) throw std::invalid_argument("--cell must be 1 to 255");
+    if (!(opt->roiTop >= 0 && opt->roiTop < 1)) throw std::invalid_argument("--roi-top must be in [0, 1)");
     const PGridSet a = PGridSet::load(opt->a), b = PGridSet::load(opt->b);
-    if (a.size() != b.size()) throw std::invalid_argument("the grid sets differ in size");
     const MovementClass c = a.classifier().fromName(opt->cls);
-    const CellLayout layout{a.size(), opt->cell};
-    const ThresholdRule rule(opt->threshold);
-    const cv::Mat la = expandCells(classifyCells(a.effectiveCells(c, opt->cell), layout, rule, GridWeights{}), layout);
-    const cv::Mat lb = expandCells(classifyCells(b.effectiveCells(c, opt->cell), layout, rule, GridWeights{}), layout);
-    // Colours after Figure 53: A's safe area blue, B's aqua, both grey-blue;
-    // purple where one says safe and the other unsafe (classified differently).
-    cv::Mat img(a.size(), CV_8UC3, cv::Scalar(40, 40, 40));
-    img.setTo(cv::Scalar(255, 0, 0), (la == 1) & (lb != 1));
-    img.setTo(cv::Scalar(255, 255, 0), (lb == 1) & (la != 1));
-    img.setTo(cv::Scalar(200, 150, 150), (la == 1) & (lb == 1));
-    img.setTo(cv::Scalar(255, 0, 255), ((la == 1) & (lb == 2)) | ((la == 2) & (lb == 1)));
     RegionOfInterest roi;
     roi.top = opt->roiTop;
-    const cv::Rect r = roi.rect(a.size());
-    const cv::Mat ra = la(r), rb = lb(r);
-    const double differ = static_cast<double>(cv::countNonZero(ra != rb)) / static_cast<double>(r.area());
-    const double conflict = static_cast<double>(cv::countNonZero(((ra == 1) & (rb == 2)) | ((ra == 2) & (rb == 1)))) /
-                            static_cast<double>(r.area());
+    const GridComparison cmp = compareGrids(a, b, c, opt->cell, opt->threshold, roi);
+    const double differ = cmp.differ, conflict = cmp.conflict;
+    const cv::Mat& img = cmp.image;
     std::vector<unsigned char> png;
     cv::imencode(".png", img, png);
     writeFileAtomically(opt->out, png);

@@ -6,12 +6,15 @@
 #include <thread>
 #include <memory>
 #include <stdexcept>
+#include <stop_token>
 
 #include <nlohmann/json.hpp>
 
 #include "accel/accel_drive_methods.h"
 #include "commands.h"
 #include "drive/drive.h"
+#include "drive/unreadable_frames.h"
+#include "interrupt_guard.h"
 #include "drive/number_format.h"
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
@@ -31,8 +34,13 @@ FrameRange parseRange(const std::string& text) {
   auto num = [&](const std::string& s) -> std::optional<int> {
     if (s.empty()) return std::nullopt;
     std::size_t used = 0;
-    const int v = std::stoi(s, &used);
-    if (used != s.size()) throw std::invalid_argument("--range: '" + s + "' is not a frame number");
+    int v = 0;
+    try {
+      v = std::stoi(s, &used);
+    } catch (const std::logic_error&) {  // std::stoi says only "stoi"
+      used = 0;
+    }
+    if (used == 0 || used != s.size()) throw std::invalid_argument("--range: '" + s + "' is not a frame number");
     return v;
   };
   r.first = num(text.substr(0, colon));
@@ -58,7 +66,8 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
     for (int w = 0; w < workers; ++w)
       pool.emplace_back([&] {
         const auto reader = source->clone();
-        for (std::size_t i = next++; i < frames.size(); i = next++) reader->read(frames[i], mode);
+        for (std::size_t i = next++; i < frames.size(); i = next++)
+          o.unreadable ? o.unreadable->read(*reader, frames[i], mode) : reader->read(frames[i], mode);
       });
     for (auto& t : pool) t.join();
   }
@@ -90,7 +99,7 @@ void addDetectCommand(CLI::App& app) {
   struct Options {
     std::string drive, method = "klt", out, range, model;
     int lag = 0, workers = 0;
-    bool json = false, bench = false;
+    bool json = false, bench = false, strict = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("detect", "Detect the movement of every frame visually (thesis 4.6)");
@@ -103,22 +112,59 @@ void addDetectCommand(CLI::App& app) {
   cmd->add_option("--lag", opt->lag, "Frames between the pair (default: the drive's movement_lag)");
   cmd->add_option("--workers", opt->workers, "Threads (default: all cores)");
   cmd->add_flag("--json", opt->json, "Machine-readable output on stdout");
+  cmd->add_flag("--strict", opt->strict,
+                "A frame that cannot be decoded is fatal (default: it is reported on stderr and skipped)");
   cmd->add_flag("--bench", opt->bench,
                 "Print the speed (frame pairs/s, decoding included) beside the decode-only rate of the same frames");
   cmd->callback([opt] {
+    // Ctrl-C stops the job between frames; nothing is written then (the output
+    // file is written once, atomically, at the end).
+    std::stop_source stopper;
+    const InterruptGuard interrupt;
+    std::atomic<bool> finished{false};
+    std::thread watcher([&] {
+      while (!finished) {
+        if (interrupt.interrupted()) stopper.request_stop();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    struct JoinWatcher {
+      std::atomic<bool>& finished;
+      std::thread& watcher;
+      ~JoinWatcher() {
+        finished = true;
+        watcher.join();
+      }
+    } joinWatcher{finished, watcher};
+    if (opt->lag < 0) throw std::invalid_argument("--lag must be at least 1 (0 = the drive's movement_lag)");
+    if (opt->workers < 0) throw std::invalid_argument("--workers must be at least 1 (0 = all cores)");
     const Drive drive = Drive::open(opt->drive);
+    {
+      const auto source = drive.openFrames();
+      const int lag = opt->lag > 0 ? opt->lag : drive.movementLag();
+      const long long span = static_cast<long long>(source->lastFrame()) - source->firstFrame();
+      if (lag > span)
+        throw std::invalid_argument("--lag " + std::to_string(lag) + " is longer than the drive (frames " +
+                                    std::to_string(source->firstFrame()) + " to " + std::to_string(source->lastFrame()) +
+                                    "): no frame would have a partner");
+    }
+    UnreadableFrames unreadable(opt->strict ? UnreadableFramePolicy::Fail : UnreadableFramePolicy::Skip);
     DriveDetectionOptions o;
     o.lag = opt->lag;
     o.workers = opt->workers;
+    o.unreadable = &unreadable;
     if (opt->bench) {
       runBenchmark(drive, opt->method, o, parseRange(opt->range), opt->json);
       return;
     }
+    JobControl job;
+    job.stop = stopper.get_token();
     AccelMethodOptions accel = accelMethodOptions(opt->model);
     accel.visual = o;
     const auto estimates = isAccelMethod(opt->method)
-                               ? accelMethodEstimates(drive, opt->method, parseRange(opt->range), accel, JobControl{})
-                               : detectDriveMovement(drive, opt->method, o, parseRange(opt->range), JobControl{});
+                               ? accelMethodEstimates(drive, opt->method, parseRange(opt->range), accel, job)
+                               : detectDriveMovement(drive, opt->method, o, parseRange(opt->range), job);
+    if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
     const int width = drive.openFrames()->frameSize().width;
     const MovementClassifier classifier;
     if (!opt->out.empty()) writeDetections(opt->out, estimates, width, classifier);
@@ -138,11 +184,15 @@ void addDetectCommand(CLI::App& app) {
         }
         rows.push_back(r);
       }
+      nlohmann::json skipped = nlohmann::json::array();
+      for (const auto& f : unreadable.skipped())
+        skipped.push_back({{"frame", f.frame}, {"file", f.file}, {"reason", f.reason}});
       const nlohmann::json j = {{"drive", drive.name()},
                                 {"method", opt->method},
                                 {"lag", opt->lag > 0 ? opt->lag : drive.movementLag()},
                                 {"width", width},
-                                {"frames", rows}};
+                                {"frames", rows},
+                                {"skipped_frames", skipped}};
       std::cout << j.dump(2) << "\n";
     } else if (opt->out.empty()) {
       std::cout << formatDetections(estimates, width, classifier);

@@ -12,6 +12,7 @@
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
 #include "eval/sweep.h"
+#include "eval/sweep_drives.h"
 #include "pgrid/class_source.h"
 
 namespace digihead::cli {
@@ -91,21 +92,16 @@ void addSweepCommand(CLI::App& app) {
       while (std::getline(in, m, ',')) so.modes.push_back(gridModeFromName(m));
     }
     if (opt->gold != "annotations" && opt->gold != "truth") throw std::invalid_argument("--gold must be annotations or truth");
+    SweepSources sources;
+    sources.trainMasks = opt->trainMasks;
+    sources.trainClasses = opt->trainClasses;
+    sources.gold = opt->gold;
+    sources.testFrames = opt->testFrames;
+    sources.testClasses = opt->testClasses;
     std::vector<SweepTrainDrive> train;
-    for (const std::string& t : opt->train) {
-      const Drive d = Drive::open(t);
-      const std::filesystem::path masks = opt->trainMasks == "truth" ? d.truthDir() : d.annotationsDir();
-      const std::vector<int> frames = AnnotationStore(masks).maskFrames();
-      train.push_back({d.dir(), masks, loadShifts(d, "annotations", frames), loadShifts(d, opt->trainClasses, frames)});
-    }
+    for (const std::string& t : opt->train) train.push_back(sweepTrainDrive(Drive::open(t), sources));
     std::vector<SweepTestDrive> test;
-    for (const std::string& t : opt->test) {
-      const Drive d = Drive::open(t);
-      const std::vector<int> frames = AnnotationStore(d.annotationsDir()).maskFrames();
-      const std::filesystem::path gold = opt->gold == "truth" ? d.truthDir() : d.annotationsDir();
-      const std::filesystem::path from = opt->testFrames == "all" ? gold : d.annotationsDir();
-      test.push_back({d.dir(), from, gold, loadShifts(d, opt->testClasses, AnnotationStore(from).maskFrames()), {}});
-    }
+    for (const std::string& t : opt->test) test.push_back(sweepTestDrive(Drive::open(t), sources));
     const auto t0 = std::chrono::steady_clock::now();
     const SweepData data = SweepData::load(train, test, so);
     const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -11,6 +11,8 @@ void addInfoCommand(CLI::App& app);
 void addBuildGridsCommand(CLI::App& app);
 void addAnnotateCommand(CLI::App& app);
 void addSweepCommand(CLI::App& app);
+void addEvaluateGridsCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
 void addCompareGridsCommand(CLI::App& app);
 void addSynthCommand(CLI::App& app);
 void addDetectCommand(CLI::App& app);
@@ -19,5 +21,7 @@ void addTrainAccelCommand(CLI::App& app);
 void addEvaluateFusionCommand(CLI::App& app);
 void addRecordCommand(CLI::App& app);
 void addImportCommand(CLI::App& app);
+void addTrainAppearanceCommand(CLI::App& app);
+void addEvaluateAppearanceCommand(CLI::App& app);
 
 }  // namespace digihead::cli

@@ -3,9 +3,11 @@
 
 #include "commands.h"
 #include "common/error.h"
+#include "common/image_allocator.h"
 #include "common/progress.h"
 
 int main(int argc, char** argv) {
+  digihead::tuneAllocatorForImages();
   CLI::App app{"DigiHead Workbench batch tool: annotate driving video by demonstration"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "digihead-cli 0.1.0");
@@ -13,6 +15,8 @@ int main(int argc, char** argv) {
   digihead::cli::addBuildGridsCommand(app);
   digihead::cli::addAnnotateCommand(app);
   digihead::cli::addSweepCommand(app);
+  digihead::cli::addEvaluateGridsCommand(app);
+  digihead::cli::addBenchCommand(app);
   digihead::cli::addCompareGridsCommand(app);
   digihead::cli::addSynthCommand(app);
   digihead::cli::addDetectCommand(app);
@@ -21,6 +25,8 @@ int main(int argc, char** argv) {
   digihead::cli::addEvaluateFusionCommand(app);
   digihead::cli::addRecordCommand(app);
   digihead::cli::addImportCommand(app);
+  digihead::cli::addTrainAppearanceCommand(app);
+  digihead::cli::addEvaluateAppearanceCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,17 +1,25 @@
 // digihead: the workbench GUI.
 //   digihead [DRIVE]                         open the workbench (on DRIVE)
-//   digihead --grab-panes DIR [--frame N] DRIVE
+//   digihead --grab-panes DIR [--frame N] [--grab-sources truth] DRIVE [DRIVE2]
 //                                            save a PNG of each pane into DIR and exit
-//                                            (runs headless with QT_QPA_PLATFORM=offscreen)
+//                                            (runs headless with QT_QPA_PLATFORM=offscreen);
+//                                            movement is detected, grids built and the
+//                                            evaluation loaded first (DRIVE2: the second
+//                                            drive of the grid comparison), so every pane has content
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QTextStream>
+#include <QThread>
 #include <QTimer>
 
+#include "common/image_allocator.h"
+#include "evaluate_pane.h"
+#include "grids_pane.h"
 #include "job_runner.h"
 #include "main_window.h"
 
 int main(int argc, char** argv) {
+  digihead::tuneAllocatorForImages();
   QApplication app(argc, argv);
   QApplication::setApplicationName("DigiHead Workbench");
   QApplication::setOrganizationName("DigiHead");
@@ -22,7 +30,11 @@ int main(int argc, char** argv) {
   const QCommandLineOption grab("grab-panes", "Save a screenshot of each pane into <dir> and exit.", "dir");
   const QCommandLineOption frame("frame", "Frame to show (with --grab-panes).", "n");
   const QCommandLineOption size("size", "Window size WxH for --grab-panes (default 1400x900).", "WxH", "1400x900");
-  parser.addOptions({grab, frame, size});
+  const QCommandLineOption sources("grab-sources",
+                                   "Masks and classes the grids and the evaluation use for --grab-panes: annotations "
+                                   "(hand) or truth (synthetic drives).",
+                                   "annotations|truth", "annotations");
+  parser.addOptions({grab, frame, size, sources});
   parser.process(app);
   const QStringList args = parser.positionalArguments();
 
@@ -41,7 +53,29 @@ int main(int argc, char** argv) {
       return 1;
     }
     window.jobs()->waitForAll();  // the accelerometer loads in the background
+    // Fill every pane: detection (timeline strip, suggestions), grids, evaluation.
+    digihead::SweepSources src;
+    if (parser.value(sources) == "truth") {
+      src.trainMasks = src.gold = "truth";
+      src.trainClasses = src.testClasses = "truth";
+      src.testFrames = "all";
+    } else {
+      src.trainClasses = src.testClasses = "annotations";
+    }
+    window.detectMovement();
+    window.gridsPane()->setSources(src);
+    window.gridsPane()->buildFromDrive(args.first());
+    if (args.size() > 1) window.gridsPane()->buildFromDrive(args.at(1), true);
+    window.evaluatePane()->setSources(src);
+    window.evaluatePane()->load();
+    window.jobs()->waitForAll();
+    // The evaluation's first draws are summed on a thread of the pane's own.
+    for (int i = 0; i < 500 && !window.evaluatePane()->isUpToDate(); ++i) {
+      QApplication::processEvents(QEventLoop::AllEvents, 20);
+      QThread::msleep(5);
+    }
     if (parser.isSet(frame)) window.showFrame(parser.value(frame).toInt());
+    window.waitForFrame();
     QApplication::processEvents();
     const QStringList files = window.grabPanes(parser.value(grab));
     QTextStream out(stdout);

@@ -171,6 +171,7 @@ AccelModel AccelModel::fromJson(const nlohmann::json& j, const std::string& name
     m.m_o.classes.bandsPerSide = c.at("bands_per_side").get<int>();
     m.m_o.classes.referenceWidth = c.at("reference_width").get<double>();
     (void)MovementClassifier(m.m_o.classes);
+    if (m.m_o.classes.bandsPerSide > 64) throw std::invalid_argument("bands_per_side must be 1 to 64");
     if (m.m_o.features.smoothWindow < 0 || m.m_o.features.blockSize < 1) throw std::invalid_argument("bad feature options");
   } catch (const std::exception& e) {
     throw fail("learner/features/classes", e.what());
@@ -186,6 +187,9 @@ AccelModel AccelModel::fromJson(const nlohmann::json& j, const std::string& name
       m.m_o.leastSquares.ridge = j["least_squares"].value("ridge", 0.0);
     } else {
       m.m_tree = DecisionTreeModel::deserialise(j.at("tree").at("opencv_yaml").get<std::string>());
+      if (m.m_tree->featureCount() != static_cast<int>(features.count()))
+        throw std::invalid_argument("decision tree: feature_count " + std::to_string(m.m_tree->featureCount()) +
+                                    " differs from the model's " + std::to_string(features.count()) + " features");
       m.m_o.tree = m.m_tree->options();
     }
   } catch (const std::exception& e) {
@@ -205,6 +209,9 @@ AccelModel AccelModel::load(const std::filesystem::path& path) {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path.string(), "byte " + std::to_string(e.byte), std::string("not valid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // The parser also throws out_of_range, e.g. for a number like 1e999.
+    throw InputError(path.string(), "", std::string("not valid JSON: ") + e.what());
   }
   return fromJson(j, path.string());
 }

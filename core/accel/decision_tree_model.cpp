@@ -44,6 +44,9 @@ DecisionTreeModel DecisionTreeModel::fit(const Eigen::MatrixXd& x, const std::ve
 }
 
 MovementClass DecisionTreeModel::predict(std::span<const double> row) const {
+  if (row.size() < static_cast<std::size_t>(m_featureCount))
+    throw std::invalid_argument("decision tree: a row of " + std::to_string(row.size()) + " features, the tree needs " +
+                                std::to_string(m_featureCount));
   cv::Mat sample(1, m_featureCount, CV_32F);
   for (int c = 0; c < m_featureCount; ++c) sample.at<float>(c) = static_cast<float>(row[static_cast<std::size_t>(c)]);
   return static_cast<MovementClass>(std::lround(m_tree->predict(sample)));

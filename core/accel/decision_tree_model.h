@@ -36,6 +36,8 @@ class DecisionTreeModel {
   /// @throws std::invalid_argument if `text` is not a trained tree
   static DecisionTreeModel deserialise(const std::string& text);
   const Options& options() const { return m_o; }
+  /// Features per row the tree was trained on (predict() needs at least these).
+  int featureCount() const { return m_featureCount; }
 
  private:
   Options m_o;

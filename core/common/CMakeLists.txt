@@ -1,3 +1,4 @@
 target_sources(digihead_core PRIVATE
   error.cpp
+  image_allocator.cpp
 )

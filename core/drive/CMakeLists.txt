@@ -4,8 +4,11 @@ target_sources(digihead_core PRIVATE
   atomic_file.cpp
   csv_table.cpp
   drive.cpp
+  drive_lock.cpp
   drive_summary.cpp
   frame_cache.cpp
   frame_source.cpp
   number_format.cpp
+  png_header.cpp
+  unreadable_frames.cpp
 )

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -11,10 +12,21 @@
 #include "drive/atomic_file.h"
 #include "drive/csv_table.h"
 #include "drive/number_format.h"
+#include "drive/png_header.h"
 
 namespace fs = std::filesystem;
 
 namespace digihead {
+namespace {
+
+// A folder for output; failure is an OutputError naming it (not a bare filesystem_error).
+void createFolder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw OutputError(dir.string(), "cannot create the folder: " + ec.message());
+}
+
+}  // namespace
 
 // ------------------------------------------------------------ movement dots
 
@@ -85,7 +97,24 @@ void validateRegionMask(const cv::Mat& mask, const std::string& name) {
 
 cv::Mat readRegionMask(const fs::path& path, cv::Size expected) {
   const std::string p = path.string();
-  cv::Mat m = cv::imread(p, cv::IMREAD_UNCHANGED);
+  std::vector<unsigned char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : 0;
+    if (size > 0) {
+      bytes.resize(static_cast<std::size_t>(size));
+      in.seekg(0);
+      if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) bytes.clear();
+    }
+  }
+  // Masks are PNG (docs/formats.md): anything else is refused before a decoder
+  // sees it, and so is a header of the wrong size (it may claim gigapixels).
+  const std::optional<cv::Size> header = pngImageSize(bytes);
+  if (!header) throw InputError(p, "", "cannot decode region mask (missing, corrupt or truncated PNG)");
+  if (expected.area() > 0 && *header != expected)
+    throw InputError(p, "", "mask is " + std::to_string(header->width) + "x" + std::to_string(header->height) +
+                                " but the frames are " + std::to_string(expected.width) + "x" + std::to_string(expected.height));
+  cv::Mat m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw InputError(p, "", "cannot decode region mask (missing, corrupt or truncated PNG)");
   if (m.depth() != CV_8U || m.channels() != 1)
     throw InputError(p, "", "a region mask must be 8-bit single-channel, found " + std::to_string(m.channels()) +
@@ -103,12 +132,12 @@ cv::Mat readRegionMask(const fs::path& path, cv::Size expected) {
   return m;
 }
 
-void writeRegionMask(const fs::path& path, const cv::Mat& mask, int pngCompression) {
+void writeRegionMask(const fs::path& path, const cv::Mat& mask, int pngCompression, WriteDurability durability) {
   validateRegionMask(mask, path.string());
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", mask, buf, {cv::IMWRITE_PNG_COMPRESSION, pngCompression}))
     throw OutputError(path.string(), "PNG encoding failed");
-  writeFileAtomically(path, buf);
+  writeFileAtomically(path, buf, durability);
 }
 
 // ------------------------------------------------------------ store
@@ -130,7 +159,7 @@ MovementDots AnnotationStore::readMovement(std::optional<cv::Size> frameSize) co
 }
 
 void AnnotationStore::writeMovement(const MovementDots& dots) const {
-  fs::create_directories(m_root);
+  createFolder(m_root);
   dots.write(movementPath());
 }
 
@@ -153,9 +182,9 @@ std::vector<int> AnnotationStore::maskFrames() const {
 
 cv::Mat AnnotationStore::readMask(int frame, cv::Size expected) const { return readRegionMask(maskPath(frame), expected); }
 
-void AnnotationStore::writeMask(int frame, const cv::Mat& mask, int pngCompression) const {
-  fs::create_directories(regionsDir());
-  writeRegionMask(maskPath(frame), mask, pngCompression);
+void AnnotationStore::writeMask(int frame, const cv::Mat& mask, int pngCompression, WriteDurability durability) const {
+  createFolder(regionsDir());
+  writeRegionMask(maskPath(frame), mask, pngCompression, durability);
 }
 
 }  // namespace digihead

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "drive/atomic_file.h"
+
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -49,7 +51,8 @@ class MovementDots {
 /// @throws InputError naming the file (and the first bad pixel)
 cv::Mat readRegionMask(const std::filesystem::path& path, cv::Size expected = {});
 /// Checks the values and writes a PNG atomically.
-void writeRegionMask(const std::filesystem::path& path, const cv::Mat& mask, int pngCompression = 3);
+void writeRegionMask(const std::filesystem::path& path, const cv::Mat& mask, int pngCompression = 3,
+                     WriteDurability durability = WriteDurability::Durable);
 /// Throws std::invalid_argument if `mask` is not CV_8UC1 with values ≤ 2.
 void validateRegionMask(const cv::Mat& mask, const std::string& name);
 
@@ -73,7 +76,8 @@ class AnnotationStore {
   /// Frame numbers with a region mask, ascending (names that are not NNNNNN.png are ignored).
   std::vector<int> maskFrames() const;
   cv::Mat readMask(int frame, cv::Size expected = {}) const;
-  void writeMask(int frame, const cv::Mat& mask, int pngCompression = 3) const;
+  void writeMask(int frame, const cv::Mat& mask, int pngCompression = 3,
+                 WriteDurability durability = WriteDurability::Durable) const;
 
  private:
   std::filesystem::path m_root;

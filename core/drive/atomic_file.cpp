@@ -29,7 +29,9 @@ std::string temporaryName(const std::filesystem::path& path) {
 
 void setAtomicWriteFaultAfterBytes(long long bytes) { g_faultAfterBytes = bytes; }
 
-void writeFileAtomically(const std::filesystem::path& path, std::span<const unsigned char> bytes) {
+void writeFileAtomically(const std::filesystem::path& path, std::span<const unsigned char> bytes,
+                         WriteDurability durability) {
+  const bool durable = durability == WriteDurability::Durable;
   std::filesystem::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
   const std::filesystem::path tmp = dir / temporaryName(path);
@@ -58,7 +60,7 @@ void writeFileAtomically(const std::filesystem::path& path, std::span<const unsi
     }
     written += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) abandon("fsync failed", errno);
+  if (durable && ::fsync(fd) != 0) abandon("fsync failed", errno);
   if (::close(fd) != 0) {
     ::unlink(tmp.c_str());
     fail(path, "close failed", errno);
@@ -68,6 +70,7 @@ void writeFileAtomically(const std::filesystem::path& path, std::span<const unsi
     ::unlink(tmp.c_str());
     fail(path, "rename failed", err);
   }
+  if (!durable) return;
   // Make the rename itself durable.
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
@@ -76,8 +79,18 @@ void writeFileAtomically(const std::filesystem::path& path, std::span<const unsi
   }
 }
 
-void writeFileAtomically(const std::filesystem::path& path, std::string_view text) {
-  writeFileAtomically(path, std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+void writeFileAtomically(const std::filesystem::path& path, std::string_view text, WriteDurability durability) {
+  writeFileAtomically(path, std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(text.data()), text.size()),
+                      durability);
+}
+
+void syncOutputs(const std::filesystem::path& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail(folder, "cannot open the folder to flush it", errno);
+  const int rc = ::syncfs(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) fail(folder, "flushing the written files failed", err);
 }
 
 }  // namespace digihead

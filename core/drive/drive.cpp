@@ -36,6 +36,9 @@ Drive Drive::open(const fs::path& dir) {
     const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
     throw InputError(file, "line " + std::to_string(line), std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {
+    // The parser also throws out_of_range, e.g. for a number like 1e999.
+    throw InputError(file, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(file, "", "top level must be a JSON object");
 

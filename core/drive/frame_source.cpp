@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <fstream>
+#include <limits>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -13,6 +15,13 @@
 namespace fs = std::filesystem;
 
 namespace digihead {
+namespace {
+// VideoSource::m_next when the capture's position is unknown (after a failure).
+constexpr int kUnknownPosition = std::numeric_limits<int>::min();
+}  // namespace
+
+UnreadableFrameError::UnreadableFrameError(std::string file, int frame, const std::string& what)
+    : InputError(std::move(file), "frame " + std::to_string(frame), what), m_frame(frame) {}
 
 bool FrameSource::has(int frame) const {
   if (frame < m_first || frame > m_last) return false;
@@ -37,7 +46,7 @@ std::vector<int> FrameSource::presentFrames() const {
 void FrameSource::checkSize(const cv::Mat& m, int frame, FrameMode mode) const {
   const cv::Size expect = mode == FrameMode::GrayHalf ? cv::Size((m_size.width + 1) / 2, (m_size.height + 1) / 2) : m_size;
   if (m.size() != expect)
-    throw InputError(describe(frame), "frame " + std::to_string(frame),
+    throw UnreadableFrameError(describe(frame), frame,
                      "size " + std::to_string(m.cols) + "x" + std::to_string(m.rows) + " differs from the drive's " +
                          std::to_string(expect.width) + "x" + std::to_string(expect.height));
 }
@@ -81,6 +90,8 @@ ImageSequenceSource::ImageSequenceSource(fs::path driveDir, std::string pattern)
   while (i < file.size() && std::isdigit(static_cast<unsigned char>(file[i]))) widthText += file[i++];
   if (i >= file.size() || file[i] != 'd')
     throw InputError((m_dir / "drive.json").string(), "key 'frames'", "pattern '" + m_pattern + "' must use %d or %0Nd");
+  if (widthText.size() > 2)
+    throw InputError((m_dir / "drive.json").string(), "key 'frames'", "pattern '" + m_pattern + "': padding width is too large");
   m_width = widthText.empty() ? 0 : std::stoi(widthText);
   m_prefix = file.substr(0, pct);
   m_suffix = file.substr(i + 1);
@@ -116,8 +127,13 @@ ImageSequenceSource::ImageSequenceSource(fs::path driveDir, std::string pattern)
   m_present.assign(static_cast<std::size_t>(m_last - m_first + 1), false);
   for (int n : numbers) m_present[static_cast<std::size_t>(n - m_first)] = true;
 
-  const cv::Mat first = cv::imread(pathOf(m_first).string(), cv::IMREAD_UNCHANGED);
-  if (first.empty()) throw InputError(pathOf(m_first).string(), "frame " + std::to_string(m_first), "cannot decode image");
+  // The size comes from the first frame that decodes, so a corrupt first frame
+  // is skipped like any other instead of making the whole drive unreadable.
+  cv::Mat first;
+  for (int f = m_first; f <= m_last && first.empty(); ++f)
+    if (has(f)) first = cv::imread(pathOf(f).string(), cv::IMREAD_UNCHANGED);
+  if (first.empty())
+    throw InputError(m_framesDir.string(), "", "none of the " + std::to_string(m_count) + " frames can be decoded");
   m_size = first.size();
   m_color = first.channels() >= 3;
 }
@@ -130,23 +146,62 @@ fs::path ImageSequenceSource::pathOf(int frame) const {
 
 std::string ImageSequenceSource::describe(int frame) const { return pathOf(frame).string(); }
 
+namespace {
+
+bool isJpegName(const fs::path& p) {
+  const std::string ext = p.extension().string();
+  return ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG";
+}
+
+// libjpeg decodes a truncated file without error (the missing rows come out
+// grey, with only a warning on stderr), so truncation is checked here: the
+// end-of-image marker FF D9 must follow the last start-of-scan marker FF DA.
+// Neither pair can occur inside entropy-coded data (FF is stuffed as FF 00),
+// so this holds for every whole JPEG, trailing bytes after the image allowed.
+bool jpegIsWhole(const std::vector<unsigned char>& b) {
+  std::size_t lastSos = std::string::npos, lastEoi = std::string::npos;
+  for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+    if (b[i] != 0xFF) continue;
+    if (b[i + 1] == 0xDA) lastSos = i;
+    else if (b[i + 1] == 0xD9) lastEoi = i;
+  }
+  return lastSos != std::string::npos && lastEoi != std::string::npos && lastEoi > lastSos;
+}
+
+std::vector<unsigned char> readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary | std::ios::ate);
+  if (!in) return {};
+  const std::streamoff size = in.tellg();
+  if (size <= 0) return {};
+  std::vector<unsigned char> b(static_cast<std::size_t>(size));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(b.data()), size)) return {};
+  return b;
+}
+
+}  // namespace
+
 cv::Mat ImageSequenceSource::read(int frame, FrameMode mode) {
   if (!has(frame)) throw InputError(describe(frame), "frame " + std::to_string(frame), "frame is missing from the drive");
-  const std::string p = pathOf(frame).string();
+  const fs::path path = pathOf(frame);
+  const std::string p = path.string();
+  const std::vector<unsigned char> bytes = readBytes(path);
+  if (bytes.empty()) throw UnreadableFrameError(p, frame, "cannot read the image file (empty or unreadable)");
+  const bool jpeg = isJpegName(path);
+  if (jpeg && !jpegIsWhole(bytes)) throw UnreadableFrameError(p, frame, "truncated JPEG (no end-of-image marker after the image data)");
   cv::Mat m;
   switch (mode) {
-    case FrameMode::Color: m = cv::imread(p, cv::IMREAD_COLOR); break;
-    case FrameMode::Gray: m = cv::imread(p, cv::IMREAD_GRAYSCALE); break;
+    case FrameMode::Color: m = cv::imdecode(bytes, cv::IMREAD_COLOR); break;
+    case FrameMode::Gray: m = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE); break;
     case FrameMode::GrayHalf: {
       // libjpeg scales during decoding (rounding odd sizes up); other formats
       // are reduced after decoding the same way, so sizes agree across formats.
-      const std::string ext = pathOf(frame).extension().string();
-      if (ext == ".jpg" || ext == ".jpeg" || ext == ".JPG" || ext == ".JPEG") m = cv::imread(p, cv::IMREAD_REDUCED_GRAYSCALE_2);
-      else if (cv::Mat grey = cv::imread(p, cv::IMREAD_GRAYSCALE); !grey.empty()) m = convertFrame(grey, FrameMode::GrayHalf);
+      if (jpeg) m = cv::imdecode(bytes, cv::IMREAD_REDUCED_GRAYSCALE_2);
+      else if (cv::Mat grey = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE); !grey.empty()) m = convertFrame(grey, FrameMode::GrayHalf);
       break;
     }
   }
-  if (m.empty()) throw InputError(p, "frame " + std::to_string(frame), "cannot decode image (corrupt or truncated)");
+  if (m.empty()) throw UnreadableFrameError(p, frame, "cannot decode image (corrupt or truncated)");
   checkSize(m, frame, mode);
   return m;
 }
@@ -190,9 +245,14 @@ cv::Mat VideoSource::read(int frame, FrameMode mode) {
   if (!has(frame)) throw InputError(m_path.string(), "frame " + std::to_string(frame), "frame is outside the video");
   if (frame != m_next) {
     // Seeking backwards or far ahead: let the backend seek; a short skip forward is cheaper by grabbing.
-    if (frame > m_next && frame - m_next <= 30) {
+    // After a failed read the position is unknown, so seek.
+    if (m_next != kUnknownPosition && frame > m_next && frame - m_next <= 30) {
       while (m_next < frame) {
-        if (!m_cap->grab()) throw InputError(m_path.string(), "frame " + std::to_string(m_next), "video ended early");
+        if (!m_cap->grab()) {
+          const int at = m_next;
+          m_next = kUnknownPosition;
+          throw UnreadableFrameError(m_path.string(), frame, "video ended early (at frame " + std::to_string(at) + ")");
+        }
         ++m_next;
       }
     } else {
@@ -202,8 +262,8 @@ cv::Mat VideoSource::read(int frame, FrameMode mode) {
   }
   cv::Mat decoded;
   if (!m_cap->read(decoded) || decoded.empty()) {
-    m_next = -1;
-    throw InputError(m_path.string(), "frame " + std::to_string(frame), "video ended early or the frame cannot be decoded");
+    m_next = kUnknownPosition;
+    throw UnreadableFrameError(m_path.string(), frame, "video ended early or the frame cannot be decoded");
   }
   ++m_next;
   cv::Mat out = convertFrame(decoded, mode);

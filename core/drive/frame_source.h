@@ -8,11 +8,26 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "common/error.h"
+
 namespace cv {
 class VideoCapture;
 }
 
 namespace digihead {
+
+/// A frame the drive lists but that cannot be used: the image is corrupt or
+/// truncated, its size differs from the drive's, or the video ends before it.
+/// Batch jobs catch this (see UnreadableFrames) to skip the frame and go on;
+/// a frame that is simply absent (has() is false) is a plain InputError.
+class UnreadableFrameError : public InputError {
+ public:
+  UnreadableFrameError(std::string file, int frame, const std::string& what);
+  int frame() const { return m_frame; }
+
+ private:
+  int m_frame;
+};
 
 /// How a frame is decoded. GrayHalf decodes straight to half-size greyscale
 /// (libjpeg's DCT scaling for JPEG), the cheap path for batch annotation.
@@ -36,15 +51,16 @@ class FrameSource {
   /// The frames present, ascending.
   std::vector<int> presentFrames() const;
 
-  /// Size of every frame, taken from the first one (full resolution).
+  /// Size of every frame, taken from the first decodable one (full resolution).
   cv::Size frameSize() const { return m_size; }
   /// Whether the first frame is stored with colour channels.
   bool isColor() const { return m_color; }
 
   /// Decodes one frame. Colour mode gives CV_8UC3 BGR (greyscale files are
   /// expanded), the grey modes CV_8UC1.
-  /// @throws InputError naming the file and frame if the frame is missing,
-  ///         cannot be decoded, or its size differs from frameSize().
+  /// @throws InputError naming the file and frame if the frame is missing;
+  ///         UnreadableFrameError (an InputError) if it cannot be decoded or
+  ///         its size differs from frameSize().
   virtual cv::Mat read(int frame, FrameMode mode) = 0;
 
   /// An independent reader of the same frames, for another thread.
@@ -70,7 +86,9 @@ class ImageSequenceSource final : public FrameSource {
  public:
   /// @param driveDir the drive folder
   /// @param pattern  printf-style pattern relative to driveDir with exactly one %d / %0Nd
-  /// @throws InputError if the pattern is malformed or no frame matches
+  /// @throws InputError if the pattern is malformed, no frame matches or none
+  ///         can be decoded (undecodable leading frames are skipped here and
+  ///         reported by read())
   ImageSequenceSource(std::filesystem::path driveDir, std::string pattern);
 
   cv::Mat read(int frame, FrameMode mode) override;

@@ -6,4 +6,5 @@ target_sources(digihead_core PRIVATE
   klt_detector.cpp
   detection_file.cpp
   drive_movement_detection.cpp
+  annotation_schedule.cpp
 )

@@ -56,23 +56,37 @@ std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std:
 
   auto runChunk = [&](std::size_t c) {
     const std::size_t begin = work.size() * c / chunks, end = work.size() * (c + 1) / chunks;
+    // The chunk's frames t, ascending: frame f is a t (kAsLater) and/or the
+    // partner of t = f + lag (kAsEarlier).
+    std::vector<int> chunkFrames;
+    chunkFrames.reserve(end - begin);
+    for (std::size_t k = begin; k < end; ++k) chunkFrames.push_back(frames[work[k]]);
+    auto isT = [&](int f) { return std::binary_search(chunkFrames.begin(), chunkFrames.end(), f); };
     const std::unique_ptr<FrameSource> reader = source->clone();
-    std::map<int, cv::Mat> window;  // decoded frames still needed: t−lag … t
-    auto get = [&](int f) -> const cv::Mat& {
+    // Frames still needed (t−lag … t), decoded and prepared once each: every
+    // frame serves as t and as t−lag, so its per-frame work is shared.
+    std::map<int, std::unique_ptr<const PreparedFrame>> window;
+    auto get = [&](int f) -> const PreparedFrame* {
       auto it = window.find(f);
-      if (it == window.end()) it = window.emplace(f, reader->read(f, mode)).first;
-      return it->second;
+      if (it == window.end()) {
+        const cv::Mat m = options.unreadable ? options.unreadable->read(*reader, f, mode) : reader->read(f, mode);
+        const unsigned roles = (isT(f) ? kAsLater : 0u) | (isT(f + lag) ? kAsEarlier : 0u);
+        it = window.emplace(f, m.empty() ? nullptr : detector->prepare(m, roles)).first;
+      }
+      return it->second.get();  // null if the frame was unreadable and skipped
     };
     for (std::size_t k = begin; k < end; ++k) {
       if (job.stopRequested()) throw JobCancelled{};
       const std::size_t i = work[k];
       const int t = frames[i];
       // Decode in ascending order so a video reader never seeks backwards.
-      const cv::Mat& earlier = get(t - lag);
-      const cv::Mat& later = get(t);
-      MovementEstimate e = detector->estimate(earlier, later);
-      e.frame = t;
-      out[i] = e;
+      const PreparedFrame* earlier = get(t - lag);
+      const PreparedFrame* later = get(t);
+      if (earlier && later) {
+        MovementEstimate e = detector->estimatePrepared(*earlier, *later);
+        e.frame = t;
+        out[i] = e;
+      }
       const int keepFrom = (k + 1 < end ? frames[work[k + 1]] : t) - lag;
       window.erase(window.begin(), window.lower_bound(keepFrom));
       job.report(++done, total);

@@ -6,6 +6,7 @@
 
 #include "common/progress.h"
 #include "drive/drive.h"
+#include "drive/unreadable_frames.h"
 #include "movement/movement_detector.h"
 #include "movement/movement_estimate.h"
 
@@ -23,6 +24,10 @@ struct DriveDetectionOptions {
   int lag = 0;       ///< frames between the pair; 0 = the drive's movement_lag
   int workers = 0;   ///< threads; 0 = all cores
   int chunks = 0;    ///< contiguous pieces the frames are split into; 0 = automatic (tests vary it)
+  /// Where frames that exist but cannot be decoded go: under its Skip policy
+  /// they are recorded there and every frame needing them (t and t+lag) gets
+  /// kNoEstimate; under Fail, or if null, the first one is an InputError.
+  UnreadableFrames* unreadable = nullptr;
 };
 
 /// Inclusive frame range; empty ends mean the drive's first / last frame.
@@ -35,10 +40,15 @@ struct FrameRange {
 /// estimate flagged kNoEstimate. Runs in parallel: each worker walks a
 /// contiguous chunk of frames keeping only the decoded frames t−lag … t it
 /// still needs, so each frame is decoded once per chunk (lag extra decodes
-/// per chunk) and memory stays bounded; since a detection is a pure function
-/// of its pair, the result is the same whatever the chunking.
+/// per chunk) and memory stays bounded. Each frame is also prepared once
+/// (MovementDetector::prepare(): klt's pyramids and corners) and that is kept
+/// instead of the decoded frame, so a frame serving as t and as t−lag is not
+/// worked on twice; detectPrepared() gives bit for bit detect()'s result, and
+/// since a detection is a pure function of its pair, the result is the same
+/// whatever the chunking.
 /// @throws std::invalid_argument for an unknown method; InputError for a bad
-///         frame; JobCancelled when job.stop is requested
+///         frame (unless options.unreadable skips it); JobCancelled when
+///         job.stop is requested
 std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
                                                   const DriveDetectionOptions& options, const FrameRange& range,
                                                   const JobControl& job);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -95,61 +97,107 @@ cv::Point2f coarseShift(const cv::Mat& a, const cv::Mat& b, double fx, double fy
   return {static_cast<float>(best.x - mx), static_cast<float>(best.y - my)};
 }
 
+// What prepare() keeps of one frame (work pixels unless said otherwise).
+struct KltPreparedFrame final : PreparedFrame {
+  cv::Size inputSize;
+  int inputType = 0;
+  unsigned roles = 0;
+  bool glare = false;                 // kAsLater only
+  double scale = 1;                   // full-resolution pixels per work pixel
+  cv::Size workSize;
+  bool uniform = false;               // kAsEarlier only
+  std::vector<cv::Point2f> corners;   // kAsEarlier only
+  cv::Mat coarse;                     // the level about kCoarseWidth wide …
+  double coarseFactor = 1;            // … and work pixels per pixel of it
+  std::vector<cv::Mat> pyramid;       // buildOpticalFlowPyramid (with derivatives)
+};
+
+const KltPreparedFrame& kltPrepared(const PreparedFrame& p) {
+  const auto* k = dynamic_cast<const KltPreparedFrame*>(&p);
+  if (!k) throw std::invalid_argument("movement detector: frame prepared by another detector");
+  return *k;
+}
+
 }  // namespace
+
+std::unique_ptr<const PreparedFrame> KltDetector::prepare(const cv::Mat& frame, unsigned roles) const {
+  checkFrame(frame);
+  auto p = std::make_unique<KltPreparedFrame>();
+  p->inputSize = frame.size();
+  p->inputType = frame.type();
+  p->roles = roles;
+  cv::Mat g = toGrey(frame);
+  if (roles & kAsLater)
+    p->glare = static_cast<double>(cv::countNonZero(g >= kGlareLevel)) > kGlareFraction * static_cast<double>(g.total());
+  double scale = m_options.inputScale;
+  while (g.cols > kWorkWidth && g.rows > kWorkHeight) {
+    cv::pyrDown(g, g);
+    scale *= 2;
+  }
+  p->scale = scale;
+  p->workSize = g.size();
+  if (roles & kAsEarlier) p->corners = findCorners(g, p->uniform);
+  // Coarse-to-fine: a global guess from a small pyramid level seeds LK.
+  cv::Mat c = g;
+  double coarse = 1;
+  while (c.cols > kCoarseWidth) {
+    cv::pyrDown(c, c);
+    coarse *= 2;
+  }
+  p->coarse = c;
+  p->coarseFactor = coarse;
+  cv::buildOpticalFlowPyramid(g, p->pyramid, cv::Size(kLkWindow, kLkWindow), kLkLevels);
+  return p;
+}
 
 MovementDetection KltDetector::detect(const cv::Mat& earlierIn, const cv::Mat& laterIn) const {
   checkPair(earlierIn, laterIn);
+  return detectPrepared(*prepare(earlierIn, kAsEarlier), *prepare(laterIn, kAsLater));
+}
+
+MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, const PreparedFrame& later) const {
+  const KltPreparedFrame& pa = kltPrepared(earlier);
+  const KltPreparedFrame& pb = kltPrepared(later);
+  if (pa.inputSize != pb.inputSize || pa.inputType != pb.inputType)
+    throw std::invalid_argument("movement detector: the two frames differ in size or type");
+  if (!(pa.roles & kAsEarlier) || !(pb.roles & kAsLater))
+    throw std::invalid_argument("movement detector: frame not prepared for its role in the pair");
   MovementDetection out;
   MovementEstimate& e = out.estimate;
-  cv::Mat a = toGrey(earlierIn), b = toGrey(laterIn);
-  if (static_cast<double>(cv::countNonZero(b >= kGlareLevel)) > kGlareFraction * static_cast<double>(b.total()))
-    e.flags |= kGlare;
+  if (pb.glare) e.flags |= kGlare;
 
-  double scale = m_options.inputScale;  // full-resolution pixels per work pixel
-  while (a.cols > kWorkWidth && a.rows > kWorkHeight) {
-    cv::pyrDown(a, a);
-    cv::pyrDown(b, b);
-    scale *= 2;
-  }
-  bool uniform = false;
-  const std::vector<cv::Point2f> corners = findCorners(a, uniform);
-  if (uniform) {
+  const double scale = pa.scale;
+  if (pa.uniform) {
     e.flags |= kUniformTexture | kNoEstimate;
     return out;
   }
+  const std::vector<cv::Point2f>& corners = pa.corners;
   if (static_cast<int>(corners.size()) < kMinTracks) {
     e.flags |= kTooFewPoints | kNoEstimate;
     e.points = static_cast<int>(corners.size());
     return out;
   }
 
-  // Coarse-to-fine: a global guess from a small pyramid level seeds LK.
-  cv::Mat ca = a, cb = b;
-  double coarse = 1;
-  while (ca.cols > kCoarseWidth) {
-    cv::pyrDown(ca, ca);
-    cv::pyrDown(cb, cb);
-    coarse *= 2;
-  }
-  const cv::Point2f guess = coarseShift(ca, cb, m_options.maxShiftFraction, m_options.maxShiftYFraction) * coarse;
+  const cv::Point2f guess =
+      coarseShift(pa.coarse, pb.coarse, m_options.maxShiftFraction, m_options.maxShiftYFraction) * pa.coarseFactor;
 
-  std::vector<cv::Mat> pyrA, pyrB;
   const cv::Size win(kLkWindow, kLkWindow);
-  cv::buildOpticalFlowPyramid(a, pyrA, win, kLkLevels);
-  cv::buildOpticalFlowPyramid(b, pyrB, win, kLkLevels);
   std::vector<cv::Point2f> forward(corners.size()), backward;
   for (std::size_t i = 0; i < corners.size(); ++i) forward[i] = corners[i] + guess;
   std::vector<unsigned char> okF, okB;
   std::vector<float> err;
   const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
-  cv::calcOpticalFlowPyrLK(pyrA, pyrB, corners, forward, okF, err, win, kLkLevels, term, cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(pa.pyramid, pb.pyramid, corners, forward, okF, err, win, kLkLevels, term,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
   backward = corners;
-  cv::calcOpticalFlowPyrLK(pyrB, pyrA, forward, backward, okB, err, win, kLkLevels, term, cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(pb.pyramid, pa.pyramid, forward, backward, okB, err, win, kLkLevels, term,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
 
   // With a known focal length each track's shift becomes the yaw angle that
   // explains it; without one the tracks are taken as a plain translation.
   const double f = m_options.focalPx > 0 ? m_options.focalPx / scale : 0.0;
-  const double cx = (a.cols - 1) / 2.0;
+  const cv::Size work = pa.workSize;
+  const double cx = (work.width - 1) / 2.0;
   std::vector<Track> tracks;
   for (std::size_t i = 0; i < corners.size(); ++i) {
     if (!okF[i] || !okB[i]) continue;
@@ -165,7 +213,7 @@ MovementDetection KltDetector::detect(const cv::Mat& earlierIn, const cv::Mat& l
       t.centreShift = t.to.x - t.from.x;
     }
     t.dy = t.to.y - t.from.y;
-    t.weight = rowWeight(t.from.y, a.rows) * columnWeight(t.from.x, a.cols);
+    t.weight = rowWeight(t.from.y, work.height) * columnWeight(t.from.x, work.width);
     tracks.push_back(t);
   }
   e.points = static_cast<int>(tracks.size());

@@ -55,6 +55,12 @@ class KltDetector final : public MovementDetector {
 
   explicit KltDetector(MovementDetectorOptions o) : MovementDetector(o) {}
   MovementDetection detect(const cv::Mat& earlier, const cv::Mat& later) const override;
+  /// Greyscale, work-size reduction, glare (kAsLater), corners (kAsEarlier),
+  /// the coarse level and the LK pyramid: everything of a detection that
+  /// depends on one frame only. detect() is prepare() of both frames and
+  /// detectPrepared(), so the two paths agree bit for bit.
+  std::unique_ptr<const PreparedFrame> prepare(const cv::Mat& frame, unsigned roles = kAsBoth) const override;
+  MovementDetection detectPrepared(const PreparedFrame& earlier, const PreparedFrame& later) const override;
   std::string name() const override { return "klt"; }
   FrameMode preferredFrameMode() const override { return FrameMode::GrayHalf; }
 };

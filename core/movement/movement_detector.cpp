@@ -1,6 +1,7 @@
 #include "movement/movement_detector.h"
 
 #include <stdexcept>
+#include <utility>
 
 #include "movement/klt_detector.h"
 #include "movement/thesis_point_detector.h"
@@ -11,8 +12,42 @@ void MovementDetector::checkPair(const cv::Mat& earlier, const cv::Mat& later) {
   if (earlier.empty() || later.empty()) throw std::invalid_argument("movement detector: empty frame");
   if (earlier.size() != later.size() || earlier.type() != later.type())
     throw std::invalid_argument("movement detector: the two frames differ in size or type");
-  if (earlier.depth() != CV_8U || (earlier.channels() != 1 && earlier.channels() != 3))
+  checkFrame(earlier);
+}
+
+void MovementDetector::checkFrame(const cv::Mat& frame) {
+  if (frame.empty()) throw std::invalid_argument("movement detector: empty frame");
+  if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3))
     throw std::invalid_argument("movement detector: frames must be 8-bit greyscale or BGR");
+}
+
+namespace {
+
+// The default preparation: the frame itself, for detect().
+class RawPreparedFrame final : public PreparedFrame {
+ public:
+  explicit RawPreparedFrame(cv::Mat frame) : m_frame(std::move(frame)) {}
+  const cv::Mat& frame() const { return m_frame; }
+
+ private:
+  cv::Mat m_frame;
+};
+
+const cv::Mat& rawFrame(const PreparedFrame& p) {
+  const auto* raw = dynamic_cast<const RawPreparedFrame*>(&p);
+  if (!raw) throw std::invalid_argument("movement detector: frame prepared by another detector");
+  return raw->frame();
+}
+
+}  // namespace
+
+std::unique_ptr<const PreparedFrame> MovementDetector::prepare(const cv::Mat& frame, unsigned /*roles*/) const {
+  checkFrame(frame);
+  return std::make_unique<RawPreparedFrame>(frame);
+}
+
+MovementDetection MovementDetector::detectPrepared(const PreparedFrame& earlier, const PreparedFrame& later) const {
+  return detect(rawFrame(earlier), rawFrame(later));
 }
 
 std::vector<std::string> movementDetectorNames() { return {"thesis", "klt"}; }

@@ -51,6 +51,18 @@ struct MovementDetection {
   std::vector<MotionVector> vectors;
 };
 
+/// The roles a frame will play in the pairs it is prepared for (bit flags):
+/// as frame t−lag, as frame t, or both (a drive run uses most frames twice).
+enum FrameRole : unsigned { kAsEarlier = 1u << 0, kAsLater = 1u << 1, kAsBoth = kAsEarlier | kAsLater };
+
+/// The per-frame part of a detection (e.g. greyscale, pyramids, corners),
+/// made by MovementDetector::prepare() so a frame used in several pairs is
+/// worked on once. Opaque: only the detector that made it can use it.
+class PreparedFrame {
+ public:
+  virtual ~PreparedFrame() = default;
+};
+
 /// A visual movement detector (thesis 4.6): from frame t−lag and frame t it
 /// estimates where the content at the centre of frame t−lag is seen in frame
 /// t (MovementEstimate; sign convention there: shiftX = dot_x − centre_x, a
@@ -73,12 +85,27 @@ class MovementDetector {
   virtual std::string name() const = 0;
   /// The decoding the detector was designed for (what batch runs should feed it).
   virtual FrameMode preferredFrameMode() const = 0;
+
+  /// The per-frame work of detect() on `frame`, for the given FrameRole bits
+  /// (a frame prepared only kAsEarlier must not be passed as `later`, and vice
+  /// versa). The default keeps the frame itself. Thread-safe, like detect().
+  /// @throws std::invalid_argument if the frame is empty or not 8-bit grey/BGR
+  virtual std::unique_ptr<const PreparedFrame> prepare(const cv::Mat& frame, unsigned roles = kAsBoth) const;
+  /// Bit for bit the result of detect() on the two frames the arguments were
+  /// prepared from (by this detector).
+  /// @throws std::invalid_argument if the frames differ in size or type
+  virtual MovementDetection detectPrepared(const PreparedFrame& earlier, const PreparedFrame& later) const;
+  MovementEstimate estimatePrepared(const PreparedFrame& earlier, const PreparedFrame& later) const {
+    return detectPrepared(earlier, later).estimate;
+  }
   const MovementDetectorOptions& options() const { return m_options; }
 
  protected:
   explicit MovementDetector(MovementDetectorOptions o) : m_options(o) {}
   /// Checks the pair; throws std::invalid_argument naming the problem.
   static void checkPair(const cv::Mat& earlier, const cv::Mat& later);
+  /// The checks of checkPair() that concern one frame.
+  static void checkFrame(const cv::Mat& frame);
   MovementDetectorOptions m_options;
 };
 

@@ -5,5 +5,6 @@ target_sources(digihead_core PRIVATE
   class_source.cpp
   drive_annotation.cpp
   pgrid_set.cpp
+  grid_comparison.cpp
   probability_grid.cpp
 )

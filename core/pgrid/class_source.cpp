@@ -8,13 +8,15 @@
 
 namespace digihead {
 
-FrameShifts loadShifts(const Drive& drive, const std::string& source, const std::vector<int>& frames, const JobControl& job) {
+FrameShifts loadShifts(const Drive& drive, const std::string& source, const std::vector<int>& frames, const JobControl& job,
+                       UnreadableFrames* unreadable) {
   const cv::Size size = drive.openFrames()->frameSize();
   if (source == "annotations") return shiftsFromDots(AnnotationStore(drive.annotationsDir()).readMovement(size), size);
   if (source == "truth") return shiftsFromDots(AnnotationStore(drive.truthDir()).readMovement(size), size);
   const auto names = movementDetectorNames();
   if (std::find(names.begin(), names.end(), source) != names.end()) {
-    const DriveDetectionOptions opt;
+    DriveDetectionOptions opt;
+    opt.unreadable = unreadable;
     const std::vector<MovementEstimate> est =
         frames.empty() ? detectDriveMovement(drive, source, opt, FrameRange{}, job) : detectDriveMovement(drive, source, opt, frames, job);
     FrameShifts out;

@@ -5,6 +5,7 @@
 
 #include "common/progress.h"
 #include "drive/drive.h"
+#include "drive/unreadable_frames.h"
 #include "pgrid/frame_classes.h"
 
 namespace digihead {
@@ -17,7 +18,9 @@ namespace digihead {
 ///    kNoEstimate are left out;
 ///  - anything else: a detection CSV file (readDetectionShifts()).
 /// @throws InputError for a bad file, JobCancelled when stopped
+/// `unreadable`: where frames that cannot be decoded go (see
+/// DriveDetectionOptions::unreadable); null = the first one is an InputError.
 FrameShifts loadShifts(const Drive& drive, const std::string& source, const std::vector<int>& frames,
-                       const JobControl& job = {});
+                       const JobControl& job = {}, UnreadableFrames* unreadable = nullptr);
 
 }  // namespace digihead

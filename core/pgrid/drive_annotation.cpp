@@ -56,7 +56,8 @@ DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, con
   if (options.confidence) fs::create_directories(out / "confidence");
   if (options.overlay) fs::create_directories(out / "overlay");
 
-  const std::vector<int> frames = source->presentFrames();
+  std::vector<int> frames = source->presentFrames();
+  std::erase_if(frames, [&](int f) { return f < options.rangeBegin || f >= options.rangeEnd; });
   DriveAnnotationResult result;
   result.frames = frames.size();
   std::vector<int> classIndex(frames.size());
@@ -81,11 +82,19 @@ DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, con
       if (job.stopRequested()) return;
       try {
         const std::size_t ci = static_cast<std::size_t>(classIndex[k]);
-        writeFileAtomically(out / "regions" / frameName(frames[k], "png"), maskPng[ci]);
-        if (options.confidence) writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), confPng[ci]);
+        // Regenerable bulk output: no fsync per file (it capped throughput at
+        // ~150 frames/s), one flush when the run is complete.
+        const auto deferred = WriteDurability::Deferred;
+        writeFileAtomically(out / "regions" / frameName(frames[k], "png"), maskPng[ci], deferred);
+        if (options.confidence) writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), confPng[ci], deferred);
         if (options.overlay) {
           if (!reader) reader = source->clone();
-          cv::Mat img = reader->read(frames[k], FrameMode::Color);
+          cv::Mat img = options.unreadable ? options.unreadable->read(*reader, frames[k], FrameMode::Color)
+                                           : reader->read(frames[k], FrameMode::Color);
+          if (img.empty()) {  // unreadable and skipped: the mask is written, the preview is not
+            job.report(++done, frames.size());
+            continue;
+          }
           cv::Mat tint(img.size(), CV_8UC3, cv::Scalar(0, 0, 0));
           tint.setTo(cv::Scalar(255, 0, 0), labels[ci] == 1);
           tint.setTo(cv::Scalar(0, 0, 255), labels[ci] == 2);
@@ -94,7 +103,7 @@ DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, con
           img.copyTo(blended, labels[ci] == 0);
           std::vector<unsigned char> jpg;
           cv::imencode(".jpg", blended, jpg, {cv::IMWRITE_JPEG_QUALITY, 85});
-          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), jpg);
+          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), jpg, deferred);
         }
         job.report(++done, frames.size());
       } catch (...) {
@@ -106,6 +115,7 @@ DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, con
   });
   if (error) std::rethrow_exception(error);
   if (job.stopRequested()) throw JobCancelled{};
+  syncOutputs(out);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -1,11 +1,14 @@
 #pragma once
 
+
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include "common/progress.h"
 #include "drive/drive.h"
+#include "drive/unreadable_frames.h"
 #include "pgrid/frame_classes.h"
 #include "pgrid/pgrid_set.h"
 
@@ -19,6 +22,13 @@ struct DriveAnnotationOptions {
   bool overlay = false;     ///< also write OUT/overlay/NNNNNN.jpg (frame blended with the classes)
   int pngCompression = 1;   ///< masks are tiny either way; 1 is the fastest
   int workers = 0;          ///< 0 = all cores
+  /// Only frames in [rangeBegin, rangeEnd) are written: shards of one drive
+  /// with tiling ranges give exactly the files of a single run.
+  int rangeBegin = std::numeric_limits<int>::min();
+  int rangeEnd = std::numeric_limits<int>::max();
+  /// Frames that cannot be decoded for the overlay: recorded and their
+  /// preview skipped (the mask needs no pixels); null = an InputError.
+  UnreadableFrames* unreadable = nullptr;
 };
 
 struct DriveAnnotationResult {

@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "drive/atomic_file.h"
+#include "drive/png_header.h"
 
 namespace fs = std::filesystem;
 
@@ -144,7 +145,7 @@ class BlobReader {
  public:
   BlobReader(const std::string& data, std::size_t pos, std::string file) : m_data(data), m_pos(pos), m_file(std::move(file)) {}
   cv::Mat plane(cv::Size size, const std::string& what) {
-    const cv::Mat lo = image(what), hi = image(what);
+    const cv::Mat lo = image(size, what), hi = image(size, what);
     if (lo.size() != size || hi.size() != size || lo.type() != CV_16UC1 || hi.type() != CV_16UC1)
       throw InputError(m_file, what, "count plane has the wrong size or type");
     cv::Mat out(size, CV_32SC1);
@@ -157,7 +158,7 @@ class BlobReader {
   bool atEnd() const { return m_pos == m_data.size(); }
 
  private:
-  cv::Mat image(const std::string& what) {
+  cv::Mat image(cv::Size size, const std::string& what) {
     if (m_data.size() - m_pos < 8) throw InputError(m_file, what, "file ends inside the grid data");
     std::uint64_t n = 0;
     for (int i = 0; i < 8; ++i) n |= static_cast<std::uint64_t>(static_cast<unsigned char>(m_data[m_pos + static_cast<std::size_t>(i)])) << (8 * i);
@@ -166,6 +167,11 @@ class BlobReader {
     std::vector<unsigned char> buf(m_data.begin() + static_cast<std::ptrdiff_t>(m_pos),
                                    m_data.begin() + static_cast<std::ptrdiff_t>(m_pos + n));
     m_pos += n;
+    // Only a PNG of the header's size reaches the decoder (a forged plane could
+    // be any format or claim gigapixels).
+    const std::optional<cv::Size> stored = pngImageSize(buf);
+    if (!stored) throw InputError(m_file, what, "count plane is not a readable PNG");
+    if (*stored != size) throw InputError(m_file, what, "count plane has the wrong size or type");
     cv::Mat m = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
     if (m.empty()) throw InputError(m_file, what, "count plane is not a readable PNG");
     return m;
@@ -231,12 +237,17 @@ PGridSet PGridSet::load(const fs::path& path) {
                                                          std::to_string(kFormatVersion) + ")");
     const cv::Size size(key("width").get<int>(), key("height").get<int>());
     if (size.width <= 0 || size.height <= 0) throw InputError(file, "header key 'width'", "size must be positive");
+    if (size.width > 32768 || size.height > 32768 || size.area() > (1 << 26))
+      throw InputError(file, "header key 'width'", "size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                                                       " is larger than any frame (at most 32768 a side, 2^26 pixels)");
     const auto& c = key("classes");
     MovementClassifier::Options o;
     o.centreWidth = c.at("centre_width").get<double>();
     o.sideWidth = c.at("side_width").get<double>();
     o.bandsPerSide = c.at("bands_per_side").get<int>();
     o.referenceWidth = c.at("reference_width").get<double>();
+    if (o.bandsPerSide < 1 || o.bandsPerSide > 64 || !(o.centreWidth > 0) || !(o.sideWidth > 0) || !(o.referenceWidth > 0))
+      throw InputError(file, "header key 'classes'", "band widths must be positive and bands_per_side 1 to 64");
     PGridSet set(o);
     try {
       set.setMode(gridModeFromName(key("mode").get<std::string>()), key("shrink_frames").get<std::uint32_t>());

@@ -147,10 +147,13 @@ SynthReport generateSyntheticDrive(const SynthOptions& o, const fs::path& outDir
         if (run.writeFiles) {
           char name[32];
           std::snprintf(name, sizeof name, "%06d.jpg", t);
-          writeFileAtomically(outDir / "frames" / name, std::span<const unsigned char>(jpg.data(), jpg.size()));
-          truthStore.writeMask(t, labels, 1);
+          // Regenerable bulk output: no fsync per file, one flush at the end.
+          const auto deferred = WriteDurability::Deferred;
+          writeFileAtomically(outDir / "frames" / name, std::span<const unsigned char>(jpg.data(), jpg.size()), deferred);
+          truthStore.writeMask(t, labels, 1, deferred);
           if (annotated[static_cast<std::size_t>(t)])
-            handStore.writeMask(t, simulateHandRegions(labels, hashSeed(o.seed, 0xA77, static_cast<std::uint64_t>(t))), 1);
+            handStore.writeMask(t, simulateHandRegions(labels, hashSeed(o.seed, 0xA77, static_cast<std::uint64_t>(t))), 1,
+                                deferred);
         }
         job.report(++done, static_cast<std::size_t>(N));
       } catch (...) {
@@ -203,6 +206,7 @@ SynthReport generateSyntheticDrive(const SynthOptions& o, const fs::path& outDir
       v << ',' << int(turning[static_cast<std::size_t>(f.frame)]) << ',' << int(f.stopped) << '\n';
     }
     writeFileAtomically(outDir / "truth" / "vehicle.csv", v.str());
+    syncOutputs(outDir);  // the frames and masks, before drive.json marks the drive complete
     Drive d = Drive::create(outDir, o.effectiveName(), o.fps);
     d.setMovementLag(lag);
     d.setFramesPattern("frames/%06d.jpg");

@@ -109,6 +109,7 @@ TEST(CrayonPane, ClosingWithUnsavedChangesAsks) {
   MainWindow w(&settings);
   w.show();
   ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
+  ASSERT_TRUE(w.waitForFrame());
   w.showPane(1);
   w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
   w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
@@ -138,6 +139,7 @@ TEST(CrayonPane, ToolKeysBrushKeysAndHideKeyWorkInTheWindow) {
   MainWindow w(&settings);
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
+  ASSERT_TRUE(w.waitForFrame());
   w.showPane(1);
   CrayonCanvas* c = w.crayonPane()->canvas();
   QTest::keyClick(&w, Qt::Key_2);

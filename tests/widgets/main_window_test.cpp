@@ -39,6 +39,7 @@ TEST(MainWindow, OpensDriveAndStepsThroughFramesWithTheKeyboard) {
   w.resize(900, 700);
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
   EXPECT_EQ(w.currentFrame(), 5);
   QTest::keyClick(&w, Qt::Key_Right);
   EXPECT_EQ(w.currentFrame(), 6);
@@ -58,6 +59,7 @@ TEST(MainWindow, OpensDriveAndStepsThroughFramesWithTheKeyboard) {
   QTest::keyClick(&w, Qt::Key_Home);
   EXPECT_EQ(w.currentFrame(), 5);
   QTest::keyClick(&w, Qt::Key_End);
+  ASSERT_TRUE(w.waitForFrame());  // frames are decoded off the GUI thread
   // The view shows the frame's own pixels: numberedFrame() encodes the frame number in the green channel.
   const QImage shown = w.frameView()->image();
   ASSERT_EQ(shown.size(), QSize(64, 48));
@@ -78,6 +80,7 @@ TEST(MainWindow, JumpsToNextAndPreviousAnnotatedFrame) {
   MainWindow w(&f.settings);
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
   QTest::keyClick(&w, Qt::Key_Right, Qt::ControlModifier);
   EXPECT_EQ(w.currentFrame(), 20);
   QTest::keyClick(&w, Qt::Key_Right, Qt::ControlModifier);
@@ -96,6 +99,7 @@ TEST(MainWindow, TimelineClickGoesToFrame) {
   MainWindow w(&f.settings);
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
   TimelineWidget* t = w.timeline();
   QTest::mouseClick(t, Qt::LeftButton, {}, QPoint(static_cast<int>(t->xOf(73)), t->height() / 2));
   EXPECT_EQ(w.currentFrame(), 73);
@@ -119,6 +123,7 @@ TEST(MainWindow, MalformedMovementFileIsReportedAndKeepsTheOpenDrive) {
   digihead::test::writeText(bad / "annotations" / "movement.csv", "frame,dot_x,dot_y\n3,abc,4\n");
   MainWindow w(&f.settings);
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
   EXPECT_FALSE(w.openDrive(qpath(bad), true));
   EXPECT_TRUE(w.lastError().contains("movement.csv"));
   EXPECT_TRUE(w.lastError().contains("line 2"));
@@ -147,6 +152,7 @@ TEST(MainWindow, OpensDriveDroppedOnTheWindowAndRemembersIt) {
   const auto other = f.tmp / "other";
   digihead::test::writeImageDrive(other, 0, 3, cv::Size(32, 24));
   ASSERT_TRUE(w.openDrive(qpath(other), true));
+  ASSERT_TRUE(w.waitForFrame());
   auto* recent = w.findChild<QMenu*>("menuRecentDrives");
   ASSERT_NE(recent, nullptr);
   auto* second = recent->findChild<QAction*>("actionRecentDrive1");
@@ -182,10 +188,11 @@ TEST(MainWindow, GrabsEveryPaneAsANonBlankImage) {
   w.resize(1000, 760);
   w.show();
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
   w.jobs()->waitForAll();
   w.showFrame(15);
   const QStringList files = w.grabPanes(qpath(f.tmp / "grabs"));
-  ASSERT_EQ(files.size(), 5);
+  ASSERT_EQ(files.size(), 7);
   for (const QString& file : files) {
     QImage img(file);
     ASSERT_FALSE(img.isNull()) << file.toStdString();
@@ -208,6 +215,7 @@ TEST(MainWindow, Figure_StepCostOnA1280x720JpegDrive) {
   w.resize(1400, 900);
   w.show();
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
   QElapsedTimer t;
   auto walk = [&](const char* what, int pauseMs) {
     qint64 worst = 0, total = 0;
@@ -227,4 +235,23 @@ TEST(MainWindow, Figure_StepCostOnA1280x720JpegDrive) {
   w.showFrame(0);
   walk("frames cached", 0);
   EXPECT_EQ(w.currentFrame(), 13);
+}
+
+TEST(MainWindow, ADriveOpenInAnotherWorkbenchIsRefusedUntilItCloses) {
+  WindowFixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 5, cv::Size(32, 24));
+  {
+    MainWindow first(&f.settings);
+    ASSERT_TRUE(first.openDrive(qpath(f.drive), true));
+    EXPECT_TRUE(std::filesystem::exists(f.drive / "drive.lock"));
+    ASSERT_TRUE(first.openDrive(qpath(f.drive), true));  // reopening one's own drive is fine
+    MainWindow second(&f.settings);
+    EXPECT_FALSE(second.openDrive(qpath(f.drive), true));
+    EXPECT_TRUE(second.lastError().contains("open in another workbench")) << second.lastError().toStdString();
+    EXPECT_TRUE(second.lastError().contains(QString::number(QCoreApplication::applicationPid())));
+    EXPECT_EQ(second.drive(), nullptr);
+  }
+  EXPECT_FALSE(std::filesystem::exists(f.drive / "drive.lock"));  // released with the window
+  MainWindow third(&f.settings);
+  EXPECT_TRUE(third.openDrive(qpath(f.drive), true));
 }

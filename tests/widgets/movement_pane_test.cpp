@@ -141,7 +141,9 @@ TEST(MovementPane, AcceptKeyInTheWindowMovesOnByTenFrames) {
   MainWindow w(&settings);
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
+  ASSERT_TRUE(w.waitForFrame());
   w.showFrame(12);
+  ASSERT_TRUE(w.waitForFrame());  // the pane acts on the frame it shows
   MovementSuggestion s;
   s.estimate.shiftX = 4;
   s.estimate.shiftY = 0;
@@ -153,6 +155,7 @@ TEST(MovementPane, AcceptKeyInTheWindowMovesOnByTenFrames) {
   EXPECT_DOUBLE_EQ(d->x, 31.5 + 4);
   // Delete in the window removes the dot of the current frame.
   w.showFrame(12);
+  ASSERT_TRUE(w.waitForFrame());
   QTest::keyClick(&w, Qt::Key_Delete);
   EXPECT_EQ(AnnotationStore(tmp / "d" / "annotations").readMovement().size(), 0u);
 }

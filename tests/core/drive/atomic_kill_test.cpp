@@ -1,10 +1,15 @@
 // Kills a writer process at random points during atomic saves and checks that
-// the file is always whole: the old version or the new one, never a mix.
+// the file is always whole: the old version or a newer one, never a mix, never
+// missing. Trials: 300 without fsync and 30 with it by default;
+// DIGIHEAD_KILL_TRIALS / DIGIHEAD_KILL_TRIALS_DURABLE set more (docs/reliability.md).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <string>
 
@@ -14,38 +19,91 @@
 using namespace digihead;
 
 namespace {
-constexpr std::size_t kSize = 64 * 1024;
-
-std::string version(int k) { return std::string(kSize, static_cast<char>('a' + k % 26)); }
+// Small files of a size that depends on the version, so a mix of two
+// versions shows in the size as well as in the bytes.
+std::size_t sizeOf(char c) { return 1024 + static_cast<std::size_t>(c - 'a') % 7 * 512; }
+std::string version(int k) {
+  const char c = static_cast<char>('a' + k % 26);
+  return std::string(sizeOf(c), c);
+}
 
 bool whole(const std::string& s) {
-  return s.size() == kSize && s.find_first_not_of(s[0]) == std::string::npos && s[0] >= 'a' && s[0] <= 'z';
+  return !s.empty() && s[0] >= 'a' && s[0] <= 'z' && s.size() == sizeOf(s[0]) && s.find_first_not_of(s[0]) == std::string::npos;
 }
-}  // namespace
 
-TEST(AtomicFileKill, KilledWriterNeverLeavesAPartialFile) {
-  digihead::test::TempDir tmp;
-  const auto path = tmp / "mask.png";
-  writeFileAtomically(path, version(0));
-  std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> delayUs(0, 12000);
+int trialCount(const char* env, int fallback) {
+  const char* v = std::getenv(env);
+  const int n = v ? std::atoi(v) : 0;
+  return n > 0 ? n : fallback;
+}
+
+struct KillFigures {
   int trials = 0, lost = 0, changed = 0;
-  for (; trials < 200; ++trials) {
+  std::size_t temporaries = 0;
+  long long saveUs = 0;
+};
+
+// Forks a writer that saves `path` over and over with `durability` and kills
+// it after a random delay spread over about 1.5 saves, `trials` times.
+KillFigures killWriters(const std::filesystem::path& path, WriteDurability durability, int trials, unsigned seed) {
+  KillFigures k;
+  k.trials = trials;
+  // How long one save takes here, to spread the kills over it.
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int v = 0; v < 4; ++v) writeFileAtomically(path, version(v), durability);
+  k.saveUs = std::max<long long>(
+      20, std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count() / 4);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<long long> delayUs(0, k.saveUs * 3 / 2);
+  for (int t = 0; t < trials; ++t) {
     const std::string before = digihead::test::readText(path);
     const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
+    if (child < 0) {
+      ADD_FAILURE() << "fork failed";
+      return k;
+    }
     if (child == 0) {
-      for (int k = 1;; ++k) writeFileAtomically(path, version(before[0] - 'a' + k));
+      for (int v = 1;; ++v) writeFileAtomically(path, version(before[0] - 'a' + v), durability);
     }
     ::usleep(static_cast<useconds_t>(delayUs(rng)));
     ::kill(child, SIGKILL);
     int status = 0;
     ::waitpid(child, &status, 0);
     const std::string now = digihead::test::readText(path);
-    if (!whole(now)) ++lost;
-    else if (now != before) ++changed;
+    if (!whole(now)) ++k.lost;
+    else if (now != before) ++k.changed;
   }
-  EXPECT_EQ(lost, 0) << "of " << trials << " kills";
+  for (const auto& e : std::filesystem::directory_iterator(path.parent_path()))
+    if (e.path().filename() != path.filename()) ++k.temporaries;  // killed writers' dot-files, never the final name
+  return k;
+}
+}  // namespace
+
+// Without fsync a save is fast, so hundreds of kills fit in a second; the
+// atomicity against a killed process (temporary + rename) is the same code.
+TEST(AtomicFileKill, KilledWriterNeverLeavesAPartialFile) {
+  digihead::test::TempDir tmp;
+  const KillFigures k = killWriters(tmp / "mask.png", WriteDurability::Deferred, trialCount("DIGIHEAD_KILL_TRIALS", 300), 12345);
+  std::printf("[kill test, no fsync] %d trials, %d files lost, %d saw a new version, %zu temporaries left, save %lld us\n",
+              k.trials, k.lost, k.changed, k.temporaries, k.saveUs);
+  RecordProperty("trials", k.trials);
+  RecordProperty("lost", k.lost);
+  EXPECT_EQ(k.lost, 0) << "of " << k.trials << " kills";
   // The writer must really have been interrupted mid-way often enough to mean something.
-  EXPECT_GT(changed, 10);
+  EXPECT_GT(k.changed, k.trials / 10);
+  EXPECT_LT(k.changed, k.trials);
+}
+
+// The durable path (fsync of file and folder) too; fewer trials, as each
+// save takes milliseconds of fsync.
+TEST(AtomicFileKill, KilledDurableWriterNeverLeavesAPartialFile) {
+  digihead::test::TempDir tmp;
+  const KillFigures k =
+      killWriters(tmp / "drive.json", WriteDurability::Durable, trialCount("DIGIHEAD_KILL_TRIALS_DURABLE", 30), 777);
+  std::printf("[kill test, fsync] %d trials, %d files lost, %d saw a new version, %zu temporaries left, save %lld us\n",
+              k.trials, k.lost, k.changed, k.temporaries, k.saveUs);
+  RecordProperty("trials", k.trials);
+  RecordProperty("lost", k.lost);
+  EXPECT_EQ(k.lost, 0) << "of " << k.trials << " kills";
+  EXPECT_GT(k.changed, k.trials / 10);
 }

@@ -1,4 +1,6 @@
 target_sources(digihead_core_tests PRIVATE
   region_evaluation_test.cpp
+  results_table_test.cpp
   sweep_test.cpp
+  sweep_drives_test.cpp
 )

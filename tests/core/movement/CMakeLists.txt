@@ -3,6 +3,7 @@ target_sources(digihead_core_tests PRIVATE
   vector_composition_test.cpp
   movement_detector_test.cpp
   drive_movement_detection_test.cpp
+  annotation_schedule_test.cpp
   movement_evaluation_test.cpp
   cli_movement_test.cpp
 )

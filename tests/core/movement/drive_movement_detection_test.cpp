@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <map>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -139,4 +140,94 @@ TEST(DetectionFile, RoundTripsAndRejectsBadRows) {
                                "5,1,1,0,1,1,1,0\n",
                                "dup.csv"),
                InputError);
+}
+
+namespace {
+
+// Every field, NaN equal to NaN: the drive loop must agree bit for bit.
+void expectSameEstimate(const MovementEstimate& a, const MovementEstimate& b, const std::string& what) {
+  EXPECT_EQ(a.frame, b.frame) << what;
+  EXPECT_EQ(a.flags, b.flags) << what;
+  EXPECT_EQ(a.points, b.points) << what;
+  EXPECT_EQ(a.inliers, b.inliers) << what;
+  auto same = [](double x, double y) { return (x != x && y != y) || x == y; };
+  EXPECT_TRUE(same(a.shiftX, b.shiftX)) << what << ": " << a.shiftX << " vs " << b.shiftX;
+  EXPECT_TRUE(same(a.shiftY, b.shiftY)) << what << ": " << a.shiftY << " vs " << b.shiftY;
+  EXPECT_TRUE(same(a.confidence, b.confidence)) << what << ": " << a.confidence << " vs " << b.confidence;
+}
+
+// 480×360 colour frames turning at a varying rate and drifting vertically,
+// with a blank frame (5: uniform texture), a half-saturated one (11: glare)
+// and a gap (8).
+void writeTurningDrive(const std::filesystem::path& dir, int count, int lag) {
+  const cv::Size size(480, 360);
+  std::filesystem::create_directories(dir / "frames");
+  Drive d = Drive::create(dir, "turning", 30);
+  d.setFramesPattern("frames/%06d.png");
+  d.setMovementLag(lag);
+  d.save();
+  const cv::Mat canvas = digihead::test::texturedCanvas({size.width + 6 * count + 40, size.height + 40}, 7);
+  int x = 3 * count + 20;
+  for (int f = 0; f < count; ++f) {
+    x += (f % 7) - 3;  // −3 … +3 px per frame
+    if (f == 8) continue;
+    const int y = 20 + (f % 5) - 2;
+    cv::Mat frame = canvas(cv::Rect(x, y, size.width, size.height)).clone();
+    if (f == 5) frame.setTo(cv::Scalar::all(128));
+    if (f == 11) frame(cv::Rect(0, 0, size.width, size.height / 2)).setTo(cv::Scalar::all(255));
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", f);
+    cv::imwrite((dir / "frames" / name).string(), frame);
+  }
+}
+
+}  // namespace
+
+// The drive loop prepares each frame once (klt: pyramids, corners) and pairs
+// the prepared frames; that must give exactly what estimate() gives on the
+// two decoded frames.
+TEST(DriveMovementDetection, PreparedFramesGiveThePairwiseEstimates) {
+  TempDir tmp;
+  constexpr int kLag = 2;
+  writeTurningDrive(tmp.path(), 14, kLag);
+  const Drive drive = Drive::open(tmp.path());
+  const auto source = drive.openFrames();
+  // GrayHalf is what klt runs on; Color also takes its greyscale and
+  // work-size reduction (480 px is above its work width).
+  for (const FrameMode mode : {FrameMode::GrayHalf, FrameMode::Color}) {
+    const std::string name = mode == FrameMode::Color ? "colour" : "grey";
+    DriveDetectionOptions o;
+    o.frameMode = mode;
+    o.workers = 2;
+    o.chunks = 3;
+    const auto run = detectDriveMovement(drive, "klt", o, FrameRange{}, JobControl{});
+    const std::vector<int> listed{4, 7, 11, 13};  // partners only earlier, t only later
+    const auto sparse = detectDriveMovement(drive, "klt", o, listed, JobControl{});
+    const auto detector = createMovementDetector("klt", driveDetectorOptions(drive, *source, mode, o.detector));
+    std::map<int, cv::Mat> decoded;
+    for (int f = 0; f < 14; ++f)
+      if (source->has(f)) decoded[f] = source->read(f, mode);
+    auto pairwise = [&](int t) {
+      MovementEstimate e;
+      e.flags = kNoEstimate;
+      if (decoded.count(t) && decoded.count(t - kLag)) e = detector->estimate(decoded[t - kLag], decoded[t]);
+      e.frame = t;
+      return e;
+    };
+    ASSERT_EQ(run.size(), 13u);
+    int valid = 0;
+    for (const auto& e : run) {
+      expectSameEstimate(e, pairwise(e.frame), name + " frame " + std::to_string(e.frame));
+      valid += e.valid();
+    }
+    EXPECT_GE(valid, 6) << name;  // the drive is not all blank or missing
+    ASSERT_EQ(sparse.size(), listed.size());
+    for (std::size_t i = 0; i < listed.size(); ++i)
+      expectSameEstimate(sparse[i], pairwise(listed[i]), name + " listed frame " + std::to_string(listed[i]));
+    // The blank and the saturated frame keep their flags on the prepared path.
+    ASSERT_EQ(run[7].frame, 7);
+    EXPECT_TRUE(run[7].flags & kUniformTexture) << name;  // its frame t−lag (5) is blank
+    EXPECT_TRUE(sparse[2].flags & kGlare) << name;            // frame 11
+    EXPECT_TRUE(sparse[2].valid()) << name;
+  }
 }

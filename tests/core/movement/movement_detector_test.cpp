@@ -93,6 +93,33 @@ TEST(MovementDetector, UnknownNameAndBadPairsThrow) {
   EXPECT_THROW(det->estimate(cv::Mat(kFrame, CV_8UC1), cv::Mat(kFrame, CV_8UC3)), std::invalid_argument);
 }
 
+TEST(MovementDetector, PreparedFramesGiveDetectAndCheckTheirUse) {
+  const cv::Mat canvas = texturedCanvas({kFrame.width + 200, kFrame.height + 20}, 13, true);
+  const cv::Mat a = window(canvas, 100, kFrame), b = window(canvas, 88, kFrame);
+  for (const auto& name : movementDetectorNames()) {
+    const auto det = createMovementDetector(name, {});
+    const auto pa = det->prepare(a), pb = det->prepare(b);  // both roles
+    const MovementDetection direct = det->detect(a, b), prepared = det->detectPrepared(*pa, *pb);
+    EXPECT_EQ(direct.estimate.shiftX, prepared.estimate.shiftX) << name;
+    EXPECT_EQ(direct.estimate.shiftY, prepared.estimate.shiftY) << name;
+    EXPECT_EQ(direct.estimate.confidence, prepared.estimate.confidence) << name;
+    EXPECT_EQ(direct.estimate.inliers, prepared.estimate.inliers) << name;
+    ASSERT_EQ(direct.vectors.size(), prepared.vectors.size()) << name;
+    for (std::size_t i = 0; i < direct.vectors.size(); ++i) EXPECT_EQ(direct.vectors[i].to, prepared.vectors[i].to) << name;
+    // The same frame prepared once serves in both roles.
+    EXPECT_EQ(det->estimatePrepared(*pb, *pa).shiftX, det->estimate(b, a).shiftX) << name;
+    EXPECT_THROW(det->prepare(cv::Mat()), std::invalid_argument) << name;
+  }
+  const auto klt = createMovementDetector("klt", {}), thesis = createMovementDetector("thesis", {});
+  const auto earlierOnly = klt->prepare(a, kAsEarlier), laterOnly = klt->prepare(b, kAsLater);
+  EXPECT_TRUE(klt->estimatePrepared(*earlierOnly, *laterOnly).valid());
+  EXPECT_THROW(klt->detectPrepared(*laterOnly, *earlierOnly), std::invalid_argument);  // roles swapped
+  EXPECT_THROW(klt->detectPrepared(*thesis->prepare(a), *laterOnly), std::invalid_argument);  // another detector's
+  cv::Mat small;
+  cv::resize(b, small, {160, 120});
+  EXPECT_THROW(klt->detectPrepared(*earlierOnly, *klt->prepare(small)), std::invalid_argument);  // sizes differ
+}
+
 TEST(MovementDetector, IsAPureFunctionOfThePair) {
   const cv::Mat canvas = texturedCanvas({kFrame.width + 200, kFrame.height + 20}, 13, true);
   const cv::Mat a = window(canvas, 100, kFrame), b = window(canvas, 88, kFrame), c = window(canvas, 140, kFrame);

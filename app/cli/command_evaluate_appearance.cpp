@@ -1,0 +1,137 @@
+// digihead-cli evaluate-appearance: the appearance classifier beside the grid
+// modes at equal completeness, on the sweep's own draws (docs/appearance.md).
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "appearance/appearance_evaluation.h"
+#include "commands.h"
+#include "drive/drive.h"
+#include "interrupt_guard.h"
+#include "pgrid/class_source.h"
+
+namespace digihead::cli {
+
+void addEvaluateAppearanceCommand(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> train, test;
+    std::string protocol = "honest", masks = "annotations", gold = "annotations", trainClasses = "klt", testClasses = "klt";
+    std::string modes = "thesis,single,shrink", subsamples, levels = "0.4,0.5,0.6,0.7,0.8";
+    int repeats = 3, block = 5, trees = 24, depth = 12;
+    std::size_t cap = 25000;
+    double roiTop = 0.5;
+    std::uint64_t seed = 1;
+    bool noPrior = false, json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("evaluate-appearance",
+                                     "Accuracy at equal completeness of the appearance classifier beside the grid modes");
+  cmd->add_option("--train", opt->train, "Drives whose painted masks train")->required();
+  cmd->add_option("--test", opt->test, "Drives whose masks are scored")->required();
+  cmd->add_option("--protocol", opt->protocol,
+                  "honest (same drives; only frames not drawn for training are scored) or cross (other drives; all frames)")
+      ->capture_default_str();
+  cmd->add_option("--subsample", opt->subsamples, "Comma list of per-class training rates (default 0.2 honest, 1 cross)");
+  cmd->add_option("--repeats", opt->repeats, "Draws per rate")->capture_default_str();
+  cmd->add_option("--masks", opt->masks, "Masks that train: annotations (painted) or truth (every frame)")->capture_default_str();
+  cmd->add_option("--gold", opt->gold, "Gold masks scored: annotations or truth")->capture_default_str();
+  cmd->add_option("--train-classes", opt->trainClasses, "Class of a training frame without a hand dot")->capture_default_str();
+  cmd->add_option("--test-classes", opt->testClasses, "Class of a test frame: a detector, annotations, truth, or a CSV")
+      ->capture_default_str();
+  cmd->add_option("--completeness", opt->levels, "Comma list of completeness levels for the table")->capture_default_str();
+  cmd->add_option("--grid-mode", opt->modes, "Grid modes shown beside it")->capture_default_str();
+  cmd->add_option("--block", opt->block, "Block (= grid cell) size in pixels")->capture_default_str();
+  cmd->add_option("--trees", opt->trees, "Trees in the forest")->capture_default_str();
+  cmd->add_option("--depth", opt->depth, "Maximum tree depth")->capture_default_str();
+  cmd->add_option("--cap", opt->cap, "Training samples kept per label")->capture_default_str();
+  cmd->add_option("--roi-top", opt->roiTop, "Region of interest starts at this fraction of the height")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Draw and forest seed")->capture_default_str();
+  cmd->add_flag("--no-prior", opt->noPrior, "Leave the grid prior feature out");
+  cmd->add_flag("--json", opt->json, "JSON on stdout (schema in docs/appearance.md)");
+  cmd->callback([opt] {
+    if (opt->protocol != "honest" && opt->protocol != "cross") throw std::invalid_argument("--protocol must be honest or cross");
+    if (opt->masks != "annotations" && opt->masks != "truth") throw std::invalid_argument("--masks must be annotations or truth");
+    if (opt->gold != "annotations" && opt->gold != "truth") throw std::invalid_argument("--gold must be annotations or truth");
+    if (opt->repeats < 1) throw std::invalid_argument("--repeats must be at least 1");
+    AppearanceEvaluationOptions eo;
+    SweepOptions& so = eo.sweep;
+    so.cell = opt->block;
+    so.roi.top = opt->roiTop;
+    so.repeats = opt->repeats;
+    so.seed = opt->seed;
+    so.modes.clear();
+    {
+      std::istringstream in(opt->modes);
+      std::string m;
+      while (std::getline(in, m, ',')) so.modes.push_back(gridModeFromName(m));
+    }
+    so.completenessLevels.clear();
+    {
+      std::istringstream in(opt->levels);
+      std::string l;
+      while (std::getline(in, l, ',')) {
+        const double v = std::stod(l);
+        if (!(v > 0 && v <= 1)) throw std::invalid_argument("--completeness levels must be in (0, 1]");
+        so.completenessLevels.push_back(v);
+      }
+    }
+    so.subsamples.clear();
+    {
+      std::istringstream in(opt->subsamples.empty() ? (opt->protocol == "honest" ? "0.2" : "1") : opt->subsamples);
+      std::string r;
+      while (std::getline(in, r, ',')) {
+        const double v = std::stod(r);
+        if (!(v > 0 && v <= 1)) throw std::invalid_argument("--subsample rates must be in (0, 1]");
+        so.subsamples.push_back(v);
+      }
+    }
+    eo.appearance.block = opt->block;
+    eo.appearance.capPerLabel = opt->cap;
+    eo.appearance.usePrior = !opt->noPrior;
+    eo.appearance.forest.trees = opt->trees;
+    eo.appearance.forest.maxDepth = opt->depth;
+    eo.appearance.forest.seed = opt->seed;
+    // Drives exactly as `sweep` reads them.
+    std::vector<SweepTrainDrive> train;
+    for (const std::string& t : opt->train) {
+      const Drive d = Drive::open(t);
+      const std::filesystem::path masks = opt->masks == "truth" ? d.truthDir() : d.annotationsDir();
+      const std::vector<int> frames = AnnotationStore(masks).maskFrames();
+      train.push_back({d.dir(), masks, loadShifts(d, "annotations", frames), loadShifts(d, opt->trainClasses, frames)});
+    }
+    std::vector<SweepTestDrive> test;
+    for (const std::string& t : opt->test) {
+      const Drive d = Drive::open(t);
+      const std::filesystem::path gold = opt->gold == "truth" ? d.truthDir() : d.annotationsDir();
+      const std::filesystem::path from = opt->masks == "truth" ? d.truthDir() : d.annotationsDir();
+      const std::vector<int> frames = AnnotationStore(from).maskFrames();
+      test.push_back({d.dir(), from, gold, loadShifts(d, opt->testClasses, frames), {}});
+    }
+    const SweepData data = SweepData::load(train, test, so);
+    if (opt->protocol == "honest" && !data.overlap())
+      throw std::invalid_argument("--protocol honest needs test drives that share frames with the training drives");
+    if (opt->protocol == "cross" && data.overlap())
+      throw std::invalid_argument("--protocol cross needs test drives other than the training drives");
+    InterruptGuard guard;
+    std::stop_source stop;
+    JobControl job;
+    job.stop = stop.get_token();
+    job.progress = [&](std::size_t, std::size_t) {
+      if (guard.interrupted()) stop.request_stop();
+    };
+    const AppearanceEvaluation r = evaluateAppearance(data, train, test, eo, job);
+    if (opt->json) {
+      nlohmann::json j = r.toJson();
+      j["train"] = opt->train;
+      j["test"] = opt->test;
+      j["masks"] = opt->masks;
+      j["gold"] = opt->gold;
+      std::cout << j.dump(1) << "\n";
+    } else {
+      std::cout << r.toText();
+    }
+  });
+}
+
+}  // namespace digihead::cli

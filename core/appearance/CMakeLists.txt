@@ -1,0 +1,11 @@
+target_sources(digihead_core PRIVATE
+  appearance_annotation.cpp
+  appearance_evaluation.cpp
+  appearance_model.cpp
+  appearance_prior.cpp
+  appearance_samples.cpp
+  appearance_training.cpp
+  block_features.cpp
+  block_labels.cpp
+  random_forest.cpp
+)

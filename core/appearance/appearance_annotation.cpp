@@ -1,0 +1,182 @@
+#include "appearance/appearance_annotation.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "drive/annotation_store.h"
+#include "drive/atomic_file.h"
+
+namespace fs = std::filesystem;
+
+namespace digihead {
+
+std::string annotatorName(Annotator a) {
+  switch (a) {
+    case Annotator::Grid: return "grid";
+    case Annotator::Classifier: return "classifier";
+    case Annotator::Combined: return "combined";
+  }
+  return "?";
+}
+
+Annotator annotatorFromName(const std::string& name) {
+  if (name == "grid") return Annotator::Grid;
+  if (name == "classifier") return Annotator::Classifier;
+  if (name == "combined") return Annotator::Combined;
+  throw std::invalid_argument("unknown annotator '" + name + "' (grid, classifier, combined)");
+}
+
+cv::Mat classifyConfidence(const cv::Mat& confidence, const ThresholdRule& rule) {
+  if (confidence.type() != CV_32FC1) throw std::invalid_argument("confidence must be CV_32FC1");
+  cv::Mat out(confidence.size(), CV_8UC1);
+  for (int y = 0; y < confidence.rows; ++y) {
+    const float* c = confidence.ptr<float>(y);
+    unsigned char* o = out.ptr<unsigned char>(y);
+    for (int x = 0; x < confidence.cols; ++x) {
+      if (!std::isfinite(c[x])) {
+        o[x] = kUnannotated;
+        continue;
+      }
+      const GridWide num = std::llround(std::clamp(static_cast<double>(c[x]), 0.0, 1.0) * ThresholdRule::kScale);
+      o[x] = static_cast<unsigned char>(rule.classify(num, 1));
+    }
+  }
+  return out;
+}
+
+cv::Mat expandBlocks(const cv::Mat& blocks, const CellLayout& layout) {
+  if (blocks.rows != layout.rows() || blocks.cols != layout.cols() || blocks.channels() != 1)
+    throw std::invalid_argument("block map does not match the layout");
+  cv::Mat out(layout.frame, blocks.type());
+  const std::size_t es = blocks.elemSize();
+  for (int y = 0; y < out.rows; ++y) {
+    unsigned char* o = out.ptr<unsigned char>(y);
+    if (y % layout.cell != 0) {
+      std::memcpy(o, out.ptr<unsigned char>(y - 1), out.cols * es);
+      continue;
+    }
+    const unsigned char* b = blocks.ptr<unsigned char>(y / layout.cell);
+    for (int x = 0; x < out.cols; ++x) std::memcpy(o + static_cast<std::size_t>(x) * es, b + static_cast<std::size_t>(x / layout.cell) * es, es);
+  }
+  return out;
+}
+
+AppearanceFrameAnnotation annotateFrame(const AppearanceModel& model, const cv::Mat& bgr, MovementClass cls,
+                                        const ThresholdRule& rule, Annotator annotator, const cv::Mat& gridValues) {
+  if (annotator == Annotator::Grid) throw std::invalid_argument("the grid annotator is the probability-grid path, not the model's");
+  AppearanceFrameAnnotation a;
+  a.confidence = model.predict(bgr, cls);
+  if (annotator == Annotator::Combined) {
+    const cv::Mat grid = gridValues.empty() ? model.prior(cls) : gridValues;
+    if (!grid.empty()) {
+      if (grid.type() != CV_32FC1 || grid.size() != a.confidence.size())
+        throw std::invalid_argument("grid values must be CV_32FC1 of the model's block layout");
+      for (int y = 0; y < grid.rows; ++y)
+        for (int x = 0; x < grid.cols; ++x) {
+          const float g = grid.at<float>(y, x);
+          float& c = a.confidence.at<float>(y, x);
+          if (std::isfinite(g)) c = 0.5f * (c + g);
+        }
+    }
+  }
+  const CellLayout layout{bgr.size(), model.block()};
+  a.mask = expandBlocks(classifyConfidence(a.confidence, rule), layout);
+  cv::Mat conf8;
+  a.confidence.convertTo(conf8, CV_8U, 255.0);  // rounds to nearest, saturates
+  a.confidenceImage = expandBlocks(conf8, layout);
+  return a;
+}
+
+namespace {
+
+std::string frameName(int frame, const char* ext) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06d.%s", frame, ext);
+  return buf;
+}
+
+}  // namespace
+
+AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const AppearanceModel& model, const FrameShifts& shifts,
+                                                  const fs::path& out, const AppearanceDriveOptions& options,
+                                                  const JobControl& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (model.empty()) throw std::invalid_argument("the appearance model is not trained");
+  const std::unique_ptr<FrameSource> source = drive.openFrames();
+  const cv::Size size = source->frameSize();
+  if (model.hasPrior() && model.frameSize() != size)
+    throw std::invalid_argument("the model was trained on " + std::to_string(model.frameSize().width) + "x" +
+                                std::to_string(model.frameSize().height) + " frames but the drive's are " +
+                                std::to_string(size.width) + "x" + std::to_string(size.height));
+  const ThresholdRule rule(options.threshold);
+  const MovementClassifier& classifier = model.classifier();
+  const std::vector<int> frames = source->presentFrames();
+  AppearanceDriveResult result;
+  result.frames = frames.size();
+  std::vector<MovementClass> classes(frames.size(), 0);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    auto it = shifts.find(frames[k]);
+    if (it == shifts.end()) ++result.framesWithoutClass;
+    else classes[k] = classifier.classify(it->second, size.width);
+  }
+  fs::create_directories(out / "regions");
+  if (options.confidence) fs::create_directories(out / "confidence");
+  if (options.overlay) fs::create_directories(out / "overlay");
+
+  std::optional<tbb::global_control> limit;
+  if (options.workers > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.workers));
+  tbb::enumerable_thread_specific<std::unique_ptr<FrameSource>> readers([&] { return source->clone(); });
+  std::atomic<std::size_t> done{0};
+  std::mutex errMutex;
+  std::exception_ptr error;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frames.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t k = r.begin(); k < r.end(); ++k) {
+      if (job.stopRequested()) return;
+      try {
+        const cv::Mat bgr = readers.local()->read(frames[k], FrameMode::Color);
+        const AppearanceFrameAnnotation a = annotateFrame(model, bgr, classes[k], rule, options.annotator);
+        std::vector<unsigned char> png;
+        cv::imencode(".png", a.mask, png, {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
+        writeFileAtomically(out / "regions" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
+        if (options.confidence) {
+          cv::imencode(".png", a.confidenceImage, png, {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
+          writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
+        }
+        if (options.overlay) {  // the same tint as annotateDrive's overlay
+          cv::Mat tint(bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+          tint.setTo(cv::Scalar(255, 0, 0), a.mask == kSafe);
+          tint.setTo(cv::Scalar(0, 0, 255), a.mask == kUnsafe);
+          cv::Mat blended;
+          cv::addWeighted(bgr, 0.6, tint, 0.4, 0, blended);
+          bgr.copyTo(blended, a.mask == kUnannotated);
+          cv::imencode(".jpg", blended, png, {cv::IMWRITE_JPEG_QUALITY, 85});
+          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), png, WriteDurability::Deferred);
+        }
+        job.report(++done, frames.size());
+      } catch (...) {
+        std::lock_guard lock(errMutex);
+        if (!error) error = std::current_exception();
+        return;
+      }
+    }
+  });
+  if (error) std::rethrow_exception(error);
+  if (job.stopRequested()) throw JobCancelled{};
+  syncOutputs(out);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace digihead

@@ -1,0 +1,5 @@
+target_sources(digihead_core_tests PRIVATE
+  appearance_model_test.cpp
+  cli_appearance_test.cpp
+  block_features_test.cpp
+)

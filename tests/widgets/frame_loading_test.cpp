@@ -1,0 +1,224 @@
+#include <gtest/gtest.h>
+
+#include <QElapsedTimer>
+#include <QTimer>
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "frame_loader.h"
+#include "frame_view.h"
+#include "job_runner.h"
+#include "main_window.h"
+#include "test_support.h"
+#include "timeline_widget.h"
+#include "widget_test_support.h"
+#include "workbench_settings.h"
+
+using namespace digihead;
+using digihead::test::qpath;
+
+namespace {
+
+struct Fixture {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
+  std::filesystem::path drive = tmp / "drive";
+};
+
+int shownNumber(const MainWindow& w) {
+  const QImage img = w.frameView()->image();
+  return img.isNull() ? -1 : qGreen(img.pixel(3, 3));  // numberedFrame(): green = frame & 255
+}
+
+/// Records the longest gap between consecutive runs of the GUI thread's event
+/// loop (a 0-ms timer fires whenever the loop is free).
+class StallMeter : public QObject {
+ public:
+  StallMeter() {
+    m_timer.setInterval(0);
+    connect(&m_timer, &QTimer::timeout, this, [this] {
+      const qint64 now = m_clock.nsecsElapsed();
+      if (m_last >= 0) m_longest = std::max(m_longest, now - m_last);
+      m_last = now;
+    });
+  }
+  void start() {
+    m_clock.start();
+    m_last = -1;
+    m_longest = 0;
+    m_timer.start();
+  }
+  double stop() {
+    m_timer.stop();
+    return static_cast<double>(m_longest) / 1e6;
+  }
+
+ private:
+  QTimer m_timer;
+  QElapsedTimer m_clock;
+  qint64 m_last = -1;
+  qint64 m_longest = 0;
+};
+
+}  // namespace
+
+TEST(FrameLoading, ShowsThePreviousFrameUntilTheNewOneIsDecoded) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 120, cv::Size(320, 240));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(shownNumber(w), 0);
+  // Frame 110 was never asked for: the request returns at once, the panes keep frame 0.
+  w.showFrame(110);
+  EXPECT_EQ(w.currentFrame(), 110);
+  EXPECT_TRUE(w.framePending());
+  EXPECT_EQ(w.shownFrame(), 0);
+  EXPECT_EQ(shownNumber(w), 0);
+  EXPECT_EQ(w.timeline()->current(), 110);  // the scrubber and status follow at once
+  EXPECT_TRUE(w.statusText().contains("Frame 110"));
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(w.shownFrame(), 110);
+  EXPECT_EQ(shownNumber(w), 110);
+}
+
+TEST(FrameLoading, PrefetchesNeighboursSoTheNextStepIsImmediate) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 60, cv::Size(160, 120));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  // Let the prefetch of the neighbours finish.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.frameLoader()->idle() && w.frameLoader()->isCached(1); }, 5000));
+  QCoreApplication::processEvents();
+  w.showFrame(1);
+  EXPECT_FALSE(w.framePending());  // cached: shown synchronously
+  EXPECT_EQ(shownNumber(w), 1);
+  w.showFrame(11);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(shownNumber(w), 11);
+}
+
+TEST(FrameLoading, DropsStaleRequestsWhenTheUserMovesOn) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 90, 115, cv::Size(640, 480));  // frames 90–204
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  // Three jumps without the event loop running in between: the first two are stale.
+  w.showFrame(100);
+  w.showFrame(150);
+  w.showFrame(200);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(w.shownFrame(), 200);
+  EXPECT_EQ(shownNumber(w), 200);
+  EXPECT_GT(w.frameLoader()->droppedCount(), 0);
+}
+
+TEST(FrameLoading, AnUndecodableFrameIsReportedAndShownBlank) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(64, 48));
+  digihead::test::writeText(f.drive / "frames" / "000020.png", "not a png");
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.showFrame(20);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(w.shownFrame(), 20);
+  EXPECT_TRUE(w.frameView()->image().isNull());
+  EXPECT_FALSE(w.frameLoader()->error(20).isEmpty());
+  w.showFrame(21);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(shownNumber(w), 21);
+}
+
+// A measurement, not a timed assertion: prints the longest event-loop stall
+// while stepping through uncached frames and while a detection job runs.
+// DIGIHEAD_STALL_DRIVE=path measures on a real drive instead of a generated one.
+TEST(FrameLoading, PrintsTheLongestEventLoopStall) {
+  Fixture f;
+  QString dir = qgetenv("DIGIHEAD_STALL_DRIVE");
+  if (dir.isEmpty()) {
+    digihead::test::writeImageDrive(f.drive, 0, 80, cv::Size(640, 480), true, "jpg");
+    dir = qpath(f.drive);
+  }
+  MainWindow w(&f.settings);
+  w.resize(1000, 700);
+  w.show();
+  ASSERT_TRUE(w.openDrive(dir, true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.jobs()->waitForAll();
+  StallMeter meter;
+  // Step by 7 (past the prefetched neighbours) every 30 ms, like a held key.
+  int steps = 0, shownOnTime = 0;
+  QObject::connect(&w, &MainWindow::frameShown, &w, [&] { ++shownOnTime; });
+  QTimer stepper;
+  stepper.setInterval(30);
+  QObject::connect(&stepper, &QTimer::timeout, &w, [&] {
+    w.showFrame(w.currentFrame() + 7);
+    ++steps;
+  });
+  QElapsedTimer sync;
+  sync.start();
+  {
+    // What one uncached step used to cost on the GUI thread: a synchronous decode.
+    const Drive d = Drive::open(dir.toStdString());
+    auto src = d.openFrames();
+    (void)src->read(src->lastFrame(), FrameMode::Color);
+  }
+  const double syncMs = static_cast<double>(sync.nsecsElapsed()) / 1e6;
+  meter.start();
+  stepper.start();
+  QTest::qWait(600);
+  stepper.stop();
+  w.waitForFrame();
+  const double steppingMs = meter.stop();
+
+  meter.start();
+  const int job = w.detectMovement("klt");
+  ASSERT_GT(job, 0);
+  QTimer stepper2;
+  stepper2.setInterval(50);
+  QObject::connect(&stepper2, &QTimer::timeout, &w, [&] { w.showFrame(w.currentFrame() - 3); });
+  stepper2.start();
+  QElapsedTimer jobClock;
+  jobClock.start();
+  (void)QTest::qWaitFor([&] { return w.jobs()->runningCount() == 0; }, 1000);
+  stepper2.stop();
+  const double jobMs = meter.stop();  // before the cancel below: waitForAll() blocks by design
+  w.jobs()->cancelAll();
+  w.jobs()->waitForAll();
+  // Of which: applying the result on the GUI thread (timeline strip, suggestions, guidance).
+  // A full-length drive's worth (6,000 frames, 200 s at 30 fps).
+  std::vector<MovementEstimate> result(6000);
+  for (int i = 0; i < 6000; ++i) {
+    result[static_cast<std::size_t>(i)].frame = i;
+    result[static_cast<std::size_t>(i)].shiftX = (i % 50) - 25;
+    result[static_cast<std::size_t>(i)].shiftY = 0;
+  }
+  QElapsedTimer apply;
+  apply.start();
+  w.setDetectedMovement(result);
+  const double applyMs = static_cast<double>(apply.nsecsElapsed()) / 1e6;
+  // And a job alone, nothing stepping.
+  meter.start();
+  ASSERT_GT(w.detectMovement("klt"), 0);
+  (void)QTest::qWaitFor([&] { return w.jobs()->runningCount() == 0; }, 600);
+  const double jobAloneMs = meter.stop();
+  w.jobs()->cancelAll();
+  w.jobs()->waitForAll();
+  std::cout << "[ measure  ] one synchronous frame decode: " << syncMs << " ms\n"
+            << "[ measure  ] longest event-loop stall while stepping " << steps << " uncached frames ("
+            << shownOnTime << " shown): " << steppingMs << " ms\n"
+            << "[ measure  ] longest event-loop stall during the detection job (" << jobClock.elapsed()
+            << " ms, stepping meanwhile): " << jobMs << " ms\n"
+            << "[ measure  ] longest event-loop stall during the detection job, no stepping: " << jobAloneMs << " ms\n"
+            << "[ measure  ] applying a detection of " << result.size() << " frames on the GUI thread: " << applyMs
+            << " ms\n";
+  RecordProperty("stall_stepping_ms", std::to_string(steppingMs));
+  RecordProperty("stall_job_ms", std::to_string(jobMs));
+  EXPECT_GT(steps, 0);
+}

@@ -1,0 +1,193 @@
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QFileInfo>
+#include <QLabel>
+#include <QTabWidget>
+
+#include "crayon_pane.h"
+#include "drive/annotation_store.h"
+#include "evaluate_pane.h"
+#include "grids_pane.h"
+#include "job_runner.h"
+#include "main_window.h"
+#include "movement_pane.h"
+#include "test_support.h"
+#include "timeline_widget.h"
+#include "widget_test_support.h"
+#include "workbench_actions.h"
+#include "workbench_settings.h"
+
+using namespace digihead;
+using digihead::test::qpath;
+
+namespace {
+
+constexpr int kW = 64, kH = 48;
+
+struct Fixture {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
+  std::filesystem::path drive = tmp / "drive";
+};
+
+MovementEstimate estimate(int frame, double shift) {
+  MovementEstimate e;
+  e.frame = frame;
+  e.shiftX = shift;
+  e.shiftY = 0;
+  return e;
+}
+
+}  // namespace
+
+TEST(WorkbenchGuidance, NextFrameDueFollowsTheThesisSamplingForDotsAndRegions) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 250, cv::Size(kW, kH));
+  AnnotationStore store(f.drive / "annotations");
+  MovementDots dots;
+  dots.set({0, 31.5, 20, {}});
+  store.writeMovement(dots);
+  store.writeMask(100, cv::Mat::ones(kH, kW, CV_8UC1));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  // Without a detection only every 100th frame is due: 0, 100, 200.
+  EXPECT_EQ(w.framesDue(false), (std::vector<int>{100, 200}));
+  EXPECT_EQ(w.framesDue(true), (std::vector<int>{0, 200}));
+  EXPECT_TRUE(w.guidanceText().startsWith("Due: 2 dots, 2 regions"));
+  // Turning (a non-Center class) between frames 30 and 60 adds every 10th frame there.
+  std::vector<MovementEstimate> det;
+  for (int t = 10; t < 250; ++t) det.push_back(estimate(t, t >= 30 && t <= 60 ? 8.0 : 0.0));
+  w.setDetectedMovement(det);
+  EXPECT_EQ(w.framesDue(false), (std::vector<int>{30, 40, 50, 60, 100, 200}));
+  EXPECT_EQ(w.guidanceText(), "Due: 6 dots, 6 regions");
+  // N goes to the next due frame for the pane's kind of annotation.
+  QTest::keyClick(&w, Qt::Key_N);
+  EXPECT_EQ(w.currentFrame(), 30);
+  ASSERT_TRUE(w.waitForFrame());
+  w.movementPane()->placeDot({35.5, 20});
+  EXPECT_EQ(w.guidanceText(), "Due: 5 dots, 6 regions");
+  QTest::keyClick(&w, Qt::Key_N);
+  EXPECT_EQ(w.currentFrame(), 40);
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(150);
+  QTest::keyClick(&w, Qt::Key_N);
+  EXPECT_EQ(w.currentFrame(), 200);
+  QTest::keyClick(&w, Qt::Key_N);
+  EXPECT_EQ(w.currentFrame(), 0);  // wraps to the first one still due
+  // The timeline's class strip and the movement pane's suggestion come from the detection.
+  EXPECT_EQ(w.timeline()->detectedClasses().size(), 240u);
+  EXPECT_EQ(w.timeline()->detectedClasses().at(45), MovementClassifier().classify(8.0, kW));
+  w.showFrame(45);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_TRUE(w.movementPane()->hasSuggestion());
+  ASSERT_TRUE(w.shiftOf(45).has_value());
+  EXPECT_DOUBLE_EQ(*w.shiftOf(45), 8.0);
+  EXPECT_DOUBLE_EQ(*w.shiftOf(30), 4.0);  // the hand dot wins over the detection
+}
+
+TEST(WorkbenchGuidance, DetectMovementRunsAsAJobAndCanBeCancelled) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 40, cv::Size(160, 120));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  w.jobs()->waitForAll();
+  const int id = w.detectMovement("klt");
+  ASSERT_GT(id, 0);
+  EXPECT_EQ(w.jobs()->runningCount(), 1);
+  w.jobs()->waitForAll();
+  EXPECT_EQ(w.detectedMovement().size(), 40u);  // every present frame gets an estimate (flagged if unusable)
+  // Cancel from the Jobs menu (Escape): the job ends as cancelled and the old detection stays.
+  QAction* cancel = w.actions()->cancelJobs;
+  ASSERT_GT(w.detectMovement("klt"), 0);
+  cancel->trigger();
+  w.jobs()->waitForAll();
+  EXPECT_EQ(w.jobs()->runningCount(), 0);
+  EXPECT_EQ(w.detectedMovement().size(), 40u);
+  w.showFrame(20);
+  EXPECT_TRUE(w.waitForFrame());  // the UI is still live
+}
+
+TEST(WorkbenchGuidance, CarriesThePreviousMaskShiftedByTheDetectedMovement) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));
+  AnnotationStore store(f.drive / "annotations");
+  cv::Mat m(kH, kW, CV_8UC1, cv::Scalar(0));
+  m.colRange(10, 20).setTo(1);
+  m.colRange(60, 64).setTo(2);
+  store.writeMask(5, m);
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  std::vector<MovementEstimate> det;
+  for (int t = 0; t < 30; ++t) det.push_back(estimate(t, 20.0));  // 2 px per frame (lag 10)
+  w.setDetectedMovement(det);
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(8);
+  ASSERT_TRUE(w.waitForFrame());
+  QTest::keyClick(&w, Qt::Key_C);
+  const cv::Mat& got = w.crayonPane()->canvas()->mask();
+  // Frames 6, 7, 8 → 6 px to the right; what slid in on the left is unannotated, the unsafe strip left the frame.
+  EXPECT_EQ(digihead::test::countValue(got, 1), 10 * kH);
+  EXPECT_EQ(got.at<uchar>(0, 16), 1);
+  EXPECT_EQ(got.at<uchar>(0, 25), 1);
+  EXPECT_EQ(got.at<uchar>(0, 15), 0);
+  EXPECT_EQ(got.at<uchar>(0, 26), 0);
+  EXPECT_EQ(digihead::test::countValue(got, 2), 0);
+  EXPECT_TRUE(digihead::test::onlyLabels(got));
+  w.crayonPane()->undoStack()->undo();  // one undo step
+  EXPECT_EQ(cv::countNonZero(w.crayonPane()->canvas()->mask()), 0);
+}
+
+TEST(WorkbenchGuidance, StartsTheMaskFromTheGridOfTheFramesClass) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  PGridSet set;
+  cv::Mat centre(kH, kW, CV_8UC1, cv::Scalar(1));
+  centre.rowRange(0, 22).setTo(2);
+  cv::Mat right(kH, kW, CV_8UC1, cv::Scalar(2));
+  set.add(0, centre);
+  set.add(3, right);
+  w.gridsPane()->setGrids(set);
+  w.gridsPane()->setCellSize(4);
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(12);
+  ASSERT_TRUE(w.waitForFrame());
+  QTest::keyClick(&w, Qt::Key_G);  // no movement known: the Center grid
+  cv::Mat got = w.crayonPane()->canvas()->mask().clone();
+  EXPECT_EQ(got.at<uchar>(30, 5), 1);
+  EXPECT_EQ(got.at<uchar>(5, 5), 2);
+  EXPECT_EQ(got.at<uchar>(21, 5), 0);  // cell rows 20–23 mix both: unsure at 0.9
+  w.setDetectedMovement({estimate(12, 6.0)});  // Right3 on a 64-px frame
+  QTest::keyClick(&w, Qt::Key_G);
+  EXPECT_EQ(digihead::test::countValue(w.crayonPane()->canvas()->mask(), 2), kW * kH);
+}
+
+TEST(WorkbenchGuidance, GridsAndEvaluateTabsFollowTheCurrentFrame) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));
+  MainWindow w(&f.settings);
+  w.resize(1300, 900);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  EXPECT_EQ(w.tabs()->count(), 4);
+  QTest::keyClick(&w, Qt::Key_3, Qt::ControlModifier);
+  EXPECT_EQ(w.tabs()->currentIndex(), MainWindow::kGridsPane);
+  w.showFrame(9);
+  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_FALSE(w.gridsPane()->overlayView()->image().isNull());
+  EXPECT_EQ(qGreen(w.gridsPane()->overlayView()->image().pixel(2, 2)), 9);
+  QTest::keyClick(&w, Qt::Key_4, Qt::ControlModifier);
+  EXPECT_EQ(w.tabs()->currentIndex(), MainWindow::kEvaluatePane);
+  const QString canonical = QFileInfo(qpath(f.drive)).canonicalFilePath();
+  EXPECT_EQ(QFileInfo(w.evaluatePane()->trainDrive()).canonicalFilePath(), canonical);
+  EXPECT_EQ(QFileInfo(w.evaluatePane()->testDrive()).canonicalFilePath(), canonical);
+  w.showFrame(11);
+  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_FALSE(w.evaluatePane()->preview()->image().isNull());
+  EXPECT_EQ(qGreen(w.evaluatePane()->preview()->image().pixel(2, 2)), 11);
+}
