@@ -101,29 +101,12 @@ void addAnnotateCommand(CLI::App& app) {
     if (opt->workers < 0) throw std::invalid_argument("--workers must be 0 (all cores) or more");
     const auto t0 = std::chrono::steady_clock::now();
     const Drive drive = Drive::open(opt->drive);
-    std::stop_source stopper;
-    const InterruptGuard interrupt;
-    // A signal handler may only set a flag; this thread turns it into a stop request.
-    std::atomic<bool> finished{false};
-    std::thread watcher([&] {
-      while (!finished) {
-        if (interrupt.interrupted()) stopper.request_stop();
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
-    });
-    struct Restore {
-      std::atomic<bool>& finished;
-      std::thread& watcher;
-      ~Restore() {
-        finished = true;
-        watcher.join();
-      }
-    } restore{finished, watcher};
+    const InterruptStopper interrupt;
 
     const bool tty = isatty(STDERR_FILENO);
     auto makeJob = [&](const std::string& stage) {
       JobControl job;
-      job.stop = stopper.get_token();
+      job.stop = interrupt.token();
       if (opt->quiet) return job;
       auto last = std::make_shared<std::atomic<long long>>(-1);
       auto mutex = std::make_shared<std::mutex>();

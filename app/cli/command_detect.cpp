@@ -119,23 +119,7 @@ void addDetectCommand(CLI::App& app) {
   cmd->callback([opt] {
     // Ctrl-C stops the job between frames; nothing is written then (the output
     // file is written once, atomically, at the end).
-    std::stop_source stopper;
-    const InterruptGuard interrupt;
-    std::atomic<bool> finished{false};
-    std::thread watcher([&] {
-      while (!finished) {
-        if (interrupt.interrupted()) stopper.request_stop();
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
-    });
-    struct JoinWatcher {
-      std::atomic<bool>& finished;
-      std::thread& watcher;
-      ~JoinWatcher() {
-        finished = true;
-        watcher.join();
-      }
-    } joinWatcher{finished, watcher};
+    const InterruptStopper interrupt;
     if (opt->lag < 0) throw std::invalid_argument("--lag must be at least 1 (0 = the drive's movement_lag)");
     if (opt->workers < 0) throw std::invalid_argument("--workers must be at least 1 (0 = all cores)");
     const Drive drive = Drive::open(opt->drive);
@@ -158,7 +142,7 @@ void addDetectCommand(CLI::App& app) {
       return;
     }
     JobControl job;
-    job.stop = stopper.get_token();
+    job.stop = interrupt.token();
     AccelMethodOptions accel = accelMethodOptions(opt->model);
     accel.visual = o;
     const auto estimates = isAccelMethod(opt->method)

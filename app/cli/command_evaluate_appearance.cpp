@@ -113,13 +113,9 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
       throw std::invalid_argument("--protocol honest needs test drives that share frames with the training drives");
     if (opt->protocol == "cross" && data.overlap())
       throw std::invalid_argument("--protocol cross needs test drives other than the training drives");
-    InterruptGuard guard;
-    std::stop_source stop;
+    const InterruptStopper interrupt;
     JobControl job;
-    job.stop = stop.get_token();
-    job.progress = [&](std::size_t, std::size_t) {
-      if (guard.interrupted()) stop.request_stop();
-    };
+    job.stop = interrupt.token();
     const AppearanceEvaluation r = evaluateAppearance(data, train, test, eo, job);
     if (opt->json) {
       nlohmann::json j = r.toJson();

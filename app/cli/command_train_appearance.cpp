@@ -86,13 +86,9 @@ void addTrainAppearanceCommand(CLI::App& app) {
     for (auto& d : drives)
       std::sort(d.frames.begin(), d.frames.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
 
-    InterruptGuard guard;
-    std::stop_source stop;
+    const InterruptStopper interrupt;
     JobControl job;
-    job.stop = stop.get_token();
-    job.progress = [&](std::size_t, std::size_t) {
-      if (guard.interrupted()) stop.request_stop();
-    };
+    job.stop = interrupt.token();
     AppearanceTrainingStats stats;
     const auto t0 = std::chrono::steady_clock::now();
     const AppearanceModel model = trainAppearance(drives, ao, job, &stats, classifier.options());

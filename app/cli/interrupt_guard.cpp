@@ -1,5 +1,7 @@
 #include "interrupt_guard.h"
 
+#include <chrono>
+
 namespace digihead::cli {
 namespace {
 
@@ -24,5 +26,19 @@ InterruptGuard::~InterruptGuard() {
 }
 
 bool InterruptGuard::interrupted() const { return g_interrupted != 0; }
+
+InterruptStopper::InterruptStopper(bool alsoTerm) : m_guard(alsoTerm) {
+  m_watcher = std::thread([this] {
+    while (!m_finished) {
+      if (m_guard.interrupted()) m_stop.request_stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+}
+
+InterruptStopper::~InterruptStopper() {
+  m_finished = true;
+  m_watcher.join();
+}
 
 }  // namespace digihead::cli

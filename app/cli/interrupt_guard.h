@@ -1,6 +1,9 @@
 #pragma once
 
+#include <atomic>
 #include <csignal>
+#include <stop_token>
+#include <thread>
 
 namespace digihead::cli {
 
@@ -21,6 +24,26 @@ class InterruptGuard {
   bool m_alsoTerm;
   struct sigaction m_oldInt {};
   struct sigaction m_oldTerm {};
+};
+
+/// An InterruptGuard that turns Ctrl-C into a stop request on token(), the
+/// hook core jobs poll: a signal handler may only set a flag, so a small
+/// thread watches it (every 20 ms) for the guard's lifetime.
+class InterruptStopper {
+ public:
+  explicit InterruptStopper(bool alsoTerm = false);
+  ~InterruptStopper();
+  InterruptStopper(const InterruptStopper&) = delete;
+  InterruptStopper& operator=(const InterruptStopper&) = delete;
+
+  std::stop_token token() const { return m_stop.get_token(); }
+  bool interrupted() const { return m_guard.interrupted(); }
+
+ private:
+  InterruptGuard m_guard;
+  std::stop_source m_stop;
+  std::atomic<bool> m_finished{false};
+  std::thread m_watcher;
 };
 
 }  // namespace digihead::cli
