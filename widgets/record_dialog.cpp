@@ -4,6 +4,7 @@
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFutureWatcher>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -12,6 +13,7 @@
 #include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include "frame_view.h"
 #include "image_convert.h"
@@ -84,7 +86,8 @@ RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
 }
 
 RecordDialog::~RecordDialog() {
-  if (m_recorder) m_recorder->stop();
+  if (m_stopping.isRunning()) m_stopping.waitForFinished();
+  else if (m_recorder) m_recorder->stop();
 }
 
 void RecordDialog::setCamera(const QString& camera) { m_camera->setText(camera); }
@@ -142,11 +145,25 @@ void RecordDialog::poll() {
 }
 
 void RecordDialog::stop() {
-  if (!m_recorder) return;
+  if (!m_recorder || m_stopping.isRunning()) return;
   m_poll->stop();
-  m_recorder->stop();
+  m_startStop->setEnabled(false);
+  m_status->setText(tr("Stopping: writing the frames still queued…"));
+  DriveRecorder* recorder = m_recorder.get();
+  auto* watcher = new QFutureWatcher<void>(this);
+  connect(watcher, &QFutureWatcher<void>::finished, this, [this, watcher] {
+    watcher->deleteLater();
+    finishStop();
+  });
+  m_stopping = QtConcurrent::run([recorder] { recorder->stop(); });
+  watcher->setFuture(m_stopping);
+}
+
+void RecordDialog::finishStop() {
+  if (!m_recorder) return;
   m_stats = m_recorder->stats();
   m_recorder.reset();
+  m_startStop->setEnabled(true);
   m_startStop->setText(tr("Start"));
   for (QWidget* w : {static_cast<QWidget*>(m_camera), static_cast<QWidget*>(m_accel), static_cast<QWidget*>(m_outEdit),
                      static_cast<QWidget*>(m_fps), static_cast<QWidget*>(m_duration), static_cast<QWidget*>(m_video)})

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QDialog>
+#include <QFuture>
 #include <memory>
 
 #include "record/drive_recorder.h"
@@ -20,8 +21,9 @@ class FrameView;
 /// (device index, video file, URL or GStreamer pipeline) and an optional
 /// accelerometer stream, with a live preview and counters. The recorder runs
 /// its own threads (core DriveRecorder); the dialog only polls it at 10 Hz, so
-/// the GUI thread never waits on the camera or the disk. When the recording
-/// ends, recorded() offers the new drive to the main window.
+/// the GUI thread never waits on the camera or the disk — stopping (which
+/// flushes the frames still queued for writing) runs on a worker too. When
+/// the recording is final, recorded() offers the new drive to the main window.
 class RecordDialog : public QDialog {
   Q_OBJECT
  public:
@@ -50,8 +52,10 @@ class RecordDialog : public QDialog {
 
  private:
   void poll();
+  void finishStop();
 
   std::unique_ptr<DriveRecorder> m_recorder;
+  QFuture<void> m_stopping;  ///< the recorder's stop() running on a worker
   RecordStats m_stats;
   QString m_out;
   QLineEdit* m_camera;
