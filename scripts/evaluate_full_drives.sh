@@ -10,17 +10,24 @@ cd "$(dirname "$0")/.."
 CLI="${DIGIHEAD_CLI:-build/app/digihead-cli}"
 OUT="${1:-out/full_tables}"
 F=sample_drives/full
-for n in city mountain_up mountain_down city_mount2; do
+for n in city mountain_up mountain_down; do
   [ -f "$F/$n/drive.json" ] || { echo "missing $F/$n: run scripts/make_full_drives.sh first" >&2; exit 1; }
 done
 mkdir -p "$OUT"
 tests=(--test "$F/city:$F/city" --test "$F/mountain_up:$F/mountain_up" --test "$F/mountain_down:$F/mountain_down"
-       --test "$F/mountain_up:$F/mountain_down" --test "$F/city:$F/city_mount2" --test "$F/mountain_up:$F/city")
+       --test "$F/mountain_up:$F/mountain_down" --test "$F/mountain_up:$F/city")
+pairs=("mountain_up mountain_up" "mountain_up mountain_down" "city city" "mountain_up city")
+# The other camera mount, when it has been generated (scripts/make_full_drives.sh city_mount2).
+if [ -f "$F/city_mount2/drive.json" ]; then
+  tests+=(--test "$F/city:$F/city_mount2")
+  pairs+=("city city_mount2")
+else
+  echo "note: $F/city_mount2 is missing; its cross-mount rows are left out" >&2
+fi
 for gold in annotations truth; do
   "$CLI" evaluate-grids "${tests[@]}" --gold "$gold" --grid-mode thesis,single,shrink | tee "$OUT/figure55_$gold.txt"
 done
 # Modes at equal completeness (accuracy at 40-80 % completeness), thesis and honest protocols.
-pairs=("mountain_up mountain_up" "mountain_up mountain_down" "city city" "city city_mount2" "mountain_up city")
 for p in "${pairs[@]}"; do
   read -r a b <<< "$p"
   "$CLI" sweep --train "$F/$a" --test "$F/$b" --csv "$OUT/sweep_${a}_${b}.csv" > "$OUT/sweep_${a}_${b}.txt"
