@@ -17,6 +17,7 @@
 
 #include "drive/annotation_store.h"
 #include "drive/atomic_file.h"
+#include "pgrid/drive_annotation.h"
 
 namespace fs = std::filesystem;
 
@@ -154,16 +155,9 @@ AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const Appe
           cv::imencode(".png", a.confidenceImage, png, {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
           writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
         }
-        if (options.overlay) {  // the same tint as annotateDrive's overlay
-          cv::Mat tint(bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-          tint.setTo(cv::Scalar(255, 0, 0), a.mask == kSafe);
-          tint.setTo(cv::Scalar(0, 0, 255), a.mask == kUnsafe);
-          cv::Mat blended;
-          cv::addWeighted(bgr, 0.6, tint, 0.4, 0, blended);
-          bgr.copyTo(blended, a.mask == kUnannotated);
-          cv::imencode(".jpg", blended, png, {cv::IMWRITE_JPEG_QUALITY, 85});
-          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), png, WriteDurability::Deferred);
-        }
+        if (options.overlay)  // the same preview as annotateDrive's
+          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(bgr, a.mask),
+                              WriteDurability::Deferred);
         job.report(++done, frames.size());
       } catch (...) {
         std::lock_guard lock(errMutex);

@@ -53,22 +53,7 @@ struct Acc {
   void add(double x) {
     if (!std::isnan(x)) v.push_back(x);
   }
-  SweepStat stat() const {
-    SweepStat s;
-    s.n = static_cast<int>(v.size());
-    if (v.empty()) {
-      s.mean = kNaN;
-      return s;
-    }
-    double m = 0;
-    for (double x : v) m += x;
-    m /= static_cast<double>(v.size());
-    double q = 0;
-    for (double x : v) q += (x - m) * (x - m);
-    s.mean = m;
-    s.std = v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : 0;
-    return s;
-  }
+  SweepStat stat() const { return SweepStat::of(v); }
 };
 
 std::int32_t millionths(float p) {

@@ -155,6 +155,10 @@ class SweepEvaluator {
 struct SweepStat {
   double mean = 0, std = 0;
   int n = 0;  ///< repeats that gave a number (n/a ones are left out)
+
+  /// Mean and sample standard deviation (0 for one value) of `values`; NaN
+  /// mean and std when there are none.
+  static SweepStat of(const std::vector<double>& values);
 };
 
 struct SweepPoint {

@@ -95,22 +95,6 @@ SweepPointEvaluator::Point SweepPointEvaluator::evaluate(double subsample, doubl
 SweepPointEvaluator::Point SweepPointEvaluator::evaluate(const Draws& all, double threshold) const {
   const ThresholdRule rule(threshold);
   // Mean and sample spread over the draws that gave a number, as runSweep() reports them.
-  auto stat = [](const std::vector<double>& v) {
-    SweepStat s;
-    s.n = static_cast<int>(v.size());
-    if (v.empty()) {
-      s.mean = s.std = std::nan("");
-      return s;
-    }
-    double m = 0;
-    for (double x : v) m += x;
-    m /= static_cast<double>(v.size());
-    double q = 0;
-    for (double x : v) q += (x - m) * (x - m);
-    s.mean = m;
-    s.std = v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : 0;
-    return s;
-  };
   std::vector<double> acc, comp;
   if (m_gold.totalFrames > 0) {
     for (const auto& g : all) {
@@ -119,7 +103,7 @@ SweepPointEvaluator::Point SweepPointEvaluator::evaluate(const Draws& all, doubl
       if (!std::isnan(t.completeness())) comp.push_back(t.completeness());
     }
   }
-  return {stat(acc), stat(comp)};
+  return {SweepStat::of(acc), SweepStat::of(comp)};
 }
 
 }  // namespace digihead

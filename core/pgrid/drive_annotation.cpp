@@ -26,6 +26,22 @@ std::string frameName(int frame, const char* ext) {
 
 }  // namespace
 
+cv::Mat regionOverlay(const cv::Mat& bgr, const cv::Mat& labels) {
+  cv::Mat tint(bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  tint.setTo(cv::Scalar(255, 0, 0), labels == 1);
+  tint.setTo(cv::Scalar(0, 0, 255), labels == 2);
+  cv::Mat blended;
+  cv::addWeighted(bgr, 0.6, tint, 0.4, 0, blended);
+  bgr.copyTo(blended, labels == 0);
+  return blended;
+}
+
+std::vector<unsigned char> encodeRegionOverlay(const cv::Mat& bgr, const cv::Mat& labels) {
+  std::vector<unsigned char> jpg;
+  cv::imencode(".jpg", regionOverlay(bgr, labels), jpg, {cv::IMWRITE_JPEG_QUALITY, 85});
+  return jpg;
+}
+
 DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, const FrameShifts& shifts, const fs::path& out,
                                     const DriveAnnotationOptions& options, const JobControl& job) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -95,15 +111,7 @@ DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, con
             job.report(++done, frames.size());
             continue;
           }
-          cv::Mat tint(img.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-          tint.setTo(cv::Scalar(255, 0, 0), labels[ci] == 1);
-          tint.setTo(cv::Scalar(0, 0, 255), labels[ci] == 2);
-          cv::Mat blended;
-          cv::addWeighted(img, 0.6, tint, 0.4, 0, blended);
-          img.copyTo(blended, labels[ci] == 0);
-          std::vector<unsigned char> jpg;
-          cv::imencode(".jpg", blended, jpg, {cv::IMWRITE_JPEG_QUALITY, 85});
-          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), jpg, deferred);
+          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(img, labels[ci]), deferred);
         }
         job.report(++done, frames.size());
       } catch (...) {

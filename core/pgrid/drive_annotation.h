@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <vector>
 
 #include "common/progress.h"
 #include "drive/drive.h"
@@ -37,6 +38,13 @@ struct DriveAnnotationResult {
   std::map<MovementClass, std::size_t> framesPerClass;
   double seconds = 0;
 };
+
+/// The overlay preview of a frame's region mask: safe tinted blue, unsafe
+/// red (40 %), unannotated pixels left as they are. `bgr` CV_8UC3, `labels`
+/// CV_8UC1 of the same size with values 0/1/2.
+cv::Mat regionOverlay(const cv::Mat& bgr, const cv::Mat& labels);
+/// The preview encoded as JPEG (quality 85), as annotate writes it.
+std::vector<unsigned char> encodeRegionOverlay(const cv::Mat& bgr, const cv::Mat& labels);
 
 /// Auto-annotates every present frame of a drive (thesis 5.2): the frame's
 /// class (from `shifts`) picks the set's grid, which is thresholded into a
