@@ -40,6 +40,7 @@ if(DIGIHEAD_BUILD_GUI)
     widgets/record_dialog_test.cpp
   )
   target_link_libraries(digihead_widgets_tests PRIVATE digihead_widgets digihead_test_support Qt6::Test GTest::gtest digihead_warnings)
+  target_compile_definitions(digihead_widgets_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(digihead_widgets_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS widgets ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()

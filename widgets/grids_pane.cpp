@@ -29,6 +29,7 @@ constexpr int kThumbsPerRow = 4;
 }
 
 GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
+  m_renderPool.setMaxThreadCount(1);
   setObjectName("gridsPane");
 
   auto* buildA = new QPushButton(tr("Build from drive"));
@@ -242,12 +243,18 @@ int GridsPane::cellSize() const { return m_cell->value(); }
 void GridsPane::setGridMode(GridMode m) { m_modeBox->setCurrentText(QString::fromStdString(gridModeName(m))); }
 void GridsPane::setOverlayOpacity(double opacity) { m_opacity->setValue(static_cast<int>(std::lround(opacity * 100))); }
 
-QImage GridsPane::classImage(MovementClass c) const {
-  if (!m_a || m_a->empty()) return {};
-  const CellLayout layout{m_a->size(), cellSize()};
-  const cv::Mat values = cellValues(m_a->effectiveCells(c, cellSize()), layout, GridWeights{});
+namespace {
+
+QImage renderClassImage(const PGridSet& set, MovementClass c, int cell) {
+  if (set.empty()) return {};
+  const CellLayout layout{set.size(), cell};
+  const cv::Mat values = cellValues(set.effectiveCells(c, cell), layout, GridWeights{});
   return toQImage(expandCells(renderValues(values), layout));
 }
+
+}  // namespace
+
+QImage GridsPane::classImage(MovementClass c) const { return m_a ? renderClassImage(*m_a, c, cellSize()) : QImage(); }
 
 std::uint32_t GridsPane::framesBehind(MovementClass c) const { return m_a ? m_a->grid(c).annotations() : 0; }
 
@@ -263,16 +270,37 @@ QString GridsPane::classCaption(MovementClass c) const {
 }
 
 void GridsPane::rebuildThumbnails() {
+  const int generation = ++m_thumbGeneration;
+  m_thumbsPending = false;
+  if (!m_a || m_a->empty()) {
+    for (QLabel* l : m_thumbLabels) delete l;
+    m_thumbLabels.clear();
+    return;
+  }
+  // Rendered on the pane's own thread; the copy shares the grids' planes (cv::Mat), which nothing edits.
+  m_thumbsPending = true;
+  m_renderPool.start([this, set = *m_a, cell = cellSize(), generation] {
+    std::vector<QImage> thumbs;
+    const MovementClassifier& k = set.classifier();
+    for (int i = 0; i < k.classCount(); ++i)
+      thumbs.push_back(renderClassImage(set, k.fromIndex(i), cell).scaledToWidth(kThumbWidth, Qt::FastTransformation));
+    QMetaObject::invokeMethod(
+        this, [this, thumbs = std::move(thumbs), generation] { showThumbnails(thumbs, generation); }, Qt::QueuedConnection);
+  });
+}
+
+void GridsPane::showThumbnails(const std::vector<QImage>& thumbs, int generation) {
+  if (generation != m_thumbGeneration || !m_a) return;  // a newer set or cell size is on its way
+  m_thumbsPending = false;
   for (QLabel* l : m_thumbLabels) delete l;
   m_thumbLabels.clear();
-  if (!m_a || m_a->empty()) return;
   const MovementClassifier& k = m_a->classifier();
   const int perRow = kThumbsPerRow;
-  for (int i = 0; i < k.classCount(); ++i) {
+  for (int i = 0; i < k.classCount() && i < static_cast<int>(thumbs.size()); ++i) {
     const MovementClass c = k.fromIndex(i);
     auto* image = new QLabel(m_thumbHost);
     image->setObjectName(QStringLiteral("gridsThumb%1").arg(QString::fromStdString(k.name(c))));
-    image->setPixmap(QPixmap::fromImage(classImage(c).scaledToWidth(kThumbWidth, Qt::FastTransformation)));
+    image->setPixmap(QPixmap::fromImage(thumbs[static_cast<std::size_t>(i)]));
     auto* caption = new QLabel(classCaption(c), m_thumbHost);
     caption->setAlignment(Qt::AlignCenter);
     m_thumbs->addWidget(image, 2 * (i / perRow), i % perRow, Qt::AlignCenter);

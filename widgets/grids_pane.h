@@ -2,6 +2,7 @@
 
 #include <QImage>
 #include <QPointer>
+#include <QThreadPool>
 #include <QWidget>
 #include <memory>
 #include <optional>
@@ -54,6 +55,9 @@ class GridsPane : public QWidget {
   /// Figure 36's image of class `c`'s effective grid at the cell size (frame
   /// size, BGR colours as renderValues(): blue = safe, red = unsafe, black = no data).
   QImage classImage(MovementClass c) const;
+  /// Whether the class thumbnails are still being rendered (off the GUI
+  /// thread: thirteen full-size grids cost the GUI ~100 ms at 640×480).
+  bool thumbnailsPending() const { return m_thumbsPending; }
   /// Frames behind class `c`'s own grid.
   std::uint32_t framesBehind(MovementClass c) const;
   /// The caption under a class's image ("Left2 · 14 frames").
@@ -76,6 +80,7 @@ class GridsPane : public QWidget {
 
  private:
   void rebuildThumbnails();
+  void showThumbnails(const std::vector<QImage>& thumbs, int generation);
   void updateOverlay();
   void updateComparison();
   void openFile(bool second);
@@ -105,6 +110,9 @@ class GridsPane : public QWidget {
   QImage m_frameImage;
   int m_frame = -1;
   std::optional<double> m_shift;
+  int m_thumbGeneration = 0;
+  bool m_thumbsPending = false;
+  QThreadPool m_renderPool;  // last: destroyed first, waiting for a render in flight
 };
 
 }  // namespace digihead

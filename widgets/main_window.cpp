@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QCloseEvent>
+#include <QCoreApplication>
 #include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
@@ -15,6 +16,7 @@
 #include <QMimeData>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QThread>
 #include <QToolBar>
 #include <QUndoGroup>
 #include <QUndoStack>
@@ -35,6 +37,7 @@
 #include "job_status_widget.h"
 #include "movement_pane.h"
 #include "record_dialog.h"
+#include "suggestion_loader.h"
 #include "timeline_widget.h"
 #include "workbench_actions.h"
 #include "workbench_settings.h"
@@ -68,6 +71,9 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
     if (f == m_frame) statusBar()->showMessage(message, 10000);
     arrived(f);
   });
+
+  m_suggester = new SuggestionLoader(this);
+  connect(m_suggester, &SuggestionLoader::suggestionReady, this, &MainWindow::applySuggestion);
 
   auto* central = new QWidget(this);
   auto* layout = new QVBoxLayout(central);
@@ -246,6 +252,7 @@ void MainWindow::wireActions() {
     updateGuidance();
   });
   connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
+  connect(m_movement, &MovementPane::showSuggestionChanged, this, [this] { requestSuggestion(); });
 
   CrayonCanvas* canvas = m_crayon->canvas();
   connect(a->toolSafe, &QAction::triggered, this, [canvas] { canvas->setLabel(kSafe); });
@@ -292,6 +299,7 @@ void MainWindow::showPane(int index) {
   m_undoGroup->setActiveStack(regions ? m_crayon->undoStack() : m_movement->undoStack());
   updateSidePanes();
   updateGuidance();
+  requestSuggestion();
 }
 
 void MainWindow::rebuildRecentMenu() {
@@ -372,6 +380,8 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   m_cache = std::move(cache);
   if (!sameDrive) m_lock = std::move(lock);  // releases the previous drive's lock
   m_loader->setSource(m_cache->source());
+  m_suggester->setDrive(*m_drive, m_detectMethod);
+  m_vectorFrame.reset();
   m_settings->addRecentDrive(dir);
   m_detected.clear();
   if (m_detectJob) m_jobs->cancel(m_detectJob);
@@ -463,6 +473,7 @@ void MainWindow::refreshFrames() {
   m_crayon->setFrame(frame, current);
   m_shownImage = current;
   updateSidePanes();
+  requestSuggestion();
   m_loader->request({}, guesses);
   emit frameShown(frame);
 }
@@ -494,6 +505,7 @@ double MainWindow::shiftBetween(int from, int to) const {
 void MainWindow::setDetectedMovement(const std::vector<MovementEstimate>& estimates) {
   m_detected.clear();
   m_movement->clearSuggestions();
+  m_vectorFrame.reset();
   std::map<int, MovementClass> classes;
   const int width = m_cache ? m_cache->source().frameSize().width : 640;
   for (const MovementEstimate& e : estimates) {
@@ -506,10 +518,42 @@ void MainWindow::setDetectedMovement(const std::vector<MovementEstimate>& estima
   updateGuidance();
   updateStatus();
   updateSidePanes();
+  requestSuggestion();
+}
+
+void MainWindow::requestSuggestion() {
+  // Only the movement pane draws vectors; painting regions costs no detection.
+  if (!m_cache || m_tabs->currentIndex() != kMovementPane || !m_movement->showSuggestion()) return;
+  if (m_vectorFrame == m_shownFrame) return;
+  m_suggester->request(m_shownFrame);
+}
+
+void MainWindow::applySuggestion(int frame, const MovementSuggestion& s) {
+  if (!m_cache) return;
+  // Vectors are kept for one frame only (a few hundred per frame add up over a
+  // drive); the others keep their estimate, which is all accepting needs.
+  if (m_vectorFrame && *m_vectorFrame != frame) {
+    const auto it = m_detected.find(*m_vectorFrame);
+    if (it != m_detected.end() && it->second.valid())
+      m_movement->setSuggestion(*m_vectorFrame, MovementSuggestion{it->second, {}});
+    else
+      m_movement->clearSuggestion(*m_vectorFrame);
+  }
+  m_vectorFrame = frame;
+  // A drive-wide detection's estimate stays the suggestion (the same value when
+  // the same detector made it); this adds the vectors behind it.
+  MovementSuggestion shown = s;
+  if (const auto it = m_detected.find(frame); it != m_detected.end()) shown.estimate = it->second;
+  if (shown.estimate.valid()) m_movement->setSuggestion(frame, shown);
 }
 
 int MainWindow::detectMovement(const std::string& method) {
   if (!m_drive) return 0;
+  if (method != m_detectMethod) {
+    m_detectMethod = method;
+    m_suggester->setDrive(*m_drive, method);
+    m_vectorFrame.reset();
+  }
   if (m_detectJob) m_jobs->cancel(m_detectJob);
   const Drive drive = *m_drive;
   DriveDetectionOptions options;
@@ -733,6 +777,10 @@ QStringList MainWindow::grabPanes(const QString& dir) {
   save(m_accel, "accelerometer.png");
   save(m_timeline, "timeline.png");
   showPane(kGridsPane);
+  for (int i = 0; i < 400 && m_grids->thumbnailsPending(); ++i) {  // rendered off the GUI thread
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+    QThread::msleep(5);
+  }
   save(m_grids, "grids.png");
   showPane(kEvaluatePane);
   save(m_evaluate, "evaluate.png");

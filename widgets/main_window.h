@@ -31,6 +31,8 @@ class CrayonPane;
 class EvaluatePane;
 class GridsPane;
 class FrameLoader;
+class SuggestionLoader;
+struct MovementSuggestion;
 class FrameView;
 class JobRunner;
 class JobStatusWidget;
@@ -68,6 +70,7 @@ class MainWindow : public QMainWindow {
   /// Runs the event loop until the current frame is shown (tests, grabs); false on timeout.
   bool waitForFrame(int timeoutMs = 5000);
   FrameLoader* frameLoader() const { return m_loader; }
+  SuggestionLoader* suggestionLoader() const { return m_suggester; }
   const Drive* drive() const { return m_drive ? &*m_drive : nullptr; }
   QString lastError() const { return m_lastError; }
 
@@ -179,6 +182,11 @@ class MainWindow : public QMainWindow {
   QString m_lastError;
   UnsavedPrompt m_unsavedPrompt;
   FrameLoader* m_loader = nullptr;  // decodes frames off the GUI thread, prefetches neighbours
+  SuggestionLoader* m_suggester = nullptr;  // the shown frame's detection with its point vectors
+  std::optional<int> m_vectorFrame;         // the one frame whose suggestion holds vectors
+  std::string m_detectMethod = "klt";
+  void requestSuggestion();
+  void applySuggestion(int frame, const MovementSuggestion& s);
 };
 
 }  // namespace digihead

@@ -39,6 +39,8 @@ class MovementFrameView : public FrameView {
   std::optional<QPointF> dot() const { return m_dragging ? m_dragDot : m_dot; }
   void setSuggestion(std::optional<MovementSuggestion> s);
   void setShowSuggestion(bool on);
+  bool showSuggestion() const { return m_showSuggestion; }
+  const std::optional<MovementSuggestion>& suggestion() const { return m_suggestion; }
   void setBands(const MovementClassifier* classifier);  ///< nullptr hides the bands
   void setCaption(const QString& text);
 

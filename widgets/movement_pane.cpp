@@ -95,6 +95,15 @@ void MovementPane::clearSuggestions() {
   refresh();
 }
 
+void MovementPane::clearSuggestion(int frame) {
+  if (m_suggestions.erase(frame) && frame == m_frame) refresh();
+}
+
+const MovementSuggestion* MovementPane::suggestion(int frame) const {
+  const auto it = m_suggestions.find(frame);
+  return it == m_suggestions.end() ? nullptr : &it->second;
+}
+
 bool MovementPane::hasSuggestion() const {
   auto it = m_suggestions.find(m_frame);
   return it != m_suggestions.end() && it->second.estimate.valid();
@@ -107,10 +116,14 @@ void MovementPane::setShowBands(bool on) {
 
 void MovementPane::setShowSuggestion(bool on) {
   if (m_suggestionBox->isChecked() != on) m_suggestionBox->setChecked(on);
+  if (m_current->showSuggestion() == on) return;
   m_current->setShowSuggestion(on);
+  emit showSuggestionChanged(on);
 }
 
 bool MovementPane::showBands() const { return m_bandsBox->isChecked(); }
+
+bool MovementPane::showSuggestion() const { return m_suggestionBox->isChecked(); }
 
 void MovementPane::placeDot(QPointF dot) {
   if (!m_store || m_current->image().isNull()) return;

@@ -42,11 +42,15 @@ class MovementPane : public QWidget {
   /// point vectors behind it. Shown while that frame is current.
   void setSuggestion(int frame, const MovementSuggestion& s);
   void clearSuggestions();
+  void clearSuggestion(int frame);
   bool hasSuggestion() const;
+  /// The suggestion held for `frame`, or null.
+  const MovementSuggestion* suggestion(int frame) const;
 
   void setShowBands(bool on);
   void setShowSuggestion(bool on);
   bool showBands() const;
+  bool showSuggestion() const;
 
   /// Places the dot of the current frame (image coordinates), as a click does.
   void placeDot(QPointF dot);
@@ -58,6 +62,8 @@ class MovementPane : public QWidget {
  signals:
   /// The set of annotated frames changed (timeline markers).
   void dotsChanged();
+  /// The suggestion overlay was switched on or off.
+  void showSuggestionChanged(bool on);
   /// The user accepted a suggestion: go to the next frame to annotate.
   void advanceRequested();
   /// Saving failed; the message names the file.

@@ -99,6 +99,24 @@ std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std:
   return out;
 }
 
+MovementDetection detectFrameMovement(const Drive& drive, FrameSource& frames, const std::string& method,
+                                      const DriveDetectionOptions& options, int frame) {
+  const FrameMode mode =
+      options.frameMode ? *options.frameMode
+                        : createMovementDetector(method, defaultMovementDetectorOptions(method))->preferredFrameMode();
+  const auto detector = createMovementDetector(method, driveDetectorOptions(drive, frames, mode, options.detector));
+  const int lag = options.lag > 0 ? options.lag : drive.movementLag();
+  MovementDetection out;
+  out.estimate.frame = frame;
+  out.estimate.flags = kNoEstimate;
+  if (!frames.has(frame) || !frames.has(frame - lag)) return out;
+  const cv::Mat earlier = frames.read(frame - lag, mode);
+  const cv::Mat later = frames.read(frame, mode);
+  out = detector->detect(earlier, later);
+  out.estimate.frame = frame;
+  return out;
+}
+
 std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
                                                   const DriveDetectionOptions& options, const FrameRange& range,
                                                   const JobControl& job) {

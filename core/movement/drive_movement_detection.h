@@ -60,6 +60,15 @@ std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std:
                                                   const DriveDetectionOptions& options, std::vector<int> frames,
                                                   const JobControl& job);
 
+/// The detection of one frame t with the point vectors behind it (what the
+/// workbench draws), read from `frames` (one of the drive's sources, e.g. a
+/// clone per thread) exactly as a drive run reads it: the same decoding and
+/// detector options, so the estimate equals detectDriveMovement()'s for t.
+/// If t or t−lag is absent the estimate is flagged kNoEstimate and has no vectors.
+/// @throws std::invalid_argument for an unknown method; InputError for a bad frame
+MovementDetection detectFrameMovement(const Drive& drive, FrameSource& frames, const std::string& method,
+                                      const DriveDetectionOptions& options, int frame);
+
 /// The detector options a drive run uses (documented on DriveDetectionOptions).
 MovementDetectorOptions driveDetectorOptions(const Drive& drive, const FrameSource& frames, FrameMode mode,
                                              MovementDetectorOptions base);

@@ -8,10 +8,15 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "evaluate_pane.h"
 #include "frame_loader.h"
+#include "eval/sweep_drives.h"
+#include "grids_pane.h"
+#include "pgrid/grid_training.h"
 #include "frame_view.h"
 #include "job_runner.h"
 #include "main_window.h"
+#include "suggestion_loader.h"
 #include "test_support.h"
 #include "timeline_widget.h"
 #include "widget_test_support.h"
@@ -221,4 +226,77 @@ TEST(FrameLoading, PrintsTheLongestEventLoopStall) {
   RecordProperty("stall_stepping_ms", std::to_string(steppingMs));
   RecordProperty("stall_job_ms", std::to_string(jobMs));
   EXPECT_GT(steps, 0);
+}
+
+// A measurement, not a timed assertion: the longest event-loop stall during
+// each kind of background work the workbench starts, while frames are stepped
+// every 50 ms on the movement pane (so the point-vector detection of each
+// shown frame runs too). On the bundled city drive (hand dots and masks);
+// DIGIHEAD_STALL_DRIVE=path measures another annotated drive.
+TEST(FrameLoading, PrintsTheLongestStallOfEveryWorkbenchJob) {
+  Fixture f;
+  QString dir = qgetenv("DIGIHEAD_STALL_DRIVE");
+  if (dir.isEmpty()) dir = QString(DIGIHEAD_SOURCE_DIR) + "/sample_drives/city";
+  MainWindow w(&f.settings);
+  w.resize(1200, 800);
+  w.show();
+  ASSERT_TRUE(w.openDrive(dir, true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.jobs()->waitForAll();
+  const int first = w.currentFrame();
+  StallMeter meter;
+  QTimer stepper;
+  stepper.setInterval(50);
+  int steps = 0;
+  QObject::connect(&stepper, &QTimer::timeout, &w, [&] {
+    w.showFrame(first + (++steps * 7) % 120);
+  });
+  struct Row {
+    std::string job;
+    double jobMs, stallMs;
+    int steps;
+  };
+  std::vector<Row> rows;
+  auto measure = [&](const std::string& name, const std::function<int()>& start) {
+    steps = 0;
+    meter.start();
+    stepper.start();
+    QElapsedTimer clock;
+    clock.start();
+    const int id = start();
+    if (id > 0) (void)QTest::qWaitFor([&] { return w.jobs()->runningCount() == 0; }, 60000);
+    else QTest::qWait(1500);  // no job: stepping alone (each step detects its vectors)
+    stepper.stop();
+    const double ms = static_cast<double>(clock.nsecsElapsed()) / 1e6;
+    rows.push_back({name, ms, meter.stop(), steps});
+    w.jobs()->waitForAll();
+    (void)QTest::qWaitFor([&] { return w.suggestionLoader()->idle(); }, 5000);
+  };
+  w.showPane(MainWindow::kMovementPane);
+  measure("stepping, point vectors of each shown frame", [] { return 0; });
+  measure("detect movement (klt, whole drive)", [&] { return w.detectMovement("klt"); });
+  measure("build grids", [&] { return w.gridsPane()->buildFromDrive(dir); });
+  measure("evaluation: load and table sweep", [&] {
+    w.evaluatePane()->setTrainDrive(dir);
+    w.evaluatePane()->setTestDrive(dir);
+    return w.evaluatePane()->load();
+  });
+  // Of which, on the GUI thread: showing a finished grid set (thumbnails, overlay).
+  const Drive d = Drive::open(dir.toStdString());
+  const GridTrainingResult grids = trainPGridSet({sweepTrainDrive(d, SweepSources{})}, GridTrainingOptions{});
+  w.showPane(MainWindow::kGridsPane);
+  QElapsedTimer show;
+  show.start();
+  w.gridsPane()->setGrids(grids.set);
+  const double showGridsMs = static_cast<double>(show.nsecsElapsed()) / 1e6;
+  std::cout << "[ measure  ] GUI thread: showing a built grid set: " << showGridsMs << " ms\n";
+  for (const Row& r : rows)
+    std::cout << "[ measure  ] longest event-loop stall, " << r.job << ": " << r.stallMs << " ms (job " << r.jobMs
+              << " ms, " << r.steps << " steps)\n";
+  double worst = 0;
+  for (const Row& r : rows) worst = std::max(worst, r.stallMs);
+  RecordProperty("stall_worst_ms", std::to_string(worst));
+  EXPECT_EQ(rows.size(), 4u);
+  EXPECT_TRUE(w.evaluatePane()->isLoaded());  // the jobs did run
+  EXPECT_TRUE(w.gridsPane()->grids().has_value());
 }

@@ -10,8 +10,13 @@
 #include "evaluate_pane.h"
 #include "grids_pane.h"
 #include "job_runner.h"
+#include <opencv2/imgcodecs.hpp>
+
+#include "../core/movement/movement_test_images.h"
 #include "main_window.h"
+#include "movement/drive_movement_detection.h"
 #include "movement_pane.h"
+#include "suggestion_loader.h"
 #include "test_support.h"
 #include "timeline_widget.h"
 #include "widget_test_support.h"
@@ -37,6 +42,22 @@ MovementEstimate estimate(int frame, double shift) {
   e.shiftX = shift;
   e.shiftY = 0;
   return e;
+}
+
+// `count` 320×240 PNG frames of a textured canvas panning 4 px a frame, lag 2.
+void writePanDrive(const std::filesystem::path& dir, int count) {
+  std::filesystem::create_directories(dir / "frames");
+  Drive d = Drive::create(dir, "pan", 30);
+  d.setFramesPattern("frames/%06d.png");
+  d.setMovementLag(2);
+  d.save();
+  const cv::Size size(320, 240);
+  const cv::Mat canvas = digihead::test::texturedCanvas({size.width + 4 * count + 20, size.height + 10}, 31);
+  for (int f = 0; f < count; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", f);
+    cv::imwrite((dir / "frames" / name).string(), digihead::test::window(canvas, 4 * count + 10 - 4 * f, size));
+  }
 }
 
 }  // namespace
@@ -190,4 +211,60 @@ TEST(WorkbenchGuidance, GridsAndEvaluateTabsFollowTheCurrentFrame) {
   ASSERT_TRUE(w.waitForFrame());
   ASSERT_FALSE(w.evaluatePane()->preview()->image().isNull());
   EXPECT_EQ(qGreen(w.evaluatePane()->preview()->image().pixel(2, 2)), 11);
+}
+
+TEST(WorkbenchGuidance, TheShownFrameGetsTheDetectorsPointVectorsInTheBackground) {
+  Fixture f;
+  writePanDrive(f.drive, 12);
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  MovementPane* pane = w.movementPane();
+  auto vectorsOf = [&](int frame) {
+    const MovementSuggestion* s = pane->suggestion(frame);
+    return s ? static_cast<int>(s->vectors.size()) : -1;  // -1: no suggestion at all
+  };
+  const Drive drive = Drive::open(f.drive);
+  const auto reference = detectDriveMovement(drive, "klt", DriveDetectionOptions{}, std::vector<int>{6, 8, 10}, {});
+
+  // No drive-wide detection yet: the shown frame still gets a suggestion, with its vectors.
+  w.showFrame(6);
+  ASSERT_TRUE(w.waitForFrame());
+  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(6) > 0, 5000);
+  const MovementSuggestion& s6 = *pane->suggestion(6);
+  EXPECT_EQ(s6.estimate.shiftX, reference[0].shiftX);  // exactly the drive run's estimate
+  EXPECT_EQ(vectorsOf(6), reference[0].points);
+  int inliers = 0;
+  for (const PointVector& v : s6.vectors) inliers += v.inlier;
+  EXPECT_EQ(inliers, reference[0].inliers);
+  ASSERT_TRUE(pane->currentView()->suggestion().has_value());
+  EXPECT_EQ(pane->currentView()->suggestion()->vectors.size(), s6.vectors.size());  // drawn on frame t
+  EXPECT_TRUE(pane->hasSuggestion());
+
+  // Vectors are kept for the shown frame only.
+  w.showFrame(8);
+  ASSERT_TRUE(w.waitForFrame());
+  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(8) > 0, 5000);
+  EXPECT_EQ(vectorsOf(6), -1);
+  EXPECT_EQ(pane->suggestion(8)->estimate.shiftX, reference[1].shiftX);
+
+  // Painting regions asks for no detection; back on the dots pane it comes.
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(10);
+  ASSERT_TRUE(w.waitForFrame());
+  QTest::qWait(50);
+  EXPECT_TRUE(w.suggestionLoader()->idle());
+  EXPECT_EQ(vectorsOf(10), -1);
+  w.showPane(MainWindow::kMovementPane);
+  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(10) > 0, 5000);
+  EXPECT_EQ(pane->suggestion(10)->estimate.shiftX, reference[2].shiftX);
+
+  // With the overlay off nothing is detected.
+  pane->setShowSuggestion(false);
+  w.showFrame(4);
+  ASSERT_TRUE(w.waitForFrame());
+  QTest::qWait(50);
+  EXPECT_TRUE(w.suggestionLoader()->idle());
+  EXPECT_EQ(vectorsOf(4), -1);
+  pane->setShowSuggestion(true);
+  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(4) > 0, 5000);
 }

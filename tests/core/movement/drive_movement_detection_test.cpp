@@ -231,3 +231,32 @@ TEST(DriveMovementDetection, PreparedFramesGiveThePairwiseEstimates) {
     EXPECT_TRUE(sparse[2].valid()) << name;
   }
 }
+
+TEST(DriveMovementDetection, OneFrameWithItsVectorsMatchesTheDriveRun) {
+  TempDir tmp;
+  writePanDrive(tmp.path(), 12, 2, 7);
+  const Drive drive = Drive::open(tmp.path());
+  const auto source = drive.openFrames();
+  for (const std::string method : {"thesis", "klt"}) {
+    const auto run = detectDriveMovement(drive, method, DriveDetectionOptions{}, FrameRange{}, JobControl{});
+    int withVectors = 0;
+    for (const MovementEstimate& e : run) {
+      const MovementDetection d = detectFrameMovement(drive, *source, method, DriveDetectionOptions{}, e.frame);
+      const std::string where = method + " frame " + std::to_string(e.frame);
+      expectSameEstimate(d.estimate, e, where);
+      if (!e.valid()) {
+        EXPECT_TRUE(d.vectors.empty()) << where;
+        continue;
+      }
+      ++withVectors;
+      ASSERT_EQ(static_cast<int>(d.vectors.size()), e.points) << where;
+      int inliers = 0;
+      for (const MotionVector& v : d.vectors) inliers += v.inlier;
+      EXPECT_EQ(inliers, e.inliers) << where;
+    }
+    // Frames 0, 1 lack t−2; 7 is missing, 9 pairs with it: 8 of 11 estimated.
+    EXPECT_EQ(withVectors, 8) << method;
+  }
+  EXPECT_FALSE(detectFrameMovement(drive, *source, "klt", DriveDetectionOptions{}, 9).estimate.valid());
+  EXPECT_THROW(detectFrameMovement(drive, *source, "nope", DriveDetectionOptions{}, 5), std::invalid_argument);
+}
