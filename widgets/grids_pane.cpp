@@ -270,6 +270,7 @@ QString GridsPane::classCaption(MovementClass c) const {
 }
 
 void GridsPane::rebuildThumbnails() {
+  m_overlayGrids.clear();
   const int generation = ++m_thumbGeneration;
   m_thumbsPending = false;
   if (!m_a || m_a->empty()) {
@@ -329,9 +330,14 @@ void GridsPane::updateOverlay() {
   }
   const MovementClassifier& k = m_a->classifier();
   const MovementClass c = k.classify(m_shift.value_or(0.0), m_frameImage.width());
-  const CellLayout layout{m_a->size(), cellSize()};
-  const cv::Mat values = cellValues(m_a->effectiveCells(c, cellSize()), layout, GridWeights{});
-  m_overlay->setImage(imageOverlay(m_frameImage, expandCells(renderValues(values), layout), m_opacity->value() / 100.0));
+  // Each step shows a frame: its class's rendering is kept until the grids, cell size or mode change.
+  auto it = m_overlayGrids.find(c);
+  if (it == m_overlayGrids.end()) {
+    const CellLayout layout{m_a->size(), cellSize()};
+    const cv::Mat values = cellValues(m_a->effectiveCells(c, cellSize()), layout, GridWeights{});
+    it = m_overlayGrids.emplace(c, expandCells(renderValues(values), layout)).first;
+  }
+  m_overlay->setImage(imageOverlay(m_frameImage, it->second, m_opacity->value() / 100.0));
   m_overlayInfo->setText(tr("Frame %1, class %2%3").arg(m_frame).arg(classCaption(c)).arg(m_shift ? QString() : tr(" — no movement estimate: Center")));
 }
 

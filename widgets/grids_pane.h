@@ -4,6 +4,7 @@
 #include <QPointer>
 #include <QThreadPool>
 #include <QWidget>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -110,6 +111,7 @@ class GridsPane : public QWidget {
   QImage m_frameImage;
   int m_frame = -1;
   std::optional<double> m_shift;
+  std::map<MovementClass, cv::Mat> m_overlayGrids;  // rendered class grids (BGR, frame size) for the overlay
   int m_thumbGeneration = 0;
   bool m_thumbsPending = false;
   QThreadPool m_renderPool;  // last: destroyed first, waiting for a render in flight
