@@ -6,6 +6,7 @@ qt_add_library(digihead_widgets STATIC
   frame_view.cpp frame_view.h
   frame_loader.cpp frame_loader.h
   suggestion_loader.cpp suggestion_loader.h
+  appearance_assistant.cpp appearance_assistant.h
   workbench_settings.cpp workbench_settings.h
   workbench_actions.cpp workbench_actions.h
   job_runner.cpp job_runner.h

@@ -38,6 +38,8 @@ void CrayonCanvas::setFrame(const QImage& frame, const cv::Mat& mask) {
   else if (mask.empty()) m_mask = cv::Mat::zeros(frame.height(), frame.width(), CV_8UC1);
   else m_mask = mask.clone();
   m_overlay = frame.isNull() ? QImage() : QImage(frame.size(), QImage::Format_ARGB32_Premultiplied);
+  m_prediction = cv::Mat();
+  m_predictionImage = QImage();
   setImage(frame);
   refreshOverlay(m_overlay.rect());
   update();
@@ -143,7 +145,39 @@ void CrayonCanvas::moveCursorMark(std::optional<QPointF> p) {
   if (m_cursor) update(cursorRect(*m_cursor));
 }
 
+void CrayonCanvas::setPrediction(const cv::Mat& labels) {
+  if (labels.empty() || m_mask.empty() || labels.size() != m_mask.size() || labels.type() != CV_8UC1) {
+    m_prediction = cv::Mat();
+    m_predictionImage = QImage();
+    update();
+    return;
+  }
+  m_prediction = labels.clone();
+  // Faint and unoutlined, so it reads as a proposal beside the painted regions.
+  m_predictionImage = QImage(labels.cols, labels.rows, QImage::Format_ARGB32_Premultiplied);
+  const auto faint = [](const QColor& c) { return qPremultiply(qRgba(c.red(), c.green(), c.blue(), 90)); };
+  const QRgb safe = faint(kSafeColor), unsafe = faint(kUnsafeColor);
+  for (int y = 0; y < labels.rows; ++y) {
+    const uchar* l = labels.ptr<uchar>(y);
+    auto* out = reinterpret_cast<QRgb*>(m_predictionImage.scanLine(y));
+    for (int x = 0; x < labels.cols; ++x) out[x] = l[x] == kSafe ? safe : l[x] == kUnsafe ? unsafe : 0;
+  }
+  update();
+}
+
+bool CrayonCanvas::acceptPrediction(const QString& text) {
+  if (m_prediction.empty() || m_mask.empty()) return false;
+  cv::Mat merged = m_mask.clone();
+  m_prediction.copyTo(merged, m_mask == kUnannotated);
+  replaceMask(merged, text);
+  return true;
+}
+
 void CrayonCanvas::paintOverlay(QPainter& p, const QRect& exposed) {
+  if (m_overlayVisible && !m_predictionImage.isNull()) {
+    p.setRenderHint(QPainter::SmoothPixmapTransform, imageTransform().m11() < 1.0);
+    p.drawImage(QRectF(exposed).translated(-0.5, -0.5), m_predictionImage, exposed);
+  }
   if (m_overlayVisible && !m_overlay.isNull()) {
     p.setRenderHint(QPainter::SmoothPixmapTransform, imageTransform().m11() < 1.0);
     p.drawImage(QRectF(exposed).translated(-0.5, -0.5), m_overlay, exposed);

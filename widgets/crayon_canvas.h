@@ -44,6 +44,15 @@ class CrayonCanvas : public FrameView {
   void setOverlayVisible(bool on);
   bool overlayVisible() const { return m_overlayVisible; }
 
+  /// A classifier's proposal for this frame (CV_8UC1 RegionLabel, frame size;
+  /// empty clears it), drawn faintly under the painting — proposals are
+  /// never mask pixels until accepted. Cleared by setFrame().
+  void setPrediction(const cv::Mat& labels);
+  const cv::Mat& prediction() const { return m_prediction; }
+  /// Takes the prediction into the mask where nothing is painted (painted
+  /// pixels are the user's and stay) as one undo step; false if there is none.
+  bool acceptPrediction(const QString& text);
+
   /// Replaces the whole mask as one undoable action (copy previous, recovery).
   void replaceMask(const cv::Mat& mask, const QString& text);
 
@@ -73,6 +82,8 @@ class CrayonCanvas : public FrameView {
 
   cv::Mat m_mask;
   QImage m_overlay;  // ARGB32 premultiplied, frame-sized
+  cv::Mat m_prediction;
+  QImage m_predictionImage;  // ARGB32 premultiplied, faint
   QUndoStack* m_undo;
   RegionLabel m_label = kSafe;
   int m_brush = 24;

@@ -25,7 +25,9 @@
 #include <filesystem>
 
 #include "accel_pane.h"
+#include "appearance_assistant.h"
 #include "common/image_geometry.h"
+#include "crayon_canvas.h"
 #include "crayon_pane.h"
 #include "evaluate_pane.h"
 #include "grids_pane.h"
@@ -72,6 +74,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
     arrived(f);
   });
 
+  m_assistant = new AppearanceAssistant(m_jobs, this);
   m_suggester = new SuggestionLoader(this);
   connect(m_suggester, &SuggestionLoader::suggestionReady, this, &MainWindow::applySuggestion);
 
@@ -156,6 +159,7 @@ void MainWindow::createMenus() {
   edit->addAction(a->copyPreviousMask);
   edit->addAction(a->carryMask);
   edit->addAction(a->startFromGrid);
+  edit->addAction(a->acceptPrediction);
 
   QMenu* nav = menuBar()->addMenu(tr("&Navigate"));
   for (QAction* x : {a->previousFrame, a->nextFrame, a->back10, a->forward10, a->back100, a->forward100, a->firstFrame,
@@ -183,10 +187,13 @@ void MainWindow::createMenus() {
   QMenu* crayon = menuBar()->addMenu(tr("&Crayon"));
   for (QAction* x : {a->toolSafe, a->toolUnsafe, a->toolEraser, a->fillClosedStrokes, a->brushSmaller, a->brushLarger})
     crayon->addAction(x);
+  crayon->addSeparator();
+  crayon->addAction(a->classifierAssist);
+  crayon->addAction(a->acceptPrediction);
 
   QToolBar* tools = m_crayon->toolBar();
   for (QAction* x : {a->toolSafe, a->toolUnsafe, a->toolEraser, a->fillClosedStrokes, a->hideOverlay, a->copyPreviousMask,
-                     a->carryMask, a->startFromGrid})
+                     a->carryMask, a->startFromGrid, a->classifierAssist, a->acceptPrediction})
     tools->addAction(x);
 
   // Menu-less actions still need a widget to be active as shortcuts.
@@ -233,6 +240,24 @@ void MainWindow::wireActions() {
   });
   connect(a->startFromGrid, &QAction::triggered, this, [this] {
     if (!startMaskFromGrid()) statusBar()->showMessage(tr("No grids of this frame size yet: build them in the Grids tab."), 5000);
+  });
+  connect(a->classifierAssist, &QAction::toggled, this, [this](bool on) {
+    m_assistant->setEnabled(on);
+    if (!on) m_crayon->canvas()->setPrediction({});
+    else if (m_cache && m_tabs->currentIndex() == kRegionsPane) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
+  });
+  connect(a->acceptPrediction, &QAction::triggered, this, [this] {
+    if (!m_crayon->canvas()->acceptPrediction(tr("Accept classifier prediction")))
+      statusBar()->showMessage(tr("No classifier prediction for this frame: switch on Classifier Assist and paint."), 5000);
+  });
+  connect(m_assistant, &AppearanceAssistant::predictionReady, this, [this](int frame, const cv::Mat& labels) {
+    if (m_cache && frame == m_crayon->frame()) m_crayon->canvas()->setPrediction(labels);
+  });
+  connect(m_assistant, &AppearanceAssistant::statusChanged, this, [this](const QString& text) {
+    if (!text.isEmpty()) statusBar()->showMessage(text, 8000);
+  });
+  connect(m_crayon->canvas(), &CrayonCanvas::maskEdited, this, [this] {
+    if (m_assistant->isEnabled()) m_assistant->paintingChanged(m_crayon->frame(), m_crayon->canvas()->mask());
   });
   connect(m_grids, &GridsPane::buildFailed, this, &MainWindow::reportError);
   connect(m_evaluate, &EvaluatePane::loadFailed, this, &MainWindow::reportError);
@@ -300,6 +325,7 @@ void MainWindow::showPane(int index) {
   updateSidePanes();
   updateGuidance();
   requestSuggestion();
+  if (regions && m_cache && m_assistant->isEnabled()) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
 }
 
 void MainWindow::rebuildRecentMenu() {
@@ -382,6 +408,10 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   m_loader->setSource(m_cache->source());
   m_suggester->setDrive(*m_drive, m_detectMethod);
   m_vectorFrame.reset();
+  m_assistant->setDrive(*m_drive, [this](int f) {
+    const int width = m_cache ? m_cache->source().frameSize().width : 640;
+    return m_classifier.classify(shiftOf(f).value_or(0.0), width);
+  });
   m_settings->addRecentDrive(dir);
   m_detected.clear();
   if (m_detectJob) m_jobs->cancel(m_detectJob);
@@ -474,6 +504,7 @@ void MainWindow::refreshFrames() {
   m_shownImage = current;
   updateSidePanes();
   requestSuggestion();
+  if (m_tabs->currentIndex() == kRegionsPane && m_assistant->isEnabled()) m_assistant->frameShown(frame, m_crayon->canvas()->mask());
   m_loader->request({}, guesses);
   emit frameShown(frame);
 }

@@ -32,6 +32,7 @@ class EvaluatePane;
 class GridsPane;
 class FrameLoader;
 class SuggestionLoader;
+class AppearanceAssistant;
 struct MovementSuggestion;
 class FrameView;
 class JobRunner;
@@ -71,6 +72,7 @@ class MainWindow : public QMainWindow {
   bool waitForFrame(int timeoutMs = 5000);
   FrameLoader* frameLoader() const { return m_loader; }
   SuggestionLoader* suggestionLoader() const { return m_suggester; }
+  AppearanceAssistant* appearanceAssistant() const { return m_assistant; }
   const Drive* drive() const { return m_drive ? &*m_drive : nullptr; }
   QString lastError() const { return m_lastError; }
 
@@ -182,7 +184,8 @@ class MainWindow : public QMainWindow {
   QString m_lastError;
   UnsavedPrompt m_unsavedPrompt;
   FrameLoader* m_loader = nullptr;  // decodes frames off the GUI thread, prefetches neighbours
-  SuggestionLoader* m_suggester = nullptr;  // the shown frame's detection with its point vectors
+  SuggestionLoader* m_suggester = nullptr;
+  AppearanceAssistant* m_assistant = nullptr;  // the interactive appearance classifier (Classifier Assist)  // the shown frame's detection with its point vectors
   std::optional<int> m_vectorFrame;         // the one frame whose suggestion holds vectors
   std::string m_detectMethod = "klt";
   void requestSuggestion();

@@ -83,6 +83,14 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   startFromGrid->setIconText(tr("From Grid"));
   startFromGrid->setStatusTip(tr("Replace the mask with the grid of this frame's movement class (Grids tab)"));
 
+  classifierAssist = make("actionClassifierAssist", tr("Classifier Assist"), Qt::Key_I);
+  classifierAssist->setCheckable(true);
+  classifierAssist->setIconText(tr("Assist"));
+  classifierAssist->setStatusTip(tr("Retrain an appearance classifier from what is painted and show its prediction"));
+  acceptPrediction = make("actionAcceptPrediction", tr("Accept Classifier Prediction"), Qt::SHIFT | Qt::Key_I);
+  acceptPrediction->setIconText(tr("Accept"));
+  acceptPrediction->setStatusTip(tr("Fill the unpainted pixels with the classifier's prediction (one undo step)"));
+
   nextDue = make("actionNextDue", tr("Next Frame &Due"), Qt::Key_N);
   nextDue->setStatusTip(tr("The next frame the thesis's sampling asks for (every 100th; every 10th while turning)"));
   detectMovement = make("actionDetectMovement", tr("&Detect Movement"), Qt::CTRL | Qt::Key_D);
@@ -96,7 +104,7 @@ QList<QAction*> WorkbenchActions::movementActions() const { return {deleteDot, a
 
 QList<QAction*> WorkbenchActions::crayonActions() const {
   return {toolSafe,    toolUnsafe,       toolEraser, fillClosedStrokes, hideOverlay, brushSmaller,
-          brushLarger, copyPreviousMask, carryMask,  startFromGrid,     saveMask};
+          brushLarger, copyPreviousMask, carryMask,  startFromGrid,     classifierAssist, acceptPrediction, saveMask};
 }
 
 }  // namespace digihead

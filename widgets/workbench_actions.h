@@ -56,6 +56,8 @@ class WorkbenchActions : public QObject {
   QAction* copyPreviousMask;
   QAction* carryMask;
   QAction* startFromGrid;
+  QAction* classifierAssist;   ///< checkable: retrain the appearance classifier as the user paints
+  QAction* acceptPrediction;   ///< the classifier's prediction into the unpainted pixels
   // Guidance and jobs
   QAction* nextDue;
   QAction* detectMovement;

@@ -1,0 +1,153 @@
+#include "appearance_assistant.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+
+#include <opencv2/core.hpp>
+
+#include "appearance/appearance_annotation.h"
+#include "common/error.h"
+#include "drive/annotation_store.h"
+#include "job_runner.h"
+
+namespace digihead {
+
+namespace {
+
+/// What one job hands back to the GUI thread.
+struct AssistOutcome {
+  std::shared_ptr<const AppearanceModel> model;
+  cv::Mat labels;
+  AppearanceTrainingStats stats;
+  double trainSeconds = 0;
+  QString message;  // why nothing was trained (not an error)
+};
+
+}  // namespace
+
+AppearanceAssistant::AppearanceAssistant(JobRunner* jobs, QObject* parent) : QObject(parent), m_jobs(jobs) {
+  // Long enough that a stroke and the next one are one retrain, short enough
+  // that the prediction follows within about a second of the last stroke.
+  m_delay.setSingleShot(true);
+  m_delay.setInterval(400);
+  connect(&m_delay, &QTimer::timeout, this, [this] { start(true); });
+}
+
+AppearanceAssistant::~AppearanceAssistant() {
+  if (m_job && m_jobs) m_jobs->cancel(m_job);
+}
+
+void AppearanceAssistant::setDrive(std::optional<Drive> drive, ClassOf classOf) {
+  if (m_job) m_jobs->cancel(m_job);
+  m_job = 0;
+  ++m_generation;
+  m_delay.stop();
+  m_drive = std::move(drive);
+  m_classOf = std::move(classOf);
+  m_model.reset();
+  m_trained = 0;
+  m_frame = -1;
+  m_mask = cv::Mat();
+}
+
+void AppearanceAssistant::setEnabled(bool on) {
+  if (m_enabled == on) return;
+  m_enabled = on;
+  if (!on) {
+    if (m_job) m_jobs->cancel(m_job);
+    m_job = 0;
+    ++m_generation;
+    m_delay.stop();
+    emit statusChanged({});
+    return;
+  }
+  if (m_frame >= 0) start(!m_model);
+}
+
+void AppearanceAssistant::paintingChanged(int frame, const cv::Mat& mask) {
+  m_frame = frame;
+  m_mask = mask.clone();
+  if (m_enabled && m_drive) m_delay.start();
+}
+
+void AppearanceAssistant::frameShown(int frame, const cv::Mat& mask) {
+  m_frame = frame;
+  m_mask = mask.clone();
+  m_delay.stop();
+  if (m_enabled && m_drive) start(!m_model);
+}
+
+void AppearanceAssistant::start(bool retrain) {
+  if (!m_enabled || !m_drive || !m_jobs || m_frame < 0) return;
+  if (m_job) m_jobs->cancel(m_job);  // a newer request replaces an older one
+  const int generation = ++m_generation;
+  const int frame = m_frame;
+  const MovementClass cls = m_classOf ? m_classOf(frame) : 0;
+  // The nearest frames with a saved mask, besides this one (whose painting may be unsaved).
+  std::vector<std::pair<int, MovementClass>> neighbours;
+  if (retrain) {
+    std::vector<int> saved = AnnotationStore(m_drive->annotationsDir()).maskFrames();
+    saved.erase(std::remove(saved.begin(), saved.end(), frame), saved.end());
+    std::stable_sort(saved.begin(), saved.end(), [frame](int a, int b) { return std::abs(a - frame) < std::abs(b - frame); });
+    if (static_cast<int>(saved.size()) > m_neighbours) saved.resize(static_cast<std::size_t>(m_neighbours));
+    for (int f : saved) neighbours.emplace_back(f, m_classOf ? m_classOf(f) : 0);
+  }
+  auto out = std::make_shared<AssistOutcome>();
+  emit statusChanged(retrain ? tr("Classifier: training…") : tr("Classifier: predicting…"));
+  m_job = m_jobs->start(
+      retrain ? tr("Training the appearance classifier") : tr("Classifier prediction"),
+      [drive = *m_drive, frame, cls, mask = m_mask, neighbours, retrain, model = m_model, options = m_options,
+       threshold = m_threshold, out](const JobControl& job) {
+        const auto frames = drive.openFrames();
+        const cv::Mat bgr = frames->read(frame, FrameMode::Color);
+        out->model = model;
+        if (retrain) {
+          std::vector<AppearanceTrainingFrame> training;
+          if (!mask.empty() && mask.size() == bgr.size() && cv::countNonZero(mask) > 0) training.push_back({bgr, mask, cls});
+          const AnnotationStore store(drive.annotationsDir());
+          for (const auto& [f, c] : neighbours) {
+            if (job.stopRequested()) throw JobCancelled{};
+            training.push_back({frames->read(f, FrameMode::Color), store.readMask(f, bgr.size()), c});
+          }
+          const auto t0 = std::chrono::steady_clock::now();
+          try {
+            out->model = std::make_shared<const AppearanceModel>(trainAppearance(training, options, job, &out->stats));
+          } catch (const std::invalid_argument&) {
+            // Nothing to learn from yet (no frames, or only one label painted).
+            out->model = model;
+            out->message = QObject::tr("Classifier: paint both safe and unsafe to train it.");
+          }
+          out->trainSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+        if (out->model) out->labels = annotateFrame(*out->model, bgr, cls, ThresholdRule(threshold)).mask;
+        return QVariant();
+      },
+      [this, generation, frame, retrain, out](const JobResult& r) {
+        if (generation != m_generation) return;  // replaced by a newer request
+        m_job = 0;
+        if (r.outcome == JobResult::Outcome::Failed) {
+          emit statusChanged(tr("Classifier: %1").arg(r.error));
+          return;
+        }
+        if (r.outcome != JobResult::Outcome::Finished) return;
+        if (retrain && out->message.isEmpty()) {
+          m_model = out->model;
+          m_stats = out->stats;
+          m_trainSeconds = out->trainSeconds;
+          ++m_trained;
+        }
+        if (!out->message.isEmpty())
+          emit statusChanged(out->message);
+        else if (m_model)
+          emit statusChanged(tr("Classifier: trained on %1 frames, %2 safe / %3 unsafe samples (%4 s).")
+                                 .arg(m_stats.frames)
+                                 .arg(m_stats.safeKept)
+                                 .arg(m_stats.unsafeKept)
+                                 .arg(m_trainSeconds, 0, 'f', 2));
+        if (!out->labels.empty()) emit predictionReady(frame, out->labels);
+        if (frame != m_frame && m_model) start(false);  // the user moved on meanwhile: predict the frame now shown
+      });
+}
+
+}  // namespace digihead
