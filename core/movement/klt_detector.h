@@ -41,7 +41,7 @@ class KltDetector final : public MovementDetector {
   static constexpr int kGridRows = 6;
   static constexpr int kCornersPerCell = 4;
   static constexpr int kLkLevels = 2;
-  static constexpr int kLkWindow = 15;
+  static constexpr int kLkWindow = 11;
   static constexpr double kForwardBackwardPx = 0.5;  ///< work pixels
   static constexpr double kInlierPx = 1.0;           ///< work pixels, horizontal
   /// Vertical agreement is looser: driving forward, even fairly distant
