@@ -19,6 +19,7 @@
 #include "image_convert.h"
 #include "job_runner.h"
 #include "label_overlay.h"
+#include "thread_priority.h"
 #include "pgrid/grid_training.h"
 
 namespace digihead {
@@ -281,6 +282,7 @@ void GridsPane::rebuildThumbnails() {
   // Rendered on the pane's own thread; the copy shares the grids' planes (cv::Mat), which nothing edits.
   m_thumbsPending = true;
   m_renderPool.start([this, set = *m_a, cell = cellSize(), generation] {
+    lowerThisThreadsPriority(2);
     std::vector<QImage> thumbs;
     const MovementClassifier& k = set.classifier();
     for (int i = 0; i < k.classCount(); ++i)

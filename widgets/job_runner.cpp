@@ -1,5 +1,7 @@
 #include "job_runner.h"
 
+#include "thread_priority.h"
+
 #include <QCoreApplication>
 #include <QFutureWatcher>
 #include <QPromise>
@@ -8,14 +10,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
-#include <cerrno>
 #include <exception>
 
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-#endif
 
 namespace digihead {
 
@@ -27,24 +23,6 @@ struct JobRunner::Job {
   Done done;
 };
 
-namespace {
-
-/// Job threads yield to the GUI thread when the cores are busy: on Linux a
-/// thread has its own nice value, raised here once per pool thread (QThread
-/// priorities do nothing under SCHED_OTHER).
-void lowerThisThreadsPriority() {
-#ifdef __linux__
-  thread_local bool lowered = false;
-  if (lowered) return;
-  lowered = true;
-  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-  errno = 0;
-  const int nice = getpriority(PRIO_PROCESS, tid);
-  if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(19, nice + 5));
-#endif
-}
-
-}  // namespace
 
 JobRunner::JobRunner(QObject* parent, int maxWorkers) : QObject(parent) {
   const int workers = maxWorkers > 0 ? maxWorkers : std::max(1, QThread::idealThreadCount() - 1);

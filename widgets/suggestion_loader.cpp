@@ -3,6 +3,7 @@
 #include <QMetaObject>
 
 #include "movement/drive_movement_detection.h"
+#include "thread_priority.h"
 
 namespace digihead {
 
@@ -60,6 +61,7 @@ std::string SuggestionLoader::method() const {
 }
 
 void SuggestionLoader::run() {
+  lowerThisThreadsPriority(2);  // behind the GUI and the frame decoder, ahead of batch jobs
   for (;;) {
     int frame = 0;
     std::shared_ptr<Context> context;

@@ -4,6 +4,7 @@
 #include <QTimer>
 #include <algorithm>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -39,33 +40,46 @@ int shownNumber(const MainWindow& w) {
 }
 
 /// Records the longest gap between consecutive runs of the GUI thread's event
-/// loop (a 0-ms timer fires whenever the loop is free).
+/// loop (a 0-ms timer fires whenever the loop is free), and how much CPU the
+/// GUI thread itself used in that gap: a long gap with little CPU is the
+/// thread waiting for a core (other processes), not work it did.
 class StallMeter : public QObject {
  public:
   StallMeter() {
     m_timer.setInterval(0);
     connect(&m_timer, &QTimer::timeout, this, [this] {
-      const qint64 now = m_clock.nsecsElapsed();
-      if (m_last >= 0) m_longest = std::max(m_longest, now - m_last);
+      const qint64 now = m_clock.nsecsElapsed(), cpu = threadCpuNs();
+      if (m_last >= 0 && now - m_last > m_longest) {
+        m_longest = now - m_last;
+        m_longestCpu = cpu - m_lastCpu;
+      }
       m_last = now;
+      m_lastCpu = cpu;
     });
   }
   void start() {
     m_clock.start();
     m_last = -1;
-    m_longest = 0;
+    m_longest = m_longestCpu = 0;
     m_timer.start();
   }
   double stop() {
     m_timer.stop();
     return static_cast<double>(m_longest) / 1e6;
   }
+  /// GUI-thread CPU during the longest stall of the last run (ms).
+  double longestCpuMs() const { return static_cast<double>(m_longestCpu) / 1e6; }
 
  private:
+  static qint64 threadCpuNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<qint64>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  }
   QTimer m_timer;
   QElapsedTimer m_clock;
-  qint64 m_last = -1;
-  qint64 m_longest = 0;
+  qint64 m_last = -1, m_lastCpu = 0;
+  qint64 m_longest = 0, m_longestCpu = 0;
 };
 
 }  // namespace
@@ -253,7 +267,7 @@ TEST(FrameLoading, PrintsTheLongestStallOfEveryWorkbenchJob) {
   });
   struct Row {
     std::string job;
-    double jobMs, stallMs;
+    double jobMs, stallMs, stallCpuMs;
     int steps;
   };
   std::vector<Row> rows;
@@ -268,7 +282,8 @@ TEST(FrameLoading, PrintsTheLongestStallOfEveryWorkbenchJob) {
     else QTest::qWait(1500);  // no job: stepping alone (each step detects its vectors)
     stepper.stop();
     const double ms = static_cast<double>(clock.nsecsElapsed()) / 1e6;
-    rows.push_back({name, ms, meter.stop(), steps});
+    const double stall = meter.stop();
+    rows.push_back({name, ms, stall, meter.longestCpuMs(), steps});
     w.jobs()->waitForAll();
     (void)QTest::qWaitFor([&] { return w.suggestionLoader()->idle(); }, 5000);
   };
@@ -291,8 +306,8 @@ TEST(FrameLoading, PrintsTheLongestStallOfEveryWorkbenchJob) {
   const double showGridsMs = static_cast<double>(show.nsecsElapsed()) / 1e6;
   std::cout << "[ measure  ] GUI thread: showing a built grid set: " << showGridsMs << " ms\n";
   for (const Row& r : rows)
-    std::cout << "[ measure  ] longest event-loop stall, " << r.job << ": " << r.stallMs << " ms (job " << r.jobMs
-              << " ms, " << r.steps << " steps)\n";
+    std::cout << "[ measure  ] longest event-loop stall, " << r.job << ": " << r.stallMs << " ms, of which GUI-thread CPU "
+              << r.stallCpuMs << " ms (job " << r.jobMs << " ms, " << r.steps << " steps)\n";
   double worst = 0;
   for (const Row& r : rows) worst = std::max(worst, r.stallMs);
   RecordProperty("stall_worst_ms", std::to_string(worst));
