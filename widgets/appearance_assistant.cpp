@@ -39,7 +39,7 @@ AppearanceAssistant::~AppearanceAssistant() {
 }
 
 void AppearanceAssistant::setDrive(std::optional<Drive> drive, ClassOf classOf) {
-  if (m_job) m_jobs->cancel(m_job);
+  if (m_job && m_jobs) m_jobs->cancel(m_job);
   m_job = 0;
   ++m_generation;
   m_delay.stop();
@@ -55,7 +55,7 @@ void AppearanceAssistant::setEnabled(bool on) {
   if (m_enabled == on) return;
   m_enabled = on;
   if (!on) {
-    if (m_job) m_jobs->cancel(m_job);
+    if (m_job && m_jobs) m_jobs->cancel(m_job);
     m_job = 0;
     ++m_generation;
     m_delay.stop();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QObject>
+#include <QPointer>
 #include <QString>
 #include <QTimer>
 #include <functional>
@@ -74,7 +75,7 @@ class AppearanceAssistant : public QObject {
  private:
   void start(bool retrain);
 
-  JobRunner* m_jobs;
+  QPointer<JobRunner> m_jobs;  // the window may delete its runner before the assistant
   std::optional<Drive> m_drive;
   ClassOf m_classOf;
   bool m_enabled = false;
