@@ -38,8 +38,14 @@ if(DIGIHEAD_BUILD_GUI)
     widgets/grids_pane_test.cpp
     widgets/workbench_guidance_test.cpp
     widgets/record_dialog_test.cpp
+    widgets/crash_recovery_test.cpp
   )
   target_link_libraries(digihead_widgets_tests PRIVATE digihead_widgets digihead_test_support Qt6::Test GTest::gtest digihead_warnings)
+  # A workbench that paints and is SIGKILLed by crash_recovery_test.cpp.
+  add_executable(digihead_crash_painter widgets/crash_painter.cpp widgets/crash_painter.h)
+  target_link_libraries(digihead_crash_painter PRIVATE digihead_widgets Qt6::Test digihead_warnings)
+  target_compile_definitions(digihead_widgets_tests PRIVATE DIGIHEAD_CRASH_PAINTER="$<TARGET_FILE:digihead_crash_painter>")
+  add_dependencies(digihead_widgets_tests digihead_crash_painter)
   gtest_discover_tests(digihead_widgets_tests DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS widgets ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
