@@ -76,7 +76,12 @@ CrayonPane::CrayonPane(QWidget* parent) : QWidget(parent) {
     m_recoveryWritten = false;
     updateInfo();
   });
-  connect(undoStack(), &QUndoStack::cleanChanged, this, &CrayonPane::updateInfo);
+  connect(undoStack(), &QUndoStack::cleanChanged, this, [this](bool clean) {
+    // Undone back to the saved mask: a recovery copy written meanwhile would
+    // offer work the user took back (and a "No" to it discards the others).
+    if (clean && m_recoveryOwned) removeRecoveryFile(m_frame);
+    updateInfo();
+  });
   updateInfo();
 }
 
@@ -89,8 +94,14 @@ void CrayonPane::setStore(std::optional<AnnotationStore> store, std::optional<An
 }
 
 void CrayonPane::setFrame(int frame, const QImage& image) {
-  if (frame != m_frame) saveIfModified();
+  // The same frame again (the window went back to it before another frame
+  // arrived): reloading it from disk would drop the unsaved painting.
+  if (frame == m_frame && hasUnsavedChanges()) return;
+  // Leaving a frame whose save failed: park the work in the recovery copy
+  // before the canvas forgets it (the copy may be several seconds old).
+  if (frame != m_frame && !saveIfModified()) writeRecovery();
   m_frame = frame;
+  m_recoveryOwned = false;
   cv::Mat mask;
   if (m_store && !image.isNull() && std::filesystem::exists(m_store->maskPath(frame))) {
     try {
@@ -197,6 +208,7 @@ void CrayonPane::discardRecovery() {
 }
 
 void CrayonPane::removeRecoveryFile(int frame) {
+  if (frame == m_frame) m_recoveryOwned = false;
   if (!m_recovery) return;
   std::error_code ec;
   std::filesystem::remove(m_recovery->maskPath(frame), ec);
@@ -208,6 +220,7 @@ void CrayonPane::writeRecovery() {
     std::filesystem::create_directories(m_recovery->regionsDir());
     m_recovery->writeMask(m_frame, m_canvas->mask(), 1);
     m_recoveryWritten = true;
+    m_recoveryOwned = true;
   } catch (const std::exception& e) {
     emit saveFailed(QString::fromLocal8Bit(e.what()));
   }

@@ -31,7 +31,9 @@ class CrayonPane : public QWidget {
   /// `store` = the drive's annotations; `recovery` = where unsaved work is
   /// parked. Saves nothing: call saveIfModified() first.
   void setStore(std::optional<AnnotationStore> store, std::optional<AnnotationStore> recovery, QSize frameSize);
-  /// Shows `frame`, saving the previous frame's changes first. `image` may be null (missing frame).
+  /// Shows `frame`, saving the previous frame's changes first (if that save
+  /// fails, they are written to the recovery copy). The current frame again
+  /// keeps its unsaved changes. `image` may be null (missing frame).
   void setFrame(int frame, const QImage& image);
   int frame() const { return m_frame; }
   CrayonCanvas* canvas() const { return m_canvas; }
@@ -85,6 +87,7 @@ class CrayonPane : public QWidget {
   QSize m_frameSize;
   int m_frame = 0;
   bool m_recoveryWritten = false;
+  bool m_recoveryOwned = false;  // this pane wrote the current frame's recovery copy
   CrayonCanvas* m_canvas;
   QToolBar* m_toolBar;
   QSpinBox* m_brush;

@@ -395,10 +395,17 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   const std::vector<int> recoverable = m_crayon->recoverableFrames();
   if (!recoverable.empty() && !quiet) {
     const int f = recoverable.front();
-    if (QMessageBox::question(this, tr("Recover unsaved work"),
-                              tr("Region painting on frame %1 was not saved when the workbench last closed. "
-                                 "Restore it?")
-                                  .arg(f)) == QMessageBox::Yes) {
+    // Name every frame: "No" discards them all.
+    QStringList frames;
+    for (int r : recoverable) frames << QString::number(r);
+    const QString question =
+        recoverable.size() == 1
+            ? tr("Region painting on frame %1 was not saved when the workbench last closed. Restore it?").arg(f)
+            : tr("Region painting on frames %1 was not saved when the workbench last closed. Restore frame %2? "
+                 "No discards all of them.")
+                  .arg(frames.join(", "))
+                  .arg(f);
+    if (QMessageBox::question(this, tr("Recover unsaved work"), question) == QMessageBox::Yes) {
       showPane(1);
       showFrame(f);
       waitForFrame();  // the pane must be on frame f before the recovery copy is loaded

@@ -102,6 +102,53 @@ TEST(CrayonPane, UnsavedWorkIsWrittenToARecoveryFileAndOfferedBack) {
   }
 }
 
+TEST(CrayonPane, ShowingTheSameFrameAgainKeepsItsUnsavedPainting) {
+  // The window can hand the pane its current frame again (back to it before the next frame decoded).
+  PaneFixture f;
+  f.stroke({10, 40}, {100, 40});
+  f.pane.setFrame(7, f.frame);
+  EXPECT_TRUE(f.pane.hasUnsavedChanges());
+  EXPECT_EQ(f.pane.canvas()->mask().at<uchar>(40, 50), kSafe);
+  EXPECT_EQ(f.pane.undoStack()->count(), 1);
+  EXPECT_FALSE(std::filesystem::exists(f.store.maskPath(7)));
+}
+
+TEST(CrayonPane, LeavingAFrameWhoseSaveFailsParksItsPaintingInTheRecoveryCopy) {
+  PaneFixture f;
+  digihead::test::writeText(f.store.regionsDir(), "a file where the masks' folder should be");
+  QStringList errors;
+  QObject::connect(&f.pane, &CrayonPane::saveFailed, [&](const QString& m) { errors << m; });
+  f.stroke({10, 40}, {100, 40});
+  const cv::Mat painted = f.pane.canvas()->mask().clone();
+  f.pane.setFrame(8, f.frame);  // the save fails; no recovery copy was due yet (5 s timer)
+  EXPECT_EQ(errors.size(), 1);
+  ASSERT_EQ(f.pane.recoverableFrames(), std::vector<int>{7});
+  EXPECT_EQ(cv::countNonZero(f.recovery.readMask(7, cv::Size(120, 80)) != painted), 0);
+}
+
+TEST(CrayonPane, UndoingBackToTheSavedMaskRemovesItsRecoveryCopyOnly) {
+  PaneFixture f;
+  f.stroke({10, 40}, {100, 40});
+  f.pane.writeRecovery();
+  ASSERT_EQ(f.pane.recoverableFrames(), std::vector<int>{7});
+  f.pane.undoStack()->undo();  // back to the saved (here: empty) mask
+  EXPECT_TRUE(f.pane.recoverableFrames().empty());
+  f.pane.undoStack()->redo();
+  f.pane.writeRecovery();
+  EXPECT_EQ(f.pane.recoverableFrames(), std::vector<int>{7});
+  f.pane.discardChanges();
+  // A copy left by an earlier session stays when this session paints and undoes on its frame.
+  cv::Mat earlier = cv::Mat::zeros(80, 120, CV_8UC1);
+  earlier(cv::Rect(0, 0, 30, 30)).setTo(kUnsafe);
+  f.recovery.writeMask(9, earlier);
+  f.pane.setFrame(9, f.frame);
+  f.stroke({10, 60}, {100, 60});
+  f.pane.undoStack()->undo();
+  EXPECT_EQ(f.pane.recoverableFrames(), std::vector<int>{9});
+  ASSERT_TRUE(f.pane.restoreRecovery());
+  EXPECT_EQ(cv::countNonZero(f.pane.canvas()->mask() != earlier), 0);
+}
+
 TEST(CrayonPane, ClosingWithUnsavedChangesAsks) {
   digihead::test::TempDir tmp;
   WorkbenchSettings settings(qpath(tmp / "s.ini"));
