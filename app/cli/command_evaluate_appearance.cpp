@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "appearance/appearance_evaluation.h"
+#include "appearance_forest_options.h"
 #include "commands.h"
 #include "drive/drive.h"
 #include "interrupt_guard.h"
@@ -18,11 +19,11 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
     std::vector<std::string> train, test;
     std::string protocol = "honest", masks = "annotations", gold = "annotations", trainClasses = "klt", testClasses = "klt";
     std::string modes = "thesis,single,shrink", subsamples, levels = "0.4,0.5,0.6,0.7,0.8";
-    int repeats = 3, block = 5, trees = 24, depth = 12;
-    std::size_t cap = 25000;
+    int repeats = 3, block = 5;
+    AppearanceForestOptions forest;
     double roiTop = 0.5;
     std::uint64_t seed = 1;
-    bool noPrior = false, json = false;
+    bool json = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("evaluate-appearance",
@@ -42,12 +43,9 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
   cmd->add_option("--completeness", opt->levels, "Comma list of completeness levels for the table")->capture_default_str();
   cmd->add_option("--grid-mode", opt->modes, "Grid modes shown beside it")->capture_default_str();
   cmd->add_option("--block", opt->block, "Block (= grid cell) size in pixels")->capture_default_str();
-  cmd->add_option("--trees", opt->trees, "Trees in the forest")->capture_default_str();
-  cmd->add_option("--depth", opt->depth, "Maximum tree depth")->capture_default_str();
-  cmd->add_option("--cap", opt->cap, "Training samples kept per label")->capture_default_str();
+  opt->forest.addTo(cmd);
   cmd->add_option("--roi-top", opt->roiTop, "Region of interest starts at this fraction of the height")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Draw and forest seed")->capture_default_str();
-  cmd->add_flag("--no-prior", opt->noPrior, "Leave the grid prior feature out");
   cmd->add_flag("--json", opt->json, "JSON on stdout (schema in docs/appearance.md)");
   cmd->callback([opt] {
     if (opt->protocol != "honest" && opt->protocol != "cross") throw std::invalid_argument("--protocol must be honest or cross");
@@ -86,12 +84,7 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
         so.subsamples.push_back(v);
       }
     }
-    eo.appearance.block = opt->block;
-    eo.appearance.capPerLabel = opt->cap;
-    eo.appearance.usePrior = !opt->noPrior;
-    eo.appearance.forest.trees = opt->trees;
-    eo.appearance.forest.maxDepth = opt->depth;
-    eo.appearance.forest.seed = opt->seed;
+    eo.appearance = opt->forest.appearance(opt->block, opt->seed);
     // Drives exactly as `sweep` reads them.
     std::vector<SweepTrainDrive> train;
     for (const std::string& t : opt->train) {

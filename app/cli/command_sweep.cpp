@@ -4,10 +4,13 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "appearance/appearance_sweep.h"
+#include "appearance_forest_options.h"
 #include "commands.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
@@ -49,7 +52,9 @@ void addSweepCommand(CLI::App& app) {
     std::vector<std::string> train, test;
     std::string thresholds = "0.5:0.98:0.02", subsamples = "0.05,0.1,0.2,0.3,0.4,0.5,0.6,0.7", modes = "thesis,single,shrink";
     std::string gold = "annotations", trainMasks = "annotations", testFrames = "annotated", testClasses = "klt", trainClasses = "klt", csv, plot;
+    std::string annotator = "grid", model;
     int repeats = 5, cell = 5;
+    AppearanceForestOptions forest;
     double roiTop = 0.5;
     std::uint64_t seed = 1;
     bool json = false;
@@ -74,10 +79,43 @@ void addSweepCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--roi-top", opt->roiTop, "Region of interest starts at this fraction of the height")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Sub-sample seed")->capture_default_str();
+  cmd->add_option("--annotator", opt->annotator,
+                  "grid (the --grid-mode grids only), or classifier and/or combined (comma list): the appearance "
+                  "classifier scored beside the grids, trained per draw on the drawn --train frames' painted masks "
+                  "and scored only on frames it was not trained on")
+      ->capture_default_str();
+  cmd->add_option("--model", opt->model,
+                  "With --annotator classifier|combined: score this model (train-appearance) at every point instead of "
+                  "training per draw. Honesty is then yours: it must not have been trained on the --test frames");
+  opt->forest.addTo(cmd, "Per-draw classifier: ");
   cmd->add_flag("--json", opt->json, "JSON on stdout (schema in docs/pgrid.md)");
   cmd->add_option("--csv", opt->csv, "Write the points as CSV");
   cmd->add_option("--plot", opt->plot, "Write accuracy/completeness plots (PNG)");
-  cmd->callback([opt] {
+  cmd->callback([opt, cmd] {
+    // Annotators first: a wrong combination is reported before any drive is read.
+    AppearanceSweepOptions ap;
+    {
+      std::istringstream in(opt->annotator);
+      std::string a;
+      while (std::getline(in, a, ',')) {
+        const Annotator an = annotatorFromName(a);
+        if (an != Annotator::Grid) ap.annotators.push_back(an);
+      }
+    }
+    const bool trainingOptions = AppearanceForestOptions::given(cmd);
+    if (ap.annotators.empty() && !opt->model.empty()) throw std::invalid_argument("--model needs --annotator classifier or combined");
+    if (ap.annotators.empty() && trainingOptions)
+      throw std::invalid_argument("--trees, --depth, --cap and --no-prior need --annotator classifier or combined");
+    if (!opt->model.empty() && trainingOptions)
+      throw std::invalid_argument("--trees, --depth, --cap and --no-prior shape the per-draw models; a --model file is used as it is");
+    std::optional<AppearanceModel> model;
+    if (!opt->model.empty()) {
+      model = AppearanceModel::load(opt->model);
+      if (model->block() != opt->cell)
+        throw std::invalid_argument("--model has " + std::to_string(model->block()) + " px blocks but --cell is " + std::to_string(opt->cell));
+      ap.model = &*model;
+    }
+    ap.appearance = opt->forest.appearance(opt->cell, opt->seed);
     SweepOptions so;
     so.cell = opt->cell;
     so.roi.top = opt->roiTop;
@@ -105,7 +143,7 @@ void addSweepCommand(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     const SweepData data = SweepData::load(train, test, so);
     const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const SweepResult r = runSweep(data, so);
+    const SweepResult r = ap.annotators.empty() ? runSweep(data, so) : runAppearanceSweep(data, train, test, so, ap);
     const std::size_t points = so.subsamples.size() * static_cast<std::size_t>(so.repeats) * so.modes.size();
     if (!opt->csv.empty()) writeFileAtomically(opt->csv, r.toCsv());
     if (!opt->plot.empty()) {
@@ -121,6 +159,12 @@ void addSweepCommand(CLI::App& app) {
       j["test_classes"] = opt->testClasses;
       j["train_without_class"] = data.trainWithoutClass;
       j["test_without_class"] = data.testWithoutClass;
+      if (!ap.annotators.empty()) {
+        std::vector<std::string> names;
+        for (Annotator a : ap.annotators) names.push_back(annotatorName(a));
+        j["annotators"] = names;
+        j["model"] = opt->model.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt->model);
+      }
       std::cout << j.dump(1) << "\n";
     } else {
       std::cout << r.toText();

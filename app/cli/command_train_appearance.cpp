@@ -9,6 +9,7 @@
 
 #include "appearance/appearance_annotation.h"
 #include "appearance/appearance_training.h"
+#include "appearance_forest_options.h"
 #include "commands.h"
 #include "drive/drive.h"
 #include "pgrid/class_source.h"
@@ -23,9 +24,9 @@ void addTrainAppearanceCommand(CLI::App& app) {
     std::string out, masks = "annotations", classes = "klt", annotateDrive, annotateOut;
     double subsample = 1.0, threshold = 0.9;
     std::uint64_t seed = 1;
-    int block = 5, trees = 24, depth = 12;
-    std::size_t cap = 25000;
-    bool noPrior = false, json = false, confidence = false;
+    int block = 5;
+    AppearanceForestOptions forest;
+    bool json = false, confidence = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("train-appearance", "Train the appearance classifier from painted frames");
@@ -38,10 +39,7 @@ void addTrainAppearanceCommand(CLI::App& app) {
   cmd->add_option("--subsample", opt->subsample, "Per-class rate of the painted frames used (seeded)")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Seed of the sub-sample, the sample reservoir and the forest")->capture_default_str();
   cmd->add_option("--block", opt->block, "Block size in pixels")->capture_default_str();
-  cmd->add_option("--trees", opt->trees, "Trees in the forest")->capture_default_str();
-  cmd->add_option("--depth", opt->depth, "Maximum tree depth")->capture_default_str();
-  cmd->add_option("--cap", opt->cap, "Training samples kept per label")->capture_default_str();
-  cmd->add_flag("--no-prior", opt->noPrior, "Leave the grid prior feature out (0.5 everywhere)");
+  opt->forest.addTo(cmd);
   cmd->add_option("--annotate-drive", opt->annotateDrive, "Then annotate this drive with the model (speed check)");
   cmd->add_option("--annotate-out", opt->annotateOut, "Folder for --annotate-drive's regions/ and confidence/");
   cmd->add_option("--threshold", opt->threshold, "Threshold for --annotate-drive")->capture_default_str();
@@ -53,13 +51,7 @@ void addTrainAppearanceCommand(CLI::App& app) {
     if (opt->block < 1 || opt->block > 64) throw std::invalid_argument("--block must be 1 to 64");
     if (opt->annotateDrive.empty() != opt->annotateOut.empty())
       throw std::invalid_argument("--annotate-drive and --annotate-out go together");
-    AppearanceOptions ao;
-    ao.block = opt->block;
-    ao.capPerLabel = opt->cap;
-    ao.usePrior = !opt->noPrior;
-    ao.forest.trees = opt->trees;
-    ao.forest.maxDepth = opt->depth;
-    ao.forest.seed = opt->seed;
+    const AppearanceOptions ao = opt->forest.appearance(opt->block, opt->seed);
     const MovementClassifier classifier;
     // Frames and classes as build-grids takes them; a per-class sub-sample over all drives.
     std::vector<AppearanceTrainingDrive> drives;

@@ -4,6 +4,7 @@ target_sources(digihead_core PRIVATE
   appearance_model.cpp
   appearance_prior.cpp
   appearance_samples.cpp
+  appearance_sweep.cpp
   appearance_training.cpp
   block_features.cpp
   block_labels.cpp

@@ -18,7 +18,7 @@
 #include "appearance/block_labels.h"
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
-#include "pgrid/frame_subsample.h"
+#include "eval/sweep_drives.h"
 
 namespace digihead {
 
@@ -62,10 +62,69 @@ std::int32_t millionths(float p) {
 
 }  // namespace
 
-AppearanceCurves scoreAppearanceModel(const AppearanceModel& model, const SweepData& data,
-                                      const std::vector<SweepTestDrive>& test, const std::vector<std::size_t>& scored,
-                                      const RegionOfInterest& roiSpec, const JobControl& job) {
-  AppearanceCurves out;
+namespace {
+
+// Calls f(blocks of entry j) for the chosen entries (all when null).
+template <class F>
+void forFrames(const std::vector<std::vector<AppearanceBlockScore>>& perFrame, const std::vector<std::size_t>* frames, F&& f) {
+  if (!frames) {
+    for (const auto& blocks : perFrame) f(blocks);
+    return;
+  }
+  for (std::size_t j : *frames) f(perFrame.at(j));
+}
+
+}  // namespace
+
+AccuracyCurve AppearanceScores::curve(Annotator annotator, const std::vector<std::size_t>* frames) const {
+  if (annotator == Annotator::Grid) throw std::invalid_argument("appearance scores hold the classifier and combined annotators");
+  std::vector<Entry> entries;
+  double gold = 0;
+  forFrames(annotator == Annotator::Classifier ? classifier : combined, frames, [&](const std::vector<AppearanceBlockScore>& blocks) {
+    for (const AppearanceBlockScore& b : blocks) {
+      if (b.safe + b.unsafe == 0) continue;
+      gold += b.safe + b.unsafe;
+      entries.push_back({b.confidence, b.safe, b.unsafe});
+    }
+  });
+  return curveOf(entries, gold);
+}
+
+SweepTally AppearanceScores::tally(Annotator annotator, const ThresholdRule& rule, const std::vector<std::size_t>* frames) const {
+  if (annotator == Annotator::Grid) throw std::invalid_argument("appearance scores hold the classifier and combined annotators");
+  // Integer sums, as SweepEvaluator::evaluate() keeps them, converted once.
+  std::uint64_t g = 0, cl = 0, co = 0, si = 0, sa = 0;
+  forFrames(annotator == Annotator::Classifier ? classifier : combined, frames, [&](const std::vector<AppearanceBlockScore>& blocks) {
+    for (const AppearanceBlockScore& b : blocks) {
+      g += b.safe + b.unsafe;
+      si += b.silent;
+      const CellClass k = rule.classify(b.confidence, 1);
+      if (k == CellClass::Unsure) continue;
+      cl += b.safe + b.unsafe;
+      co += k == CellClass::Safe ? b.safe : b.unsafe;
+      sa += b.silent;
+    }
+  });
+  SweepTally t;
+  t.gold = static_cast<double>(g);
+  t.classified = static_cast<double>(cl);
+  t.correct = static_cast<double>(co);
+  t.silent = static_cast<double>(si);
+  t.silentAnnotated = static_cast<double>(sa);
+  return t;
+}
+
+AppearanceScores scoreAppearanceBlocks(const AppearanceModel& model, const SweepData& data,
+                                       const std::vector<SweepTestDrive>& test, const std::vector<std::size_t>& scored,
+                                       const RegionOfInterest& roiSpec, const JobControl& job) {
+  const CellLayout layout{data.frameSize(), model.block()};
+  if (data.cellArea.empty() || data.c1 > layout.cols() || data.r1 > layout.rows() ||
+      data.cellArea.front() != static_cast<std::uint32_t>(layout.rect(data.c0, data.r0).area()))
+    throw std::invalid_argument("the model's block size (" + std::to_string(model.block()) + " px) differs from the sweep's cell size");
+  AppearanceScores out;
+  out.testFrames = scored;
+  out.classifier.resize(scored.size());
+  out.combined.resize(scored.size());
   std::vector<std::unique_ptr<FrameSource>> sources;
   for (const SweepTestDrive& t : test) sources.push_back(Drive::open(t.drive).openFrames());
   using Readers = std::vector<std::unique_ptr<FrameSource>>;
@@ -75,8 +134,7 @@ AppearanceCurves scoreAppearanceModel(const AppearanceModel& model, const SweepD
     return r;
   });
   const cv::Rect roi = roiSpec.rect(data.frameSize());
-  std::vector<std::vector<Entry>> perFrameC(scored.size()), perFrameM(scored.size());
-  std::vector<double> goldPerFrame(scored.size(), 0);
+  const int cols = data.c1 - data.c0;
   const auto tp = Clock::now();
   tbb::parallel_for(std::size_t{0}, scored.size(), [&](std::size_t j) {
     if (job.stopRequested()) return;
@@ -87,29 +145,53 @@ AppearanceCurves scoreAppearanceModel(const AppearanceModel& model, const SweepD
     const BlockLabelCounts g = BlockLabelCounts::of(gold, model.block(), roi);
     const cv::Mat pc = model.predict(bgr, tf.cls);
     const cv::Mat prior = model.prior(tf.cls);
-    for (int y = 0; y < pc.rows; ++y)
-      for (int x = 0; x < pc.cols; ++x) {
+    // ROI blocks are the sweep's ROI cells (block = cell size), whose ROI areas it holds.
+    for (int y = data.r0; y < data.r1; ++y)
+      for (int x = data.c0; x < data.c1; ++x) {
         const std::uint32_t s = static_cast<std::uint32_t>(g.safe.at<int>(y, x)), u = static_cast<std::uint32_t>(g.unsafe.at<int>(y, x));
-        if (s + u == 0) continue;
-        goldPerFrame[j] += s + u;
+        const std::uint32_t area = data.roiArea[static_cast<std::size_t>((y - data.r0) * cols + (x - data.c0))];
+        const std::uint32_t silent = area - s - u;
+        if (s + u + silent == 0) continue;
         const float c = pc.at<float>(y, x);
-        perFrameC[j].push_back({millionths(c), s, u});
+        out.classifier[j].push_back({millionths(c), s, u, silent});
         const float m = prior.empty() ? c : 0.5f * (c + prior.at<float>(y, x));
-        perFrameM[j].push_back({millionths(m), s, u});
+        out.combined[j].push_back({millionths(m), s, u, silent});
       }
   });
   if (job.stopRequested()) throw JobCancelled{};
   out.seconds = std::chrono::duration<double>(Clock::now() - tp).count();
-  out.frames = scored.size();
-  std::vector<Entry> ec, em;
-  double gold = 0;
-  for (std::size_t j = 0; j < scored.size(); ++j) {
-    ec.insert(ec.end(), perFrameC[j].begin(), perFrameC[j].end());
-    em.insert(em.end(), perFrameM[j].begin(), perFrameM[j].end());
-    gold += goldPerFrame[j];
+  return out;
+}
+
+AppearanceCurves scoreAppearanceModel(const AppearanceModel& model, const SweepData& data,
+                                      const std::vector<SweepTestDrive>& test, const std::vector<std::size_t>& scored,
+                                      const RegionOfInterest& roi, const JobControl& job) {
+  const AppearanceScores s = scoreAppearanceBlocks(model, data, test, scored, roi, job);
+  return {s.curve(Annotator::Classifier), s.curve(Annotator::Combined), scored.size(), s.seconds};
+}
+
+AppearanceModel trainSweepDrawModel(const SweepData& data, const std::vector<SweepTrainDrive>& train,
+                                    const std::vector<std::size_t>& chosen, const AppearanceOptions& options, int repeat,
+                                    const MovementClassifier::Options& classes, const JobControl& job,
+                                    AppearanceTrainingStats* stats) {
+  std::vector<AppearanceTrainingDrive> drives;
+  for (const SweepTrainDrive& t : train) drives.push_back({t.drive, t.store, {}});
+  for (std::size_t i : chosen) {
+    const SweepData::TrainFrame& tf = data.trainFrames().at(i);
+    drives.at(static_cast<std::size_t>(tf.drive)).frames.push_back({tf.frame, tf.cls});
   }
-  out.classifier = curveOf(ec, gold);
-  out.combined = curveOf(em, gold);
+  AppearanceOptions ao = options;
+  ao.forest.seed = options.forest.seed + static_cast<std::uint64_t>(repeat);
+  return trainAppearance(drives, ao, job, stats, classes);
+}
+
+std::vector<std::size_t> heldOutTestFrames(const SweepData& data, const std::vector<std::size_t>& chosen) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < data.testFrames().size(); ++k) {
+    const int ti = data.testFrames()[k].trainIndex;
+    if (ti >= 0 && std::binary_search(chosen.begin(), chosen.end(), static_cast<std::size_t>(ti))) continue;
+    out.push_back(k);
+  }
   return out;
 }
 
@@ -142,42 +224,22 @@ AppearanceEvaluation evaluateAppearance(const SweepData& data, const std::vector
     }
 
   const SweepEvaluator ev(data, so);
-  const auto byClass = ev.trainByClass();
   std::map<std::pair<std::size_t, std::size_t>, Acc> accC, accM;  // (rate, level) → classifier / combined
   double trainSeconds = 0, forestSeconds = 0, samples = 0, predictSeconds = 0;
   std::size_t models = 0, predicted = 0;
-  const MovementClassifier classifier(so.classes);
   for (std::size_t si = 0; si < so.subsamples.size(); ++si) {
     for (int rep = 0; rep < so.repeats; ++rep) {
       if (job.stopRequested()) throw JobCancelled{};
-      const std::uint64_t seed = so.seed * 1000003ull + static_cast<std::uint64_t>(rep);  // as runSweep draws
-      const auto draw = subsampleByClass(byClass, so.subsamples[si], seed);
-      std::vector<std::size_t> chosen;
-      for (const auto& [c, v] : draw) chosen.insert(chosen.end(), v.begin(), v.end());
-      std::sort(chosen.begin(), chosen.end());
-
-      std::vector<AppearanceTrainingDrive> drives;
-      for (const SweepTrainDrive& t : train) drives.push_back({t.drive, t.store, {}});
-      for (std::size_t i : chosen) {
-        const SweepData::TrainFrame& tf = data.trainFrames()[i];
-        drives[static_cast<std::size_t>(tf.drive)].frames.push_back({tf.frame, tf.cls});
-      }
-      AppearanceOptions ao = options.appearance;
-      ao.forest.seed = options.appearance.forest.seed + static_cast<std::uint64_t>(rep);
+      const std::vector<std::size_t> chosen = sweepDraw(ev, so.subsamples[si], so.seed, rep);
       AppearanceTrainingStats stats;
       const auto tt = Clock::now();
-      const AppearanceModel model = trainAppearance(drives, ao, job, &stats, so.classes);
+      const AppearanceModel model = trainSweepDrawModel(data, train, chosen, options.appearance, rep, so.classes, job, &stats);
       trainSeconds += std::chrono::duration<double>(Clock::now() - tt).count();
       forestSeconds += stats.forestSeconds;
       samples += static_cast<double>(stats.safeKept + stats.unsafeKept);
       ++models;
 
-      std::vector<std::size_t> scored;
-      for (std::size_t k = 0; k < data.testFrames().size(); ++k) {
-        const int ti = data.testFrames()[k].trainIndex;
-        if (overlap && ti >= 0 && std::binary_search(chosen.begin(), chosen.end(), static_cast<std::size_t>(ti))) continue;
-        scored.push_back(k);
-      }
+      const std::vector<std::size_t> scored = heldOutTestFrames(data, chosen);
       if (scored.empty()) continue;
       const AppearanceCurves curves = scoreAppearanceModel(model, data, test, scored, so.roi, job);
       predictSeconds += curves.seconds;

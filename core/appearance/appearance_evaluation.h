@@ -5,7 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "appearance/appearance_annotation.h"
 #include "appearance/appearance_model.h"
+#include "appearance/appearance_training.h"
 #include "common/progress.h"
 #include "eval/sweep.h"
 
@@ -57,6 +59,58 @@ AppearanceEvaluation evaluateAppearance(const SweepData& data, const std::vector
                                         const std::vector<SweepTestDrive>& test, const AppearanceEvaluationOptions& options,
                                         const JobControl& job = {});
 
+/// The model of one sweep draw: trained (trainAppearance, streaming from the
+/// drives) on exactly the painted masks of the drawn training frames `chosen`
+/// (indices into data.trainFrames(), classes as drawn), with the forest and
+/// sample seed options.forest.seed + repeat — what evaluateAppearance() and
+/// the classifier points of runAppearanceSweep() both score.
+/// @throws std::invalid_argument without both safe and unsafe painted blocks, InputError, JobCancelled
+AppearanceModel trainSweepDrawModel(const SweepData& data, const std::vector<SweepTrainDrive>& train,
+                                    const std::vector<std::size_t>& chosen, const AppearanceOptions& options, int repeat,
+                                    const MovementClassifier::Options& classes, const JobControl& job = {},
+                                    AppearanceTrainingStats* stats = nullptr);
+
+/// The test frames (indices into data.testFrames(), ascending) a model trained
+/// on the draw `chosen` may be scored on: those that are not one of the drawn
+/// training frames (every test frame when the drives do not overlap).
+std::vector<std::size_t> heldOutTestFrames(const SweepData& data, const std::vector<std::size_t>& chosen);
+
+/// One ROI block of one scored frame: the annotator's confidence and the gold.
+struct AppearanceBlockScore {
+  std::int32_t confidence = 0;  ///< P(safe) rounded to millionths, as classifyConfidence() rounds it
+  std::uint32_t safe = 0, unsafe = 0;  ///< gold pixels of the block inside the ROI
+  std::uint32_t silent = 0;            ///< ROI pixels of the block without a gold label
+};
+
+/// Block scores of one (already trained) model on chosen test frames: what
+/// the accuracy–completeness curves and the threshold tallies are read from.
+struct AppearanceScores {
+  std::vector<std::size_t> testFrames;  ///< indices into data.testFrames()
+  /// Per entry of testFrames: its ROI blocks with gold or silent pixels.
+  std::vector<std::vector<AppearanceBlockScore>> classifier, combined;
+  double seconds = 0;  ///< decode + features + forest (all workers)
+
+  /// The curve built as SweepEvaluator::curve() builds the grids' (blocks with
+  /// gold pixels, sorted by max(c, 1 − c), labelled safe iff c ≥ 0.5), over the
+  /// entries `frames` of testFrames (positions; all when null).
+  AccuracyCurve curve(Annotator annotator, const std::vector<std::size_t>* frames = nullptr) const;
+  /// Pixel tallies at a threshold as SweepEvaluator::evaluate() makes them: a
+  /// block is classified by ThresholdRule on its confidence (≥ T safe, ≤ 1 − T
+  /// unsafe, else unsure); silent pixels of classified blocks are silentAnnotated.
+  SweepTally tally(Annotator annotator, const ThresholdRule& rule, const std::vector<std::size_t>* frames = nullptr) const;
+};
+
+/// Scores `model` on chosen test frames of `data` (indices into
+/// data.testFrames(); frames decoded from test[frame.drive], gold from its
+/// gold folder; in parallel, one frame per worker). The combined annotator is
+/// the mean of the classifier's confidence and the model's class prior (the
+/// classifier alone without one). The caller is responsible for honesty: the
+/// model must not have been trained on these frames (see heldOutTestFrames()).
+/// @throws InputError for bad frames or masks, std::invalid_argument for a size mismatch, JobCancelled
+AppearanceScores scoreAppearanceBlocks(const AppearanceModel& model, const SweepData& data,
+                                       const std::vector<SweepTestDrive>& test, const std::vector<std::size_t>& testFrames,
+                                       const RegionOfInterest& roi, const JobControl& job = {});
+
 /// Curves of scoreAppearanceModel().
 struct AppearanceCurves {
   AccuracyCurve classifier, combined;
@@ -64,14 +118,8 @@ struct AppearanceCurves {
   double seconds = 0;
 };
 
-/// Accuracy–completeness curves of one (already trained) model on chosen test
-/// frames of `data` (indices into data.testFrames(); frames decoded from
-/// test[frame.drive], gold from its gold folder), for the classifier and the
-/// combined annotator — what `sweep --annotator classifier|combined --model FILE`
-/// needs. The caller is responsible for honesty: the model must not have been
-/// trained on these frames (use it for the cross protocol, or use
-/// evaluateAppearance(), which trains per draw).
-/// @throws InputError for bad frames or masks, std::invalid_argument for a size mismatch, JobCancelled
+/// The classifier's and the combined annotator's accuracy–completeness curves
+/// of scoreAppearanceBlocks() on chosen test frames (same honesty caveat).
 AppearanceCurves scoreAppearanceModel(const AppearanceModel& model, const SweepData& data,
                                       const std::vector<SweepTestDrive>& test, const std::vector<std::size_t>& testFrames,
                                       const RegionOfInterest& roi, const JobControl& job = {});

@@ -524,6 +524,9 @@ std::string pct(double v) {
 
 }  // namespace
 
+std::string SweepPoint::modeName() const { return annotator.empty() ? gridModeName(mode) : annotator; }
+std::string EqualCompletenessPoint::modeName() const { return annotator.empty() ? gridModeName(mode) : annotator; }
+
 nlohmann::json SweepResult::toJson() const {
   nlohmann::json j;
   j["train_frames"] = trainFrames;
@@ -532,7 +535,7 @@ nlohmann::json SweepResult::toJson() const {
   j["seconds"] = seconds;
   nlohmann::json pts = nlohmann::json::array();
   for (const SweepPoint& p : points)
-    pts.push_back({{"mode", gridModeName(p.mode)},
+    pts.push_back({{"mode", p.modeName()},
                    {"protocol", p.protocol},
                    {"subsample", p.subsample},
                    {"threshold", p.threshold},
@@ -545,7 +548,7 @@ nlohmann::json SweepResult::toJson() const {
   j["points"] = pts;
   nlohmann::json eq = nlohmann::json::array();
   for (const EqualCompletenessPoint& e : equalCompleteness)
-    eq.push_back({{"mode", gridModeName(e.mode)},
+    eq.push_back({{"mode", e.modeName()},
                   {"protocol", e.protocol},
                   {"subsample", e.subsample},
                   {"completeness", e.completeness},
@@ -564,7 +567,7 @@ std::string SweepResult::toCsv() const {
   o << "mode,protocol,subsample,threshold,accuracy,accuracy_std,completeness,completeness_std,silent_annotated\n";
   auto f = [](double v) { return std::isnan(v) ? std::string() : std::to_string(v); };
   for (const SweepPoint& p : points)
-    o << gridModeName(p.mode) << ',' << p.protocol << ',' << p.subsample << ',' << p.threshold << ',' << f(p.accuracy.mean)
+    o << p.modeName() << ',' << p.protocol << ',' << p.subsample << ',' << p.threshold << ',' << f(p.accuracy.mean)
       << ',' << f(p.accuracy.std) << ',' << f(p.completeness.mean) << ',' << f(p.completeness.std) << ','
       << f(p.silentAnnotated.mean) << '\n';
   return o.str();
@@ -574,19 +577,19 @@ std::string SweepResult::toText() const {
   std::ostringstream o;
   o << "train frames " << trainFrames << ", test frames " << testFrames << (overlap ? " (same frames: thesis and honest protocols)" : "")
     << "\n";
-  std::vector<std::pair<GridMode, std::string>> groups;
+  std::vector<std::pair<std::string, std::string>> groups;
   for (const SweepPoint& p : points)
-    if (std::find(groups.begin(), groups.end(), std::make_pair(p.mode, p.protocol)) == groups.end())
-      groups.emplace_back(p.mode, p.protocol);
+    if (std::find(groups.begin(), groups.end(), std::make_pair(p.modeName(), p.protocol)) == groups.end())
+      groups.emplace_back(p.modeName(), p.protocol);
   for (const auto& [mode, protocol] : groups) {
     std::vector<double> ths, rs;
     for (const SweepPoint& p : points) {
-      if (p.mode != mode || p.protocol != protocol) continue;
+      if (p.modeName() != mode || p.protocol != protocol) continue;
       if (std::find(ths.begin(), ths.end(), p.threshold) == ths.end()) ths.push_back(p.threshold);
       if (std::find(rs.begin(), rs.end(), p.subsample) == rs.end()) rs.push_back(p.subsample);
     }
     for (int which = 0; which < 2; ++which) {
-      o << "\n" << (which == 0 ? "Accuracy" : "Completeness") << " — mode " << gridModeName(mode) << ", protocol " << protocol
+      o << "\n" << (which == 0 ? "Accuracy" : "Completeness") << " — mode " << mode << ", protocol " << protocol
         << " (rows sub-sample rate, columns threshold; mean over repeats)\n  rate ";
       for (double t : ths) o << "  " << std::to_string(t).substr(0, 5);
       o << "\n";
@@ -594,7 +597,7 @@ std::string SweepResult::toText() const {
         o << "  " << std::to_string(r).substr(0, 4);
         for (double t : ths)
           for (const SweepPoint& p : points)
-            if (p.mode == mode && p.protocol == protocol && p.subsample == r && p.threshold == t)
+            if (p.modeName() == mode && p.protocol == protocol && p.subsample == r && p.threshold == t)
               o << ' ' << pct(which == 0 ? p.accuracy.mean : p.completeness.mean);
         o << "\n";
       }
@@ -602,7 +605,7 @@ std::string SweepResult::toText() const {
   }
   o << "\nAccuracy at equal completeness (interpolated; mean ± std over repeats)\n";
   for (const EqualCompletenessPoint& e : equalCompleteness)
-    o << "  " << gridModeName(e.mode) << ' ' << e.protocol << " r=" << e.subsample << " @" << static_cast<int>(std::lround(100 * e.completeness))
+    o << "  " << e.modeName() << ' ' << e.protocol << " r=" << e.subsample << " @" << static_cast<int>(std::lround(100 * e.completeness))
       << "%: " << pct(e.accuracy.mean) << " ± " << (std::isnan(e.accuracy.std) ? std::string("n/a") : pct(e.accuracy.std)) << "\n";
   return o.str();
 }
@@ -610,11 +613,11 @@ std::string SweepResult::toText() const {
 cv::Mat plotSweep(const SweepResult& result) {
   // One panel per (mode, protocol): accuracy (solid) and completeness (dashed
   // as dots) against threshold, one colour per sub-sample rate (Figures 45, 47, 50).
-  std::vector<std::pair<GridMode, std::string>> groups;
+  std::vector<std::pair<std::string, std::string>> groups;
   std::vector<double> rs;
   for (const SweepPoint& p : result.points) {
-    if (std::find(groups.begin(), groups.end(), std::make_pair(p.mode, p.protocol)) == groups.end())
-      groups.emplace_back(p.mode, p.protocol);
+    if (std::find(groups.begin(), groups.end(), std::make_pair(p.modeName(), p.protocol)) == groups.end())
+      groups.emplace_back(p.modeName(), p.protocol);
     if (std::find(rs.begin(), rs.end(), p.subsample) == rs.end()) rs.push_back(p.subsample);
   }
   const int pw = 420, ph = 320, margin = 40;
@@ -623,7 +626,7 @@ cv::Mat plotSweep(const SweepResult& result) {
     const int oy = static_cast<int>(g) * ph;
     const cv::Rect area(margin, oy + 25, pw - margin - 10, ph - 25 - margin);
     cv::rectangle(img, area, cv::Scalar(0, 0, 0));
-    cv::putText(img, gridModeName(groups[g].first) + " / " + groups[g].second + ": accuracy (line), completeness (dots) vs threshold",
+    cv::putText(img, groups[g].first + " / " + groups[g].second + ": accuracy (line), completeness (dots) vs threshold",
                 {5, oy + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.38, cv::Scalar(0, 0, 0));
     for (int k = 0; k <= 4; ++k) {
       const int y = area.y + area.height - k * area.height / 4;
@@ -638,7 +641,7 @@ cv::Mat plotSweep(const SweepResult& result) {
       const cv::Scalar col(bgr.at<cv::Vec3b>(0, 0)[0], bgr.at<cv::Vec3b>(0, 0)[1], bgr.at<cv::Vec3b>(0, 0)[2]);
       std::vector<cv::Point> line;
       for (const SweepPoint& p : result.points) {
-        if (p.mode != groups[g].first || p.protocol != groups[g].second || p.subsample != rs[ri]) continue;
+        if (p.modeName() != groups[g].first || p.protocol != groups[g].second || p.subsample != rs[ri]) continue;
         const int x = area.x + static_cast<int>((p.threshold - 0.5) / 0.5 * area.width);
         if (!std::isnan(p.accuracy.mean)) line.emplace_back(x, area.y + area.height - static_cast<int>(p.accuracy.mean * area.height));
         if (!std::isnan(p.completeness.mean))

@@ -163,18 +163,25 @@ struct SweepStat {
 
 struct SweepPoint {
   GridMode mode = GridMode::Thesis;
+  /// An appearance annotator ("classifier", "combined") scored beside the
+  /// grids, or empty: the point is grid mode `mode`'s.
+  std::string annotator;
   std::string protocol;  ///< "thesis" (test on all annotated frames) or "honest" (only frames not used to build the grids)
   double subsample = 0;
   double threshold = 0;
   SweepStat accuracy, completeness, silentAnnotated;
+  /// The name the outputs give it: the annotator, else the grid mode's name.
+  std::string modeName() const;
 };
 
 struct EqualCompletenessPoint {
   GridMode mode = GridMode::Thesis;
+  std::string annotator;  ///< as SweepPoint::annotator
   std::string protocol;
   double subsample = 0;
   double completeness = 0;
   SweepStat accuracy;
+  std::string modeName() const;
 };
 
 struct SweepResult {
