@@ -48,7 +48,7 @@ void addBenchCommand(CLI::App& app) {
   struct Options {
     int frames = 1000, workers = 0;
     std::string size = "640x480", drive, keep, methods = "klt,thesis", tmp;
-    bool json = false, noSweep = false;
+    bool json = false, noSweep = false, noClassifier = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Speed and memory of each pipeline phase against the JPEG-decode ceiling");
@@ -60,6 +60,7 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--workers", opt->workers, "Threads (0 = all cores)");
   cmd->add_option("--tmp", opt->tmp, "Folder for scratch output (default: the system's temporary folder)");
   cmd->add_flag("--no-sweep", opt->noSweep, "Skip the sweep phases");
+  cmd->add_flag("--no-classifier", opt->noClassifier, "Skip the appearance classifier phases");
   cmd->add_flag("--json", opt->json, "Figures as JSON on stdout (schema in docs/performance.md)");
   cmd->callback([opt] {
     const fs::path tmpRoot = opt->tmp.empty() ? fs::temp_directory_path() : fs::path(opt->tmp);
@@ -85,6 +86,7 @@ void addBenchCommand(CLI::App& app) {
     po.annotateMethod = po.methods.front();
     po.workers = opt->workers;
     po.sweep = !opt->noSweep;
+    po.classifier = !opt->noClassifier;
     po.scratch = scratch.path / "annotate";
     fs::create_directories(po.scratch);
     JobControl job;

@@ -13,6 +13,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "appearance/appearance_annotation.h"
+#include "appearance/appearance_training.h"
 #include "bench/peak_memory.h"
 #include "drive/annotation_store.h"
 #include "eval/sweep.h"
@@ -161,6 +163,50 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
     return annotateDrive(drive, set, shifts, options.scratch, ao, job).frames;
   }));
   clearScratch();
+
+  // The appearance classifier (issue 11): a model trained on the hand-painted
+  // frames, then `annotate --annotator classifier` with the classes given
+  // (decode, features, forest, threshold, mask write) and end to end (the
+  // CLI's default classes: detection first).
+  if (options.classifier) {
+    const MovementClassifier classifier{MovementClassifier::Options{}};
+    AppearanceTrainingDrive td{drive.dir(), drive.annotationsDir(), {}};
+    for (int f : handFrames) {
+      const FrameShifts& from = dots.count(f) ? dots : detected;  // the hand dot, else the detector
+      if (const auto it = from.find(f); it != from.end()) td.frames.push_back({f, classifier.classify(it->second, result.width)});
+    }
+    AppearanceOptions appearance;
+    appearance.block = options.cell;
+    std::optional<AppearanceModel> model;
+    BenchmarkPhase train = measure("classifier_train_ms", "appearance classifier training (hand-painted frames)", [&] {
+      try {
+        model = trainAppearance({td}, appearance, job);
+      } catch (const std::invalid_argument& e) {
+        result.notes.push_back(std::string("classifier not measured: ") + e.what());
+      }
+      return td.frames.size();
+    });
+    if (model) {
+      train.milliseconds = 1000 * train.seconds;
+      train.rate = 0;
+      result.phases.push_back(train);
+      AppearanceDriveOptions co;
+      co.threshold = options.threshold;
+      co.workers = result.workers;
+      result.phases.push_back(measure("classifier_apply_fps", "annotate --annotator classifier, classes given (decode, "
+                                                              "features, forest, threshold, write)", [&] {
+        clearScratch();
+        return annotateDriveWithAppearance(drive, *model, detected, options.scratch, co, job).frames;
+      }));
+      result.phases.push_back(measure("annotate_classifier_fps", "annotate --annotator classifier end to end (" +
+                                                                     options.annotateMethod + " classes first)", [&] {
+        clearScratch();
+        const FrameShifts shifts = shiftsOf(detectDriveMovement(drive, options.annotateMethod, dopt, FrameRange{}, job));
+        return annotateDriveWithAppearance(drive, *model, shifts, options.scratch, co, job).frames;
+      }));
+      clearScratch();
+    }
+  }
 
   if (!options.sweep) return result;
   // The sweep scores many frames: the truth masks (every frame) where the

@@ -18,6 +18,7 @@ struct PipelineBenchmarkOptions {
   int cell = 5;
   double threshold = 0.9;
   bool sweep = true;  ///< time one sweep point and the default sweep (needs hand annotations)
+  bool classifier = true;  ///< train the appearance classifier on the hand-painted frames and time annotating with it
   /// Scratch folder for the masks annotate writes (emptied after each run).
   std::filesystem::path scratch;
 };

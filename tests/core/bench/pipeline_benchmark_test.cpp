@@ -42,12 +42,18 @@ TEST(PipelineBenchmark, MeasuresEveryPhaseOverTheWholeDrive) {
   EXPECT_EQ(r.phase("detect_klt_fps")->items, 20u);  // pairs: frames 10..29 (lag 10)
   EXPECT_EQ(r.phase("annotate_fps")->items, 30u);
   EXPECT_EQ(r.sweepTestFrames, 2u);  // no truth: the hand masks are scored (classed by their dots where klt fails)
+  // The appearance classifier: trained on the 2 painted frames, then every frame annotated with it.
+  ASSERT_NE(r.phase("classifier_train_ms"), nullptr) << (r.notes.empty() ? "" : r.notes.front());
+  EXPECT_EQ(r.phase("classifier_train_ms")->items, 2u);
+  EXPECT_EQ(r.phase("classifier_apply_fps")->items, 30u);
+  EXPECT_EQ(r.phase("annotate_classifier_fps")->items, 30u);
   // The scratch masks are removed after the run.
   EXPECT_FALSE(std::filesystem::exists(dir / "scratch" / "regions"));
 
   const nlohmann::json j = r.toJson();
   for (const char* key : {"decode_fps", "decode_color_fps", "annotate_fps", "annotate_vs_decode", "peak_rss_mb",
-                          "detect_klt_fps", "detect_klt_vs_decode", "sweep_point_ms", "sweep_full_ms"})
+                          "detect_klt_fps", "detect_klt_vs_decode", "sweep_point_ms", "sweep_full_ms", "classifier_apply_vs_decode",
+                          "annotate_classifier_fps"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_DOUBLE_EQ(j["annotate_vs_decode"].get<double>(), r.phase("annotate_fps")->rate / r.decodeCeiling());
   EXPECT_GT(j["peak_rss_mb"].get<double>(), 1.0);
