@@ -69,13 +69,21 @@ cv::Mat expandBlocks(const cv::Mat& blocks, const CellLayout& layout) {
       continue;
     }
     const unsigned char* b = blocks.ptr<unsigned char>(y / layout.cell);
+    if (es == 1) {  // masks: a run of each block's byte
+      for (int bx = 0; bx < blocks.cols; ++bx) {
+        const int x0 = bx * layout.cell;
+        std::memset(o + x0, b[bx], static_cast<std::size_t>(std::min(layout.cell, out.cols - x0)));
+      }
+      continue;
+    }
     for (int x = 0; x < out.cols; ++x) std::memcpy(o + static_cast<std::size_t>(x) * es, b + static_cast<std::size_t>(x / layout.cell) * es, es);
   }
   return out;
 }
 
 AppearanceFrameAnnotation annotateFrame(const AppearanceModel& model, const cv::Mat& bgr, MovementClass cls,
-                                        const ThresholdRule& rule, Annotator annotator, const cv::Mat& gridValues) {
+                                        const ThresholdRule& rule, Annotator annotator, const cv::Mat& gridValues,
+                                        bool confidenceImage) {
   if (annotator == Annotator::Grid) throw std::invalid_argument("the grid annotator is the probability-grid path, not the model's");
   AppearanceFrameAnnotation a;
   a.confidence = model.predict(bgr, cls);
@@ -94,6 +102,7 @@ AppearanceFrameAnnotation annotateFrame(const AppearanceModel& model, const cv::
   }
   const CellLayout layout{bgr.size(), model.block()};
   a.mask = expandBlocks(classifyConfidence(a.confidence, rule), layout);
+  if (!confidenceImage) return a;
   cv::Mat conf8;
   a.confidence.convertTo(conf8, CV_8U, 255.0);  // rounds to nearest, saturates
   a.confidenceImage = expandBlocks(conf8, layout);
@@ -147,7 +156,7 @@ AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const Appe
       if (job.stopRequested()) return;
       try {
         const cv::Mat bgr = readers.local()->read(frames[k], FrameMode::Color);
-        const AppearanceFrameAnnotation a = annotateFrame(model, bgr, classes[k], rule, options.annotator);
+        const AppearanceFrameAnnotation a = annotateFrame(model, bgr, classes[k], rule, options.annotator, {}, options.confidence);
         std::vector<unsigned char> png;
         cv::imencode(".png", a.mask, png, {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
         writeFileAtomically(out / "regions" / frameName(frames[k], "png"), png, WriteDurability::Deferred);

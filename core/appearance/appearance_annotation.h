@@ -42,11 +42,13 @@ struct AppearanceFrameAnnotation {
 
 /// Annotates one CV_8UC3 frame of class `cls`. For Combined, `gridValues` is
 /// the grid's block map (CV_32FC1 of the model's block layout, NaN = none);
-/// when empty the model's own class prior is used.
+/// when empty the model's own class prior is used. Without `confidenceImage`
+/// the result's confidenceImage is left empty (a batch run that writes no
+/// confidence PNGs saves expanding it).
 /// @throws std::invalid_argument for Annotator::Grid or a bad frame / grid map
 AppearanceFrameAnnotation annotateFrame(const AppearanceModel& model, const cv::Mat& bgr, MovementClass cls,
                                         const ThresholdRule& rule, Annotator annotator = Annotator::Classifier,
-                                        const cv::Mat& gridValues = {});
+                                        const cv::Mat& gridValues = {}, bool confidenceImage = true);
 
 struct AppearanceDriveOptions {
   double threshold = 0.9;           ///< ThresholdRule

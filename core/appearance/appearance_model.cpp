@@ -45,8 +45,7 @@ cv::Mat AppearanceModel::predict(const cv::Mat& bgr, MovementClass c) const {
   const cv::Mat features = BlockFeatures::compute(bgr, m_block, prior(c));
   const CellLayout layout{bgr.size(), m_block};
   cv::Mat out(layout.rows(), layout.cols(), CV_32FC1);
-  float* o = out.ptr<float>();
-  for (int r = 0; r < features.rows; ++r) o[r] = m_forest.predict(features.ptr<float>(r));
+  m_forest.predictRows(features.ptr<float>(), static_cast<std::size_t>(features.rows), BlockFeatures::kCount, out.ptr<float>());
   return out;
 }
 

@@ -14,6 +14,37 @@ const std::array<std::string, BlockFeatures::kCount>& BlockFeatures::names() {
   return n;
 }
 
+namespace {
+
+// Gradient energy of pixels 1 … cols−2 of a row (rows above, at, below),
+// rounding in integers: v / 8 rounded half to even, as cvRound rounds.
+// A function of its own so that __restrict holds and the compiler vectorises it.
+void gradientInterior(const unsigned char* __restrict pm, const unsigned char* __restrict p0, const unsigned char* __restrict pp,
+                      unsigned char* __restrict out, int cols) {
+  for (int x = 1; x < cols - 1; ++x) {
+    const int gx = (pm[x + 1] + 2 * p0[x + 1] + pp[x + 1]) - (pm[x - 1] + 2 * p0[x - 1] + pp[x - 1]);
+    const int gy = (pp[x - 1] + 2 * pp[x] + pp[x + 1]) - (pm[x - 1] + 2 * pm[x] + pm[x + 1]);
+    const int v = std::abs(gx) + std::abs(gy);  // ≤ 2040, so v / 8 ≤ 255
+    const int q = v >> 3, r = v & 7;
+    out[x] = static_cast<unsigned char>(q + ((r + (q & 1)) > 4 ? 1 : 0));
+  }
+}
+
+// Adds one pixel row to the per-column sums: L*a*b* interleaved as the
+// pixels are (3·cols), then grey, grey² and gradient (cols each).
+void addColumnSums(const unsigned char* __restrict lab, const unsigned char* __restrict grey, const unsigned char* __restrict grad,
+                   std::int32_t* __restrict cLab, std::int32_t* __restrict cg, std::int32_t* __restrict cq,
+                   std::int32_t* __restrict cd, int cols) {
+  for (int i = 0; i < 3 * cols; ++i) cLab[i] += lab[i];
+  for (int x = 0; x < cols; ++x) {
+    cg[x] += grey[x];
+    cq[x] += grey[x] * grey[x];
+    cd[x] += grad[x];
+  }
+}
+
+}  // namespace
+
 BlockFeatures::Channels BlockFeatures::channels(const cv::Mat& bgr) {
   Channels c;
   cv::cvtColor(bgr, c.lab, cv::COLOR_BGR2Lab);
@@ -35,7 +66,7 @@ BlockFeatures::Channels BlockFeatures::channels(const cv::Mat& bgr) {
       out[x] = cv::saturate_cast<unsigned char>(cvRound((std::abs(gx) + std::abs(gy)) * 0.125));
     };
     at(0, reflect(-1, g.cols), reflect(1, g.cols));
-    for (int x = 1; x + 1 < g.cols; ++x) at(x, x - 1, x + 1);
+    gradientInterior(pm, p0, pp, out, g.cols);
     if (g.cols > 1) at(g.cols - 1, g.cols - 2, reflect(g.cols, g.cols));
   }
   return c;
@@ -59,43 +90,50 @@ cv::Mat BlockFeatures::compute(const cv::Mat& bgr, int block, const cv::Mat& pri
   // Every window is a union of whole blocks (clipped to the frame), so the
   // integral images are taken over per-block sums: one pass over the pixels,
   // then O(1) per window on a (rows+1)×(cols+1) table. (cv::integral over the
-  // full frame took 50+ ms per frame here.) Sums are integers held in
-  // doubles, so they are exact.
+  // full frame took 50+ ms per frame here.) Sums are integers — accumulated
+  // in 64-bit integers, held in doubles — so they are exact, and any order of
+  // summing gives the same bits.
   constexpr int kSums = 7;  // L, a, b, grey, grey², gradient, pixel count
   const int stride = cols + 1;
-  std::vector<double> integral(static_cast<std::size_t>(kSums) * static_cast<std::size_t>((rows + 1) * stride), 0.0);
-  const auto at = [&](int k, int by, int bx) -> double& {
-    return integral[(static_cast<std::size_t>(k) * static_cast<std::size_t>(rows + 1) + static_cast<std::size_t>(by)) *
-                        static_cast<std::size_t>(stride) + static_cast<std::size_t>(bx)];
-  };
-  for (int y = 0; y < bgr.rows; ++y) {
-    const unsigned char* lab = ch.lab.ptr<unsigned char>(y);
-    const unsigned char* grey = ch.grey.ptr<unsigned char>(y);
-    const unsigned char* grad = ch.gradient.ptr<unsigned char>(y);
-    const int by = y / block + 1;
+  const std::size_t plane = static_cast<std::size_t>(rows + 1) * static_cast<std::size_t>(stride);
+  std::vector<double> integral(static_cast<std::size_t>(kSums) * plane, 0.0);
+  // Column sums over one block row (per pixel column), then per block.
+  std::vector<std::int32_t> colSum(static_cast<std::size_t>(6) * static_cast<std::size_t>(bgr.cols));
+  for (int by = 0; by < rows; ++by) {
+    std::fill(colSum.begin(), colSum.end(), 0);
+    std::int32_t* cLab = colSum.data();
+    std::int32_t* cg = cLab + 3 * bgr.cols;
+    std::int32_t* cq = cg + bgr.cols;
+    std::int32_t* cd = cq + bgr.cols;
+    const int y0 = by * block, y1 = std::min(bgr.rows, y0 + block);
+    for (int y = y0; y < y1; ++y)
+      addColumnSums(ch.lab.ptr<unsigned char>(y), ch.grey.ptr<unsigned char>(y), ch.gradient.ptr<unsigned char>(y), cLab, cg, cq,
+                    cd, bgr.cols);
+    const std::size_t rowBase = static_cast<std::size_t>(by + 1) * static_cast<std::size_t>(stride);
     for (int bx = 0; bx < cols; ++bx) {
       const int x0 = bx * block, x1 = std::min(bgr.cols, x0 + block);
-      long sl = 0, sa = 0, sb = 0, sg = 0, sq = 0, sd = 0;
+      std::int64_t s[6] = {0, 0, 0, 0, 0, 0};
       for (int x = x0; x < x1; ++x) {
-        sl += lab[3 * x];
-        sa += lab[3 * x + 1];
-        sb += lab[3 * x + 2];
-        sg += grey[x];
-        sq += grey[x] * grey[x];
-        sd += grad[x];
+        s[0] += cLab[3 * x];
+        s[1] += cLab[3 * x + 1];
+        s[2] += cLab[3 * x + 2];
+        s[3] += cg[x];
+        s[4] += cq[x];
+        s[5] += cd[x];
       }
-      at(0, by, bx + 1) += static_cast<double>(sl);
-      at(1, by, bx + 1) += static_cast<double>(sa);
-      at(2, by, bx + 1) += static_cast<double>(sb);
-      at(3, by, bx + 1) += static_cast<double>(sg);
-      at(4, by, bx + 1) += static_cast<double>(sq);
-      at(5, by, bx + 1) += static_cast<double>(sd);
-      at(6, by, bx + 1) += x1 - x0;
+      const std::size_t i = rowBase + static_cast<std::size_t>(bx + 1);
+      for (int k = 0; k < 6; ++k) integral[static_cast<std::size_t>(k) * plane + i] = static_cast<double>(s[k]);
+      integral[6 * plane + i] = static_cast<double>((x1 - x0) * (y1 - y0));
     }
   }
-  for (int k = 0; k < kSums; ++k)
-    for (int by = 1; by <= rows; ++by)
-      for (int bx = 1; bx <= cols; ++bx) at(k, by, bx) += at(k, by - 1, bx) + at(k, by, bx - 1) - at(k, by - 1, bx - 1);
+  for (int k = 0; k < kSums; ++k) {
+    double* t = integral.data() + static_cast<std::size_t>(k) * plane;
+    for (int by = 1; by <= rows; ++by) {
+      double* row = t + static_cast<std::size_t>(by) * static_cast<std::size_t>(stride);
+      const double* above = row - stride;
+      for (int bx = 1; bx <= cols; ++bx) row[bx] += above[bx] + row[bx - 1] - above[bx - 1];
+    }
+  }
 
   cv::Mat out(rows * cols, kCount, CV_32FC1);
   const float invW = 1.0f / static_cast<float>(bgr.cols), invH = 1.0f / static_cast<float>(bgr.rows);
@@ -107,7 +145,14 @@ cv::Mat BlockFeatures::compute(const cv::Mat& bgr, int block, const cv::Mat& pri
       for (int s = 0; s < 3; ++s) {
         const int x0 = std::max(0, bx - rhos[s]), x1 = std::min(cols, bx + rhos[s] + 1);
         const int y0 = std::max(0, by - rhos[s]), y1 = std::min(rows, by + rhos[s] + 1);
-        for (int k = 0; k < kSums; ++k) sum[s][k] = at(k, y1, x1) - at(k, y0, x1) - at(k, y1, x0) + at(k, y0, x0);
+        const std::size_t i11 = static_cast<std::size_t>(y1) * static_cast<std::size_t>(stride) + static_cast<std::size_t>(x1);
+        const std::size_t i01 = static_cast<std::size_t>(y0) * static_cast<std::size_t>(stride) + static_cast<std::size_t>(x1);
+        const std::size_t i10 = static_cast<std::size_t>(y1) * static_cast<std::size_t>(stride) + static_cast<std::size_t>(x0);
+        const std::size_t i00 = static_cast<std::size_t>(y0) * static_cast<std::size_t>(stride) + static_cast<std::size_t>(x0);
+        for (int k = 0; k < kSums; ++k) {
+          const double* t = integral.data() + static_cast<std::size_t>(k) * plane;
+          sum[s][k] = t[i11] - t[i01] - t[i10] + t[i00];
+        }
         const double n = sum[s][6];
         for (int c = 0; c < 3; ++c) f[3 * s + c] = static_cast<float>(sum[s][c] / n);
         f[11 + s] = static_cast<float>(sum[s][5] / n);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -188,6 +189,7 @@ RandomForest RandomForest::train(const cv::Mat& samples, const std::vector<std::
       f.m_nodes.push_back(n);
     }
   }
+  f.prepareWalk();
   return f;
 }
 
@@ -205,7 +207,79 @@ void RandomForest::predict(const cv::Mat& samples, cv::Mat& out) const {
   if (samples.type() != CV_32FC1 || samples.cols != m_featureCount)
     throw std::invalid_argument("forest: samples must be CV_32FC1 with " + std::to_string(m_featureCount) + " columns");
   out.create(samples.rows, 1, CV_32FC1);
-  for (int r = 0; r < samples.rows; ++r) out.at<float>(r) = predict(samples.ptr<float>(r));
+  const cv::Mat s = samples.isContinuous() ? samples : samples.clone();
+  predictRows(s.ptr<float>(), static_cast<std::size_t>(s.rows), static_cast<std::size_t>(s.cols), out.ptr<float>());
+}
+
+void RandomForest::prepareWalk() {
+  // Leaves loop to themselves (feature 0, threshold +∞: x > +∞ is false for
+  // every x, NaN included), so a walk of a tree's depth steps ends on the same
+  // leaf as the branching walk, without a data-dependent branch.
+  m_walk = m_nodes;
+  m_depth.assign(m_roots.size(), 0);
+  for (std::size_t i = 0; i < m_walk.size(); ++i)
+    if (m_walk[i].feature < 0) {
+      m_walk[i].feature = 0;
+      m_walk[i].threshold = std::numeric_limits<float>::infinity();
+      m_walk[i].left = static_cast<std::int32_t>(i);
+    }
+  // Height of every node, children first (they always come after their
+  // parent, so one backward pass; a tree's depth is its root's height).
+  std::vector<std::int32_t> height(m_nodes.size(), 0);
+  for (std::size_t i = m_nodes.size(); i-- > 0;) {
+    const Node& n = m_nodes[i];
+    if (n.feature >= 0)
+      height[i] = 1 + std::max(height[static_cast<std::size_t>(n.left)], height[static_cast<std::size_t>(n.left) + 1]);
+  }
+  for (std::size_t t = 0; t < m_roots.size(); ++t) m_depth[t] = height[static_cast<std::size_t>(m_roots[t])];
+}
+
+void RandomForest::predictRows(const float* rows, std::size_t count, std::size_t stride, float* out) const {
+  // Chunks of rows tree by tree (a tree's nodes stay in cache over the chunk);
+  // inside a chunk, groups of kGroup rows walk in lockstep, their positions in
+  // registers and their loads independent, so they overlap. Neighbouring
+  // blocks take similar paths, so a group often rests on its leaves before the
+  // tree's depth: it stops when no walk moved. Each row's sum still adds the
+  // trees in order, so it is bit for bit predict(row).
+  constexpr std::size_t kChunk = 64, kGroup = 8;
+  float sum[kChunk];
+  const Node* walk = m_walk.data();
+  const float trees = static_cast<float>(m_roots.size());
+  for (std::size_t c0 = 0; c0 < count; c0 += kChunk) {
+    const std::size_t n = std::min(kChunk, count - c0);
+    std::fill_n(sum, n, 0.0f);
+    for (std::size_t t = 0; t < m_roots.size(); ++t) {
+      const std::int32_t depth = m_depth[t];
+      std::size_t g = 0;
+      for (; g + kGroup <= n; g += kGroup) {
+        const float* base = rows + (c0 + g) * stride;
+        std::int32_t idx[kGroup];
+        for (std::size_t i = 0; i < kGroup; ++i) idx[i] = m_roots[t];
+        for (std::int32_t d = 0; d < depth; ++d) {
+          std::int32_t moved = 0;
+#pragma GCC unroll 8
+          for (std::size_t i = 0; i < kGroup; ++i) {
+            const Node& node = walk[idx[i]];
+            const std::int32_t next = node.left + (base[i * stride + static_cast<std::size_t>(node.feature)] > node.threshold ? 1 : 0);
+            moved |= next ^ idx[i];
+            idx[i] = next;
+          }
+          if (moved == 0) break;
+        }
+        for (std::size_t i = 0; i < kGroup; ++i) sum[g + i] += walk[idx[i]].value;
+      }
+      for (; g < n; ++g) {  // the chunk's last rows, one by one
+        const float* row = rows + (c0 + g) * stride;
+        std::int32_t idx = m_roots[t];
+        for (std::int32_t d = 0; d < depth; ++d) {
+          const Node& node = walk[idx];
+          idx = node.left + (row[node.feature] > node.threshold ? 1 : 0);
+        }
+        sum[g] += walk[idx].value;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) out[c0 + i] = m_roots.empty() ? 0.5f : sum[i] / trees;
+  }
 }
 
 void RandomForest::serialise(std::string& out) const {
@@ -247,6 +321,7 @@ RandomForest RandomForest::deserialise(const std::string& data, std::size_t& pos
     if (n.feature < 0 && !(n.value >= 0 && n.value <= 1)) throw std::runtime_error("node " + std::to_string(i) + ": bad value");
     if (n.feature >= 0 && !std::isfinite(n.threshold)) throw std::runtime_error("node " + std::to_string(i) + ": bad threshold");
   }
+  f.prepareWalk();
   return f;
 }
 

@@ -66,6 +66,11 @@ class RandomForest {
   float predict(const float* row) const;
   /// Soft vote share of every row of `samples` (CV_32FC1) into `out` (CV_32FC1, rows × 1).
   void predict(const cv::Mat& samples, cv::Mat& out) const;
+  /// Soft vote share of `count` rows of featureCount() floats, `stride` floats
+  /// apart, into out[0 … count−1]: bit for bit predict(row) of each row, but
+  /// several times faster for many rows (the frame's blocks): rows go in
+  /// batches, tree by tree, each walk a fixed number of branch-free steps.
+  void predictRows(const float* rows, std::size_t count, std::size_t stride, float* out) const;
 
   /// Appends the forest to `out` (little-endian binary; see docs/formats.md).
   void serialise(std::string& out) const;
@@ -76,9 +81,16 @@ class RandomForest {
   bool operator==(const RandomForest& o) const;
 
  private:
+  /// Builds m_walk and m_depth from m_nodes (after training and loading).
+  void prepareWalk();
+
   int m_featureCount = 0;
   std::vector<std::int32_t> m_roots;  // index of each tree's root in m_nodes
   std::vector<Node> m_nodes;
+  // Derived for predictRows (not serialised, not compared): m_nodes with every
+  // leaf looping to itself, and each tree's depth (its longest walk).
+  std::vector<Node> m_walk;
+  std::vector<std::int32_t> m_depth;
 };
 
 }  // namespace digihead

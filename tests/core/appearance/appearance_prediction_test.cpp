@@ -145,6 +145,17 @@ TEST(AppearancePrediction, IsBitIdenticalToTheReferenceComputation) {
     }
     EXPECT_EQ(differing, 0) << "class " << c;
 
+    // Odd inputs walk the same way: NaN and huge features, a batch not a multiple of the walk's.
+    cv::Mat odd = reference.rowRange(0, 77).clone();
+    for (int i = 0; i < odd.rows; ++i) odd.at<float>(i, (i * 7) % BlockFeatures::kCount) = i % 2 ? std::nanf("") : 1e30f;
+    std::vector<float> rows(static_cast<std::size_t>(odd.rows));
+    model.forest().predictRows(odd.ptr<float>(), rows.size(), BlockFeatures::kCount, rows.data());
+    for (int i = 0; i < odd.rows; ++i) {
+      const float want = forest.predict(odd.ptr<float>(i)), one = model.forest().predict(odd.ptr<float>(i));
+      EXPECT_EQ(std::memcmp(&want, &rows[static_cast<std::size_t>(i)], sizeof(float)), 0) << i;
+      EXPECT_EQ(std::memcmp(&want, &one, sizeof(float)), 0) << i;
+    }
+
     // The mask and the confidence image follow from the same confidences.
     const AppearanceFrameAnnotation a = annotateFrame(model, frame, c, ThresholdRule(0.8));
     EXPECT_EQ(cv::countNonZero(a.mask != expandBlocks(classifyConfidence(p, ThresholdRule(0.8)), layout)), 0);

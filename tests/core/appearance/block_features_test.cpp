@@ -97,6 +97,15 @@ TEST(AppearanceFeatures, GradientEnergyIsSobelMagnitudeOverEight) {
   cv::add(cv::abs(gx), cv::abs(gy), sum, cv::noArray(), CV_32S);
   sum.convertTo(ref, CV_8U, 1.0 / 8.0);
   EXPECT_EQ(cv::countNonZero(ref != ch.gradient), 0);
+  // Over every rounding case (random 8-bit pixels reach all sums |gx| + |gy| mod 8).
+  {
+    const BlockFeatures::Channels big = BlockFeatures::channels(randomImage({160, 120}, 6));
+    cv::Sobel(big.grey, gx, CV_16S, 1, 0, 3);
+    cv::Sobel(big.grey, gy, CV_16S, 0, 1, 3);
+    cv::add(cv::abs(gx), cv::abs(gy), sum, cv::noArray(), CV_32S);
+    sum.convertTo(ref, CV_8U, 1.0 / 8.0);
+    EXPECT_EQ(cv::countNonZero(ref != big.gradient), 0);
+  }
   // A flat image has no gradient anywhere.
   const BlockFeatures::Channels flat = BlockFeatures::channels(cv::Mat(9, 12, CV_8UC3, cv::Scalar(40, 80, 120)));
   EXPECT_EQ(cv::countNonZero(flat.gradient), 0);
