@@ -147,6 +147,8 @@ AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const Appe
 
   std::optional<tbb::global_control> limit;
   if (options.workers > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.workers));
+  const std::vector<int> pngParams =
+      options.pngCompression >= 0 ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, options.pngCompression} : std::vector<int>{};
   tbb::enumerable_thread_specific<std::unique_ptr<FrameSource>> readers([&] { return source->clone(); });
   std::atomic<std::size_t> done{0};
   std::mutex errMutex;
@@ -158,10 +160,10 @@ AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const Appe
         const cv::Mat bgr = readers.local()->read(frames[k], FrameMode::Color);
         const AppearanceFrameAnnotation a = annotateFrame(model, bgr, classes[k], rule, options.annotator, {}, options.confidence);
         std::vector<unsigned char> png;
-        cv::imencode(".png", a.mask, png, {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
+        cv::imencode(".png", a.mask, png, pngParams);
         writeFileAtomically(out / "regions" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
         if (options.confidence) {
-          cv::imencode(".png", a.confidenceImage, png, {cv::IMWRITE_PNG_COMPRESSION, options.pngCompression});
+          cv::imencode(".png", a.confidenceImage, png, pngParams);
           writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
         }
         if (options.overlay)  // the same preview as annotateDrive's
