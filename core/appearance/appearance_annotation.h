@@ -42,18 +42,24 @@ struct AppearanceFrameAnnotation {
 
 /// Annotates one CV_8UC3 frame of class `cls`. For Combined, `gridValues` is
 /// the grid's block map (CV_32FC1 of the model's block layout, NaN = none);
-/// when empty the model's own class prior is used.
+/// when empty the model's own class prior is used. Without `confidenceImage`
+/// the result's confidenceImage is left empty (a batch run that writes no
+/// confidence PNGs saves expanding it).
 /// @throws std::invalid_argument for Annotator::Grid or a bad frame / grid map
 AppearanceFrameAnnotation annotateFrame(const AppearanceModel& model, const cv::Mat& bgr, MovementClass cls,
                                         const ThresholdRule& rule, Annotator annotator = Annotator::Classifier,
-                                        const cv::Mat& gridValues = {});
+                                        const cv::Mat& gridValues = {}, bool confidenceImage = true);
 
 struct AppearanceDriveOptions {
   double threshold = 0.9;           ///< ThresholdRule
   Annotator annotator = Annotator::Classifier;
   bool confidence = false;          ///< also write OUT/confidence/NNNNNN.png
   bool overlay = false;             ///< also write OUT/overlay/NNNNNN.jpg (as annotateDrive: safe blue, unsafe red)
-  int pngCompression = 1;
+  /// zlib level of the PNGs, or −1: OpenCV's fast default (SUB row filter,
+  /// level 1, RLE strategy), measured 2.3× faster than an explicit level 1
+  /// (which turns on libpng's adaptive filtering) and a little smaller for
+  /// these masks; either way the decoded pixels are the same.
+  int pngCompression = -1;
   int workers = 0;                  ///< 0 = all cores
 };
 
