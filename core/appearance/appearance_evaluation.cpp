@@ -84,7 +84,7 @@ AccuracyCurve AppearanceScores::curve(Annotator annotator, const std::vector<std
     for (const AppearanceBlockScore& b : blocks) {
       if (b.safe + b.unsafe == 0) continue;
       gold += b.safe + b.unsafe;
-      entries.push_back({b.confidence, b.safe, b.unsafe});
+      entries.push_back({b.confidence, b.safe, b.unsafe});  // widened
     }
   });
   return curveOf(entries, gold);
@@ -153,9 +153,10 @@ AppearanceScores scoreAppearanceBlocks(const AppearanceModel& model, const Sweep
         const std::uint32_t silent = area - s - u;
         if (s + u + silent == 0) continue;
         const float c = pc.at<float>(y, x);
-        out.classifier[j].push_back({millionths(c), s, u, silent});
+        const auto u16 = [](std::uint32_t v) { return static_cast<std::uint16_t>(v); };  // ≤ 64·64 pixels
+        out.classifier[j].push_back({millionths(c), u16(s), u16(u), u16(silent)});
         const float m = prior.empty() ? c : 0.5f * (c + prior.at<float>(y, x));
-        out.combined[j].push_back({millionths(m), s, u, silent});
+        out.combined[j].push_back({millionths(m), u16(s), u16(u), u16(silent)});
       }
   });
   if (job.stopRequested()) throw JobCancelled{};

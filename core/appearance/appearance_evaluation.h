@@ -75,15 +75,18 @@ AppearanceModel trainSweepDrawModel(const SweepData& data, const std::vector<Swe
 /// training frames (every test frame when the drives do not overlap).
 std::vector<std::size_t> heldOutTestFrames(const SweepData& data, const std::vector<std::size_t>& chosen);
 
-/// One ROI block of one scored frame: the annotator's confidence and the gold.
+/// One ROI block of one scored frame: the annotator's confidence and the gold
+/// (12 bytes: a block has at most 64 × 64 pixels, so the counts fit 16 bits).
 struct AppearanceBlockScore {
   std::int32_t confidence = 0;  ///< P(safe) rounded to millionths, as classifyConfidence() rounds it
-  std::uint32_t safe = 0, unsafe = 0;  ///< gold pixels of the block inside the ROI
-  std::uint32_t silent = 0;            ///< ROI pixels of the block without a gold label
+  std::uint16_t safe = 0, unsafe = 0;  ///< gold pixels of the block inside the ROI
+  std::uint16_t silent = 0;            ///< ROI pixels of the block without a gold label
 };
 
 /// Block scores of one (already trained) model on chosen test frames: what
 /// the accuracy–completeness curves and the threshold tallies are read from.
+/// Memory: 24 bytes per ROI block and scored frame (both annotators), e.g.
+/// 6,144 blocks of a 640×480 lower half: 150 kB a frame.
 struct AppearanceScores {
   std::vector<std::size_t> testFrames;  ///< indices into data.testFrames()
   /// Per entry of testFrames: its ROI blocks with gold or silent pixels.
