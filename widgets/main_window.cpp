@@ -809,6 +809,11 @@ QStringList MainWindow::grabPanes(const QString& dir) {
   waitForFrame();
   const int tab = m_tabs->currentIndex();
   showPane(0);
+  // The shown frame's point vectors are detected in the background.
+  for (int i = 0; i < 400 && (!m_suggester->idle() || m_vectorFrame != m_shownFrame); ++i) {
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+    QThread::msleep(5);
+  }
   save(m_movement, "movement.png");
   showPane(1);
   save(m_crayon, "regions.png");
