@@ -134,8 +134,8 @@ void addTrainAccelCommand(CLI::App& app) {
 void addEvaluateFusionCommand(CLI::App& app) {
   struct Options {
     std::vector<std::string> drives;
-    std::string model, gold = "auto", visual = "thesis";
-    double minConfidence = 0;
+    std::string model, gold = "auto", visual = AccelMethodOptions{}.visualMethod;
+    double minConfidence = AccelMethodOptions{}.fusion.minConfidence;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -143,11 +143,14 @@ void addEvaluateFusionCommand(CLI::App& app) {
       "evaluate-fusion", "Fuse the accelerometer into a visual detector where vision flags a frame; score those frames");
   cmd->add_option("DRIVE", opt->drives, "Drive folders")->required();
   cmd->add_option("--model", opt->model, "Accelerometer model (train-accel); default: a tree cross-validated on each drive");
-  cmd->add_option("--visual", opt->visual, "Visual detector: thesis or klt")->check(CLI::IsMember({"thesis", "klt"}));
+  cmd->add_option("--visual", opt->visual, "Visual detector: thesis or klt")
+      ->check(CLI::IsMember({"thesis", "klt"}))
+      ->capture_default_str();
   cmd->add_option("--gold", opt->gold, "Gold standard: annotations, truth, or auto")
       ->check(CLI::IsMember({"annotations", "truth", "auto"}));
-  cmd->add_option("--min-confidence", opt->minConfidence, "Also flag visual estimates below this confidence")
-      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--min-confidence", opt->minConfidence, "Also flag visual estimates below this confidence (0: flags only)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Machine-readable output on stdout");
   cmd->callback([opt] {
     AccelMethodOptions o;

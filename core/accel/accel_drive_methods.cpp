@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "eval/movement_evaluation.h"
 #include "movement/drive_movement_detection.h"
 
 namespace digihead {
@@ -50,10 +51,25 @@ std::vector<MovementEstimate> accelEstimates(const Drive& drive, AccelLearner le
 DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const AccelMethodOptions& o, const JobControl& job) {
   DriveFusion d;
   d.visual = detectDriveMovement(drive, o.visualMethod, o.visual, frames, job);
-  const AccelLearner learner = o.model ? o.model->options().learner : AccelLearner::DecisionTree;
   std::vector<int> sorted;
   for (const auto& e : d.visual) sorted.push_back(e.frame);
-  d.accel = accelEstimates(drive, learner, false, sorted, o);
+  if (o.model) {
+    d.learner = o.model->options().learner;
+    d.accel = accelEstimates(drive, d.learner, false, sorted, o);
+  } else {
+    // Training on the drive's own gold frames: which learner suits depends on
+    // how many there are (least squares with a hundred hand dots, the tree
+    // with thousands of truth frames), so both are cross-validated and the
+    // one with the lower cross-validated error on those frames is fused.
+    const cv::Size size = drive.openFrames()->frameSize();
+    const std::vector<GoldMovement> gold = loadGoldMovement(drive, o.gold, size);
+    std::vector<MovementEstimate> lsq = accelEstimates(drive, AccelLearner::LeastSquares, false, sorted, o);
+    std::vector<MovementEstimate> tree = accelEstimates(drive, AccelLearner::DecisionTree, false, sorted, o);
+    const double lsqError = scoreMovement(gold, lsq, size.width).errorAdjacent;
+    const double treeError = scoreMovement(gold, tree, size.width).errorAdjacent;
+    d.learner = lsqError < treeError ? AccelLearner::LeastSquares : AccelLearner::DecisionTree;
+    d.accel = d.learner == AccelLearner::LeastSquares ? std::move(lsq) : std::move(tree);
+  }
   d.fusion = fuseMovement(d.visual, d.accel, o.fusion);
   return d;
 }

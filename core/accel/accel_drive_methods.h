@@ -22,16 +22,20 @@ struct AccelMethodOptions {
   std::string gold = "auto";                   ///< "annotations", "truth" or "auto" (loadGoldMovement)
   AccelFeatureOptions features{false, 10};      ///< features when training without a model (thesis: smoothed by 10)
   CrossValidationOptions cv;                   ///< folds when training without a model
-  std::string visualMethod = "thesis";         ///< the visual detector "fused" starts from
+  std::string visualMethod = "klt";            ///< the visual detector "fused" starts from
   DriveDetectionOptions visual;                ///< how that detector runs
-  FusionOptions fusion;
+  /// Besides its flags, a visual estimate below confidence 0.3 takes the
+  /// accelerometer's: the value measured on the full-length drives
+  /// (docs/accelerometer.md, "Fusion"); 0 is the flags-only rule.
+  FusionOptions fusion{kTooFewPoints | kUniformTexture | kGlare | kNoEstimate, 0.3};
 };
 
 /// The evaluation's accelerometer methods:
 ///   accel-lsq, accel-tree    least squares / decision tree
 ///   accel-lsq-train, accel-tree-train   the thesis's training-set figure (no model only)
-///   fused                    `visualMethod` with vision-flagged frames from the accelerometer
-///                            (the model's learner; decision tree without a model)
+///   fused                    `visualMethod` with vision-flagged or low-confidence frames from the accelerometer
+///                            (the model's learner; without a model, whichever of least squares and the
+///                            tree has the lower cross-validated error on the drive's gold frames)
 std::vector<std::string> accelMethodNames();
 bool isAccelMethod(const std::string& method);
 
@@ -60,6 +64,7 @@ AccelMethodOptions accelMethodOptions(const std::string& modelPath, const std::s
 struct DriveFusion {
   std::vector<MovementEstimate> visual, accel;
   FusionResult fusion;
+  AccelLearner learner = AccelLearner::DecisionTree;  ///< the accelerometer learner fused
 };
 DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const AccelMethodOptions& o, const JobControl& job);
 
