@@ -7,6 +7,8 @@
 
 #include "accel/accel_drive_methods.h"
 #include "accel/accel_model.h"
+#include "accel/accel_samples.h"
+#include "eval/movement_evaluation.h"
 #include "drive/accel_stream.h"
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
@@ -84,6 +86,39 @@ TEST(CliTrainAccel, ReportsBadInputByName) {
   EXPECT_NE(r.exitCode, 0);
   EXPECT_NE(r.err.find("accel.csv"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "m.json"));
+}
+
+
+// Without a model, fusion cross-validates both learners on the drive's gold
+// frames and fuses the better one; the blank frames give klt nothing, so
+// every frame is flagged and takes that learner's estimate.
+TEST(AccelFusion, FusesTheLearnerWithTheLowerCrossValidatedError) {
+  test::TempDir tmp;
+  writeAccelDrive(tmp / "a", 0);
+  const Drive d = Drive::open(tmp / "a");
+  AccelMethodOptions o;
+  o.features.smoothWindow = 0;
+  std::vector<int> frames;
+  for (int f = 60; f < 300; f += 3) frames.push_back(f);
+  const auto lsq = accelMethodEstimates(d, "accel-lsq", frames, o, JobControl{});
+  const auto tree = accelMethodEstimates(d, "accel-tree", frames, o, JobControl{});
+  const auto gold = loadGoldMovement(d, "annotations", cv::Size(64, 48));
+  const double lsqError = scoreMovement(gold, lsq, 64).errorAdjacent;
+  const double treeError = scoreMovement(gold, tree, 64).errorAdjacent;
+  const DriveFusion f = fuseDrive(d, frames, o, JobControl{});
+  const bool lsqWins = lsqError < treeError;
+  EXPECT_EQ(f.learner, lsqWins ? AccelLearner::LeastSquares : AccelLearner::DecisionTree)
+      << "lsq " << lsqError << " tree " << treeError;
+  const auto& chosen = lsqWins ? lsq : tree;
+  ASSERT_EQ(f.fusion.fused.size(), chosen.size());
+  EXPECT_EQ(f.fusion.fromAccelerometer, chosen.size());
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    EXPECT_EQ(f.fusion.fused[i].frame, chosen[i].frame);
+    EXPECT_EQ(f.fusion.fused[i].shiftX, chosen[i].shiftX) << "frame " << chosen[i].frame;
+    EXPECT_TRUE(f.fusion.fused[i].flags & kFromAccelerometer);
+  }
+  // The gold is an exact linear function of the stream: least squares has no error and is fused.
+  EXPECT_EQ(lsqError, 0.0);
 }
 
 }  // namespace
