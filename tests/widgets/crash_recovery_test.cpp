@@ -182,7 +182,7 @@ TEST(CrashRecovery, KillsAtRandomMomentsOfPaintingNeverLeaveAPartialRecoveryCopy
   const std::filesystem::path drive = tmp / "drive";
   constexpr int kFrame = 1;  // the painter paints a bare pane on this drive folder's annotations
   const AnnotationStore recovery(drive / "annotations" / "recovery");
-  const char* env = std::getenv("DIGIHEAD_KILL_TRIALS");
+  const char* env = std::getenv("DIGIHEAD_GUI_KILL_TRIALS");
   const int trials = env ? std::max(1, std::atoi(env)) : 12;  // ~0.3 s of CPU each (process start-up)
   std::mt19937 rng(std::random_device{}());
 
