@@ -6,6 +6,8 @@
 #
 #   scripts/sanitize.sh                 core tests (GUI off)
 #   scripts/sanitize.sh --widgets       core and widget tests (Qt; headless)
+#   scripts/sanitize.sh --ci-subset     what CI runs: the loader/writer tests only
+#                                       (digihead_loader_tests), built at -O1 in build-asan-ci/
 #   scripts/sanitize.sh -- --gtest_filter='BadFiles.*'   arguments for the test binaries
 #   JOBS=1 scripts/sanitize.sh          build jobs (default: all cores)
 #
@@ -16,17 +18,30 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 widgets=OFF
+subset=OFF
 if [[ "${1:-}" == "--widgets" ]]; then
   widgets=ON
+  shift
+elif [[ "${1:-}" == "--ci-subset" ]]; then
+  subset=ON
   shift
 fi
 if [[ "${1:-}" == "--" ]]; then shift; fi
 
-targets=(digihead_core_tests digihead-cli)
-[[ "$widgets" == ON ]] && targets+=(digihead_widgets_tests)
-
-cmake --preset asan -DDIGIHEAD_BUILD_GUI="$widgets"
-time cmake --build build-asan -j "${JOBS:-$(nproc)}" --target "${targets[@]}"
+if [[ "$subset" == ON ]]; then
+  # -O1 without debug info: half the build time of the asan preset, same checks.
+  dir=build-asan-ci
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE= -DDIGIHEAD_BUILD_GUI=OFF -DDIGIHEAD_SANITIZER_SUBSET=ON \
+    -DCMAKE_CXX_FLAGS="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
+    -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+  time cmake --build "$dir" -j "${JOBS:-$(nproc)}" --target digihead_loader_tests
+else
+  dir=build-asan
+  targets=(digihead_core_tests digihead-cli)
+  [[ "$widgets" == ON ]] && targets+=(digihead_widgets_tests)
+  cmake --preset asan -DDIGIHEAD_BUILD_GUI="$widgets"
+  time cmake --build build-asan -j "${JOBS:-$(nproc)}" --target "${targets[@]}"
+fi
 
 # The CLI that the tests start inherits these, so it runs checked too.
 # fast_unwind_on_malloc=0: OpenCV and libgphoto2 have no frame pointers, and
@@ -41,20 +56,25 @@ run_sharded() {
   shift 2
   local shards=${SHARDS:-$(nproc)} pids=() failed=0
   for ((i = 0; i < shards; i++)); do
-    GTEST_TOTAL_SHARDS=$shards GTEST_SHARD_INDEX=$i "$binary" "$@" > "build-asan/sanitize-$name-$i.log" 2>&1 &
+    GTEST_TOTAL_SHARDS=$shards GTEST_SHARD_INDEX=$i "$binary" "$@" > "$dir/sanitize-$name-$i.log" 2>&1 &
     pids+=($!)
   done
   for ((i = 0; i < shards; i++)); do
     if ! wait "${pids[$i]}"; then
-      echo "sanitize: $name shard $i failed, see build-asan/sanitize-$name-$i.log" >&2
+      echo "sanitize: $name shard $i failed, see $dir/sanitize-$name-$i.log" >&2
+      tail -30 "$dir/sanitize-$name-$i.log" >&2
       failed=1
     fi
   done
-  grep -h -E '^\[  (PASSED|FAILED) ' build-asan/sanitize-"$name"-*.log || true
+  grep -h -E '^\[  (PASSED|FAILED) ' "$dir"/sanitize-"$name"-*.log || true
   return $failed
 }
 
 status=0
+if [[ "$subset" == ON ]]; then
+  time run_sharded "$dir/tests/digihead_loader_tests" loaders "$@" || status=1
+  exit $status
+fi
 time run_sharded build-asan/tests/digihead_core_tests core "$@" || status=1
 if [[ "$widgets" == ON ]]; then
   time QT_QPA_PLATFORM=offscreen run_sharded build-asan/tests/digihead_widgets_tests widgets "$@" || status=1

@@ -22,6 +22,23 @@ target_compile_definitions(digihead_core_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PR
 add_dependencies(digihead_core_tests digihead-cli)
 gtest_discover_tests(digihead_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
+# The sanitizer subset CI runs (scripts/sanitize.sh --ci-subset): the loaders
+# and writers that read what users hand in — drive.json, frames, CSV, masks,
+# grid and model files, failing outputs — without the CLI and the slow
+# learners, so an ASan + UBSan build of it fits CI's budget (docs/reliability.md).
+option(DIGIHEAD_SANITIZER_SUBSET "Also build digihead_loader_tests (the CI sanitizer subset)" OFF)
+if(DIGIHEAD_SANITIZER_SUBSET)
+  add_executable(digihead_loader_tests
+    core/drive/accel_stream_test.cpp core/drive/annotation_store_test.cpp core/drive/atomic_file_test.cpp
+    core/drive/csv_table_test.cpp core/drive/drive_test.cpp core/drive/frame_cache_test.cpp
+    core/drive/frame_source_test.cpp
+    core/reliability/bad_files_test.cpp core/reliability/bad_frames_test.cpp core/reliability/output_failure_test.cpp
+    core/pgrid/pgrid_set_test.cpp core/pgrid/probability_grid_test.cpp
+    core/appearance/appearance_model_test.cpp)
+  target_link_libraries(digihead_loader_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
+  target_compile_definitions(digihead_loader_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 if(DIGIHEAD_BUILD_GUI)
   add_executable(digihead_widgets_tests
     widgets/widgets_test_main.cpp
