@@ -85,6 +85,14 @@ CrayonPane::CrayonPane(QWidget* parent) : QWidget(parent) {
   updateInfo();
 }
 
+CrayonPane::~CrayonPane() {
+  // The undo stack is the canvas's child and outlives this object's members:
+  // its destructor emits cleanChanged(), whose slot must not run on a pane
+  // being destroyed (it could remove a recovery copy). Found by UBSan.
+  disconnect(undoStack(), nullptr, this, nullptr);
+  disconnect(m_canvas, nullptr, this, nullptr);
+}
+
 void CrayonPane::setStore(std::optional<AnnotationStore> store, std::optional<AnnotationStore> recovery, QSize frameSize) {
   m_store = std::move(store);
   m_recovery = std::move(recovery);

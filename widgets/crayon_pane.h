@@ -27,6 +27,7 @@ class CrayonPane : public QWidget {
   Q_OBJECT
  public:
   explicit CrayonPane(QWidget* parent = nullptr);
+  ~CrayonPane() override;
 
   /// `store` = the drive's annotations; `recovery` = where unsaved work is
   /// parked. Saves nothing: call saveIfModified() first.

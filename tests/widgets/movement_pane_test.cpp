@@ -88,7 +88,8 @@ TEST(MovementPane, AcceptingASuggestionPlacesItsDotAndAsksToMoveOn) {
   s.vectors = {{QPointF(90, 50), QPointF(70, 52), true}, {QPointF(30, 30), QPointF(90, 10), false}};
   f.pane.setSuggestion(42, s);
   ASSERT_TRUE(f.pane.acceptSuggestion());
-  const MovementDot* d = f.store.readMovement().find(42);
+  const MovementDots saved = f.store.readMovement();  // find() points into it: keep it alive
+  const MovementDot* d = saved.find(42);
   ASSERT_NE(d, nullptr);
   EXPECT_DOUBLE_EQ(d->x, 99.5 - 23.5);  // centre of a 200-px frame is 99.5
   EXPECT_DOUBLE_EQ(d->y, 49.5 + 2);
@@ -150,7 +151,8 @@ TEST(MovementPane, AcceptKeyInTheWindowMovesOnByTenFrames) {
   w.movementPane()->setSuggestion(12, s);
   QTest::keyClick(&w, Qt::Key_A);
   EXPECT_EQ(w.currentFrame(), 22);
-  const MovementDot* d = AnnotationStore(tmp / "d" / "annotations").readMovement().find(12);
+  const MovementDots saved = AnnotationStore(tmp / "d" / "annotations").readMovement();
+  const MovementDot* d = saved.find(12);
   ASSERT_NE(d, nullptr);
   EXPECT_DOUBLE_EQ(d->x, 31.5 + 4);
   // Delete in the window removes the dot of the current frame.
