@@ -406,7 +406,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   m_cache = std::move(cache);
   if (!sameDrive) m_lock = std::move(lock);  // releases the previous drive's lock
   m_loader->setSource(m_cache->source());
-  m_suggester->setDrive(*m_drive, m_detectMethod);
+  m_suggester->setDrive(*m_drive, m_cache->source(), m_detectMethod);
   m_vectorFrame.reset();
   m_assistant->setDrive(*m_drive, [this](int f) {
     const int width = m_cache ? m_cache->source().frameSize().width : 640;
@@ -589,7 +589,7 @@ int MainWindow::detectMovement(const std::string& method) {
   if (!m_drive) return 0;
   if (method != m_detectMethod) {
     m_detectMethod = method;
-    m_suggester->setDrive(*m_drive, method);
+    m_suggester->setDrive(*m_drive, m_cache->source(), method);
     m_vectorFrame.reset();
   }
   if (m_detectJob) m_jobs->cancel(m_detectJob);

@@ -26,8 +26,8 @@ SuggestionLoader::~SuggestionLoader() {
   m_worker.join();
 }
 
-void SuggestionLoader::setDrive(const Drive& drive, const std::string& method) {
-  auto context = std::make_shared<Context>(Context{drive, method, drive.openFrames(), 0});
+void SuggestionLoader::setDrive(const Drive& drive, const FrameSource& frames, const std::string& method) {
+  auto context = std::make_shared<Context>(Context{drive, method, frames.clone(), 0});
   std::lock_guard lock(m_mutex);
   context->generation = ++m_generation;
   m_context = std::move(context);

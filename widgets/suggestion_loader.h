@@ -30,8 +30,10 @@ class SuggestionLoader : public QObject {
   explicit SuggestionLoader(QObject* parent = nullptr);
   ~SuggestionLoader() override;
 
-  /// Detects with `method` ("klt", "thesis") on `drive` from now on; forgets queued work.
-  void setDrive(const Drive& drive, const std::string& method);
+  /// Detects with `method` ("klt", "thesis") on `drive` from now on, reading
+  /// a clone of `frames` (the window's already-open source: no second
+  /// directory scan on the GUI thread); forgets queued work.
+  void setDrive(const Drive& drive, const FrameSource& frames, const std::string& method);
   void clear();
   /// Asks for frame t's suggestion, replacing a queued request.
   void request(int frame);
