@@ -4,10 +4,12 @@
 #include "commands.h"
 #include "common/error.h"
 #include "common/image_allocator.h"
+#include "common/opencv_threads.h"
 #include "common/progress.h"
 
 int main(int argc, char** argv) {
   digihead::tuneAllocatorForImages();
+  digihead::keepOpenCvOnCallingThread();
   CLI::App app{"DigiHead Workbench batch tool: annotate driving video by demonstration"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "digihead-cli 0.1.0");

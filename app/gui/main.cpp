@@ -13,6 +13,7 @@
 #include <QTimer>
 
 #include "common/image_allocator.h"
+#include "common/opencv_threads.h"
 #include "evaluate_pane.h"
 #include "grids_pane.h"
 #include "job_runner.h"
@@ -20,6 +21,7 @@
 
 int main(int argc, char** argv) {
   digihead::tuneAllocatorForImages();
+  digihead::keepOpenCvOnCallingThread();
   QApplication app(argc, argv);
   QApplication::setApplicationName("DigiHead Workbench");
   QApplication::setOrganizationName("DigiHead");

@@ -41,6 +41,7 @@ FrameRenderer::FrameRenderer(const SynthWorld& world, const CameraIntrinsics& k,
   const cv::Size size = k.size;
   m_radiance.create(size, CV_32FC3);
   m_depth.create(size, CV_32FC1);
+  m_panelDepth.create(size, CV_64FC1);
   m_labels.create(size, CV_8UC1);
   SynthRandom r(0x5E75, 1);
   m_noise.resize(std::size_t(1) << kNoiseBits);
@@ -177,11 +178,14 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
     }
     float* rad = m_radiance.ptr<float>(y);
     float* dep = m_depth.ptr<float>(y);
+    const double* panelDep = m_panelDepth.ptr<double>(y);
     unsigned char* lab = m_labels.ptr<unsigned char>(y);
     for (int x = 0; x < W; ++x) {
       const Eigen::Vector3d d = rowDir + x * m_ru;
       if (d.z() >= -1e-6) continue;
       const double lambda = -C.z() / d.z();
+      // Hidden behind a panel: exactly the test a panel drawn after the ground would fail.
+      if (panelDep[x] < static_cast<double>(static_cast<float>(lambda))) continue;
       const double X = C.x() + lambda * d.x(), Y = C.y() + lambda * d.y();
       const double dist = lambda * d.norm();
       // Route coordinates: interpolated between exact samples where that is safe.
@@ -383,6 +387,7 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
     for (int y = it.y0; y <= it.y1; ++y) {
       float* rad = m_radiance.ptr<float>(y);
       float* dep = m_depth.ptr<float>(y);
+      double* panelDep = m_panelDepth.ptr<double>(y);
       unsigned char* lab = m_labels.ptr<unsigned char>(y);
       const Eigen::Vector3d rowDir = m_r0 + y * m_rv + it.x0 * m_ru;
       double den = n.dot(rowDir), na = A.dot(rowDir), nb = Bv.dot(rowDir);
@@ -484,6 +489,7 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
         float* out = rad + 3 * x;
         for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(c[k] * light) * (1 - hz) + kHaze[k] * hz;
         dep[x] = static_cast<float>(lambda);
+        panelDep[x] = lambda;
         lab[x] = kUnsafe;
       }
     }
@@ -568,9 +574,13 @@ void FrameRenderer::render(const VehicleFrame& f, const std::vector<Panel>& movi
   m_rv = R * Eigen::Vector3d(0, 1 / m_k.fy, 0);
   m_r0 = R * Eigen::Vector3d(-m_k.cx / m_k.fx, -m_k.cy / m_k.fy, 1);
   m_depth.setTo(cv::Scalar(kInf));
+  m_panelDepth.setTo(cv::Scalar(std::numeric_limits<double>::infinity()));
   m_labels.setTo(cv::Scalar(kUnsafe));
-  renderGround(f);
+  // Panels first, so the ground shades only the pixels no panel hides. The
+  // result is bit-identical to drawing the ground first: panelDepth keeps each
+  // panel's exact depth for the ground's test.
   renderPanels(f, moving);
+  renderGround(f);
   renderSky(f);  // only where nothing nearer was drawn
   finish(f, noiseSeed, bgr);
   m_labels.copyTo(labels);

@@ -46,6 +46,7 @@ class FrameRenderer {
   bool m_reverse;
   cv::Mat m_radiance;  // CV_32FC3
   cv::Mat m_depth;     // CV_32FC1, camera depth (m); +inf for sky
+  cv::Mat m_panelDepth;  // CV_64FC1, depth of the nearest panel; +inf where none
   cv::Mat m_labels;    // CV_8UC1
   std::vector<float> m_noise, m_noise2;  // N(0,1) tables
   std::vector<float> m_fixedPattern;     // N(0,1) per pixel and channel, the same every frame

@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <map>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/error.h"
+#include "common/opencv_threads.h"
 #include "drive/drive.h"
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
@@ -69,6 +71,35 @@ TEST(DriveMovementDetection, SameResultWhateverTheChunking) {
       }
     }
   }
+}
+
+// The programs keep OpenCV on the calling thread (keepOpenCvOnCallingThread);
+// that must change speed only, never a detection.
+TEST(DriveMovementDetection, SameResultWithOrWithoutOpenCvThreads) {
+  TempDir tmp;
+  writePanDrive(tmp.path(), 14, 3);
+  const Drive drive = Drive::open(tmp.path());
+  const int before = cv::getNumThreads();
+  for (const std::string method : {"thesis", "klt"}) {
+    cv::setNumThreads(-1);  // OpenCV's default: all cores
+    EXPECT_GT(cv::getNumThreads(), 1);
+    const auto threaded = detectDriveMovement(drive, method, DriveDetectionOptions{}, FrameRange{}, JobControl{});
+    keepOpenCvOnCallingThread();
+    EXPECT_EQ(cv::getNumThreads(), 1);
+    const auto serial = detectDriveMovement(drive, method, DriveDetectionOptions{}, FrameRange{}, JobControl{});
+    ASSERT_EQ(serial.size(), threaded.size());
+    int valid = 0;
+    for (std::size_t i = 0; i < serial.size(); ++i) {
+      EXPECT_EQ(serial[i].flags, threaded[i].flags) << method << " frame " << serial[i].frame;
+      if (!serial[i].valid()) continue;
+      ++valid;
+      EXPECT_EQ(serial[i].shiftX, threaded[i].shiftX) << method << " frame " << serial[i].frame;
+      EXPECT_EQ(serial[i].shiftY, threaded[i].shiftY) << method << " frame " << serial[i].frame;
+      EXPECT_EQ(serial[i].inliers, threaded[i].inliers) << method << " frame " << serial[i].frame;
+    }
+    EXPECT_EQ(valid, 11) << method;  // 14 frames, lag 3
+  }
+  cv::setNumThreads(before);
 }
 
 TEST(DriveMovementDetection, RangeListProgressAndCancel) {
