@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -116,6 +118,57 @@ const KltPreparedFrame& kltPrepared(const PreparedFrame& p) {
   const auto* k = dynamic_cast<const KltPreparedFrame*>(&p);
   if (!k) throw std::invalid_argument("movement detector: frame prepared by another detector");
   return *k;
+}
+
+// Steps 5 and 6 of the class comment: the centre's shift (work px, x and y)
+// from the relative pose of the two frames and the tracks' depths near the
+// centre, or nothing when the pose is not trustworthy. `consensus` is step
+// 4's horizontal estimate; f the focal length and c the centre, work px.
+std::optional<cv::Point2d> poseCentreShift(const std::vector<Track>& tracks, double f, cv::Point2d c, double consensus) {
+  if (static_cast<int>(tracks.size()) < KltDetector::kMinPoseInliers) return std::nullopt;
+  std::vector<cv::Point2f> a, b;
+  a.reserve(tracks.size());
+  b.reserve(tracks.size());
+  for (const Track& t : tracks) {
+    a.push_back(t.from);
+    b.push_back(t.to);
+  }
+  std::vector<unsigned char> inlier;
+  // USAC with its fast settings: as accurate here as plain RANSAC at about
+  // half the cost (the five-point solver dominates). It seeds its generator
+  // afresh on every call, so results are reproducible.
+  const cv::Mat E = cv::findEssentialMat(a, b, f, c, cv::USAC_FAST, 0.99, KltDetector::kPoseInlierPx, 1000, inlier);
+  if (E.rows != 3 || E.cols != 3) return std::nullopt;  // none, or several stacked solutions
+  cv::Mat Rm, tm;
+  if (cv::recoverPose(E, a, b, Rm, tm, f, c, inlier) < KltDetector::kMinPoseInliers) return std::nullopt;
+  const cv::Matx33d R(Rm);
+  const cv::Vec3d t(tm);
+  // Driving forward, scene points come nearer: t (camera 2 from camera 1) points backwards.
+  if (-t[2] < KltDetector::kMinForwardTranslation) return std::nullopt;
+  const cv::Vec3d axis(R(0, 2), R(1, 2), R(2, 2));  // R·(0,0,1): where the centre's direction went
+  if (axis[2] <= 0 || std::abs(f * axis[0] / axis[2] - consensus) > KltDetector::kPoseGatePx) return std::nullopt;
+
+  double weight = 0, weightedRho = 0;
+  const double s2 = 2 * KltDetector::kCentreSigmaPx * KltDetector::kCentreSigmaPx;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    if (!inlier[i]) continue;
+    const cv::Vec3d q = R * cv::Vec3d((a[i].x - c.x) / f, (a[i].y - c.y) / f, 1.0);
+    const double xn = (b[i].x - c.x) / f, yn = (b[i].y - c.y) / f;
+    // (q + ρt) projects to (xn, yn): two equations linear in ρ.
+    const double c1 = xn * t[2] - t[0], c2 = yn * t[2] - t[1];
+    const double b1 = q[0] - xn * q[2], b2 = q[1] - yn * q[2];
+    const double den = c1 * c1 + c2 * c2;
+    if (den < 1e-12) continue;  // on the epipole: no depth information
+    const double rho = std::max(0.0, (c1 * b1 + c2 * b2) / den);
+    const double dx = a[i].x - c.x, dy = a[i].y - c.y;
+    const double w = std::exp(-(dx * dx + dy * dy) / s2);
+    weight += w;
+    weightedRho += w * rho;
+  }
+  const double rho = weight >= KltDetector::kMinCentreWeight ? weightedRho / weight : 0.0;
+  const cv::Vec3d p = axis + rho * t;
+  if (p[2] <= 1e-6) return std::nullopt;
+  return cv::Point2d(f * p[0] / p[2], f * p[1] / p[2]);
 }
 
 }  // namespace
@@ -261,6 +314,11 @@ MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, cons
   // Few agreeing tracks still beat no answer (the thesis's tracker always
   // answers); the flag and the confidence say how weak it is.
   if (inCount < kMinInliers) e.flags |= kTooFewPoints;
+  if (f > 0)
+    if (const auto pose = poseCentreShift(tracks, f, {cx, (work.height - 1) / 2.0}, s)) {
+      s = pose->x;
+      dy = pose->y;
+    }
   e.shiftX = s * scale;
   e.shiftY = dy * scale;
   e.confidence = inWeight / totalWeight * std::min(1.0, inCount / 15.0);

@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "movement/klt_detector.h"
+#include "movement/movement_detector.h"
+#include "movement_test_images.h"
+
+using namespace digihead;
+
+namespace {
+
+// A forward camera 1.2 m above a textured ground plane, pitched down so that
+// the image centre looks at the ground 12 m ahead, with a far background
+// (at infinity) above `boundaryRow` of frame t−lag. Between the frames the
+// camera yaws by `yawDeg` and moves `forwardM` along its chord, as a car in a
+// bend (1.5 m: 16 km/h over the default lag of 1/3 s). Frame t−lag is a textured canvas; frame
+// t is made from it with the exact plane-induced homographies, so the truth
+// is known in closed form.
+struct BendScene {
+  cv::Size size{640, 480};
+  double f = 554.3;  // 60° horizontal field of view
+  cv::Point2d c{319.5, 239.5};
+  double pitch = std::atan2(1.2, 12.0);
+  double height = 1.2;
+  cv::Matx33d K() const { return {f, 0, c.x, 0, f, c.y, 0, 0, 1}; }
+  // The world's down direction in camera coordinates (x right, y down, z forward).
+  cv::Vec3d down() const { return {0, std::cos(pitch), std::sin(pitch)}; }
+
+  cv::Matx33d rotation(double yawDeg) const {
+    cv::Mat R;
+    cv::Rodrigues(cv::Mat(down() * (yawDeg * CV_PI / 180)), R);
+    return cv::Matx33d(R);
+  }
+  // Homographies from frame t−lag to frame t: of the ground plane, and at infinity.
+  void homographies(double yawDeg, double forwardM, cv::Matx33d& ground, cv::Matx33d& infinity) const {
+    const cv::Matx33d R = rotation(yawDeg);
+    const cv::Vec3d ahead(0, -std::sin(pitch), std::cos(pitch));  // level, forward
+    const cv::Vec3d centre2 = rotation(yawDeg / 2) * ahead * forwardM;  // camera 2 in camera 1's frame
+    const cv::Vec3d t = -(R * centre2);
+    const cv::Vec3d n = down();
+    ground = K() * (R + t * n.t() * (1.0 / height)) * K().inv();
+    infinity = K() * R * K().inv();
+  }
+  static cv::Point2d apply(const cv::Matx33d& H, cv::Point2d p) {
+    const cv::Vec3d q = H * cv::Vec3d(p.x, p.y, 1);
+    return {q[0] / q[2], q[1] / q[2]};
+  }
+  // Frame t: each pixel takes the ground or the background of frame t−lag,
+  // whichever region of frame t−lag its pre-image falls in.
+  cv::Mat later(const cv::Mat& earlier, const cv::Matx33d& ground, const cv::Matx33d& infinity, int boundaryRow) const {
+    cv::Mat g, b;
+    cv::warpPerspective(earlier, g, cv::Mat(ground), size, cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    cv::warpPerspective(earlier, b, cv::Mat(infinity), size, cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    const cv::Matx33d gi = ground.inv();
+    cv::Mat out = b.clone();
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const cv::Point2d p = apply(gi, {double(x), double(y)});
+        if (p.y > boundaryRow) out.at<cv::Vec3b>(y, x) = g.at<cv::Vec3b>(y, x);
+      }
+    return out;
+  }
+};
+
+MovementDetectorOptions kltOptions(const BendScene& s) {
+  MovementDetectorOptions o;  // full-resolution colour frames: inputScale 1
+  o.focalPx = s.f;
+  return o;
+}
+
+}  // namespace
+
+// The centre looks at the road 12 m ahead: its content moves by the rotation
+// plus the parallax of a point that near. The pose step recovers that from
+// the ground tracks; the rotation alone is several pixels off.
+TEST(KltPose, CentreOnTheNearGroundMovesWithItsParallax) {
+  const BendScene s;
+  const int horizon = static_cast<int>(s.c.y - s.f * std::tan(s.pitch));  // ≈ 206
+  for (const double yaw : {-3.0, 3.0}) {
+    cv::Matx33d ground, infinity;
+    s.homographies(yaw, 1.5, ground, infinity);
+    const double truth = BendScene::apply(ground, s.c).x - s.c.x;
+    const double rotationOnly = BendScene::apply(infinity, s.c).x - s.c.x;
+    ASSERT_GT(std::abs(truth - rotationOnly), 2.0) << "the scene must have parallax at the centre";
+    const cv::Mat earlier = test::texturedCanvas(s.size, 7);
+    const cv::Mat later = s.later(earlier, ground, infinity, horizon);
+    const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
+    ASSERT_TRUE(e.valid());
+    EXPECT_NEAR(e.shiftX, truth, 1.0) << "yaw " << yaw << ", rotation alone " << rotationOnly;
+  }
+}
+
+// The same motion with the centre on the far background (the ground starts
+// 60 px below it): the centre moves by the rotation alone, though the near
+// ground below still fixes the pose.
+TEST(KltPose, CentreOnTheFarBackgroundMovesWithTheRotation) {
+  const BendScene s;
+  cv::Matx33d ground, infinity;
+  s.homographies(-3.0, 6.0, ground, infinity);
+  const double rotationOnly = BendScene::apply(infinity, s.c).x - s.c.x;
+  const double groundShift = BendScene::apply(ground, s.c).x - s.c.x;
+  ASSERT_GT(std::abs(groundShift - rotationOnly), 4.0);
+  const cv::Mat earlier = test::texturedCanvas(s.size, 8);
+  const cv::Mat later = s.later(earlier, ground, infinity, static_cast<int>(s.c.y) + 100);
+  const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
+  ASSERT_TRUE(e.valid());
+  EXPECT_NEAR(e.shiftX, rotationOnly, 1.0) << "the near ground's shift would be " << groundShift;
+}
+
+// Without a focal length there is no pose: the consensus of step 4 stands,
+// which on this scene is the rotation (the ground below weighs less).
+TEST(KltPose, WithoutAFocalLengthTheConsensusStands) {
+  const BendScene s;
+  cv::Matx33d ground, infinity;
+  s.homographies(2.0, 6.0, ground, infinity);
+  const cv::Mat earlier = test::texturedCanvas(s.size, 9);
+  const cv::Mat later = s.later(earlier, ground, infinity, static_cast<int>(s.c.y) + 100);
+  const MovementEstimate withF = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
+  const MovementEstimate without = createMovementDetector("klt", MovementDetectorOptions{})->estimate(earlier, later);
+  ASSERT_TRUE(withF.valid());
+  ASSERT_TRUE(without.valid());
+  EXPECT_NEAR(without.shiftX, BendScene::apply(infinity, s.c).x - s.c.x, 1.5);
+  EXPECT_NE(without.shiftX, withF.shiftX);
+}
