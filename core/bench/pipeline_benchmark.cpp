@@ -152,13 +152,15 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
   ao.threshold = options.threshold;
   ao.workers = result.workers;
   const auto clearScratch = [&] { fs::remove_all(options.scratch / "regions"); };
+  // Each timed phase starts from an empty output folder; deleting the last
+  // phase's masks is not part of the phase.
+  clearScratch();
   result.phases.push_back(measure("apply_fps", "grid apply + mask write", [&] {
-    clearScratch();
     return annotateDrive(drive, set, detected, options.scratch, ao, job).frames;
   }));
+  clearScratch();
   result.phases.push_back(measure("annotate_fps", "annotate end to end (decode, " + options.annotateMethod +
                                                       ", apply, threshold, write)", [&] {
-    clearScratch();
     const FrameShifts shifts = shiftsOf(detectDriveMovement(drive, options.annotateMethod, dopt, FrameRange{}, job));
     return annotateDrive(drive, set, shifts, options.scratch, ao, job).frames;
   }));
@@ -193,14 +195,14 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
       AppearanceDriveOptions co;
       co.threshold = options.threshold;
       co.workers = result.workers;
+      clearScratch();
       result.phases.push_back(measure("classifier_apply_fps", "annotate --annotator classifier, classes given (decode, "
                                                               "features, forest, threshold, write)", [&] {
-        clearScratch();
         return annotateDriveWithAppearance(drive, *model, detected, options.scratch, co, job).frames;
       }));
+      clearScratch();
       result.phases.push_back(measure("annotate_classifier_fps", "annotate --annotator classifier end to end (" +
                                                                      options.annotateMethod + " classes first)", [&] {
-        clearScratch();
         const FrameShifts shifts = shiftsOf(detectDriveMovement(drive, options.annotateMethod, dopt, FrameRange{}, job));
         return annotateDriveWithAppearance(drive, *model, shifts, options.scratch, co, job).frames;
       }));
