@@ -6,7 +6,6 @@
 #include <optional>
 #include <stdexcept>
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -120,6 +119,86 @@ const KltPreparedFrame& kltPrepared(const PreparedFrame& p) {
   return *k;
 }
 
+// Rotation matrix of the rotation vector w (Rodrigues' formula).
+cv::Matx33d rotationOf(const cv::Vec3d& w) {
+  const double th = cv::norm(w);
+  if (th < 1e-12) return cv::Matx33d::eye();
+  const cv::Vec3d k = w / th;
+  const cv::Matx33d K(0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0);
+  return cv::Matx33d::eye() + std::sin(th) * K + (1 - std::cos(th)) * (K * K);
+}
+
+cv::Matx33d skew(const cv::Vec3d& v) { return {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0}; }
+
+// Signed Sampson distance of the pair (x1, x2) (normalised coordinates) from
+// the epipolar geometry E: first-order distance to the nearest consistent pair.
+double sampsonDistance(const cv::Matx33d& E, const cv::Vec3d& x1, const cv::Vec3d& x2) {
+  const cv::Vec3d ex1 = E * x1, etx2 = E.t() * x2;
+  const double den = ex1[0] * ex1[0] + ex1[1] * ex1[1] + etx2[0] * etx2[0] + etx2[1] * etx2[1];
+  return x2.dot(ex1) / std::sqrt(std::max(den, 1e-30));
+}
+
+// Inverse depth ρ (in baselines) of the point seen along x1 that lands on x2:
+// (R·x1 + ρ·t) projects to x2, two equations linear in ρ, least squares.
+// 0 when the pair is on the epipole (no depth information).
+double inverseDepth(const cv::Matx33d& R, const cv::Vec3d& t, const cv::Vec3d& x1, const cv::Vec3d& x2) {
+  const cv::Vec3d q = R * x1;
+  const double c1 = x2[0] * t[2] - t[0], c2 = x2[1] * t[2] - t[1];
+  const double b1 = q[0] - x2[0] * q[2], b2 = q[1] - x2[1] * q[2];
+  const double den = c1 * c1 + c2 * c2;
+  return den < 1e-12 ? 0.0 : (c1 * b1 + c2 * b2) / den;
+}
+
+// The relative pose (camera t from camera t−lag: X2 = R·X1 + t, |t| = 1) by
+// Gauss–Newton on the Sampson distances with Cauchy weights of scale `sigma`
+// (IRLS), started at step 4's yaw and straight ahead. Five parameters: the
+// rotation vector and the translation direction (a, b, −1) normalised, so the
+// camera is taken to move forward. A local fit from a good start instead of
+// five-point RANSAC: a tenth of the cost (OpenCV's solver took 1–1.5 ms a
+// pair) and no random sampling; step 4 has already found the dominant motion.
+void fitPoseLocally(const std::vector<cv::Vec3d>& x1, const std::vector<cv::Vec3d>& x2, double yaw, double sigma,
+                    cv::Matx33d& rotation, cv::Vec3d& translation) {
+  using Params = cv::Vec<double, 5>;
+  auto pose = [](const Params& q, cv::Matx33d& R, cv::Vec3d& t) {
+    R = rotationOf({q[0], q[1], q[2]});
+    t = cv::normalize(cv::Vec3d(q[3], q[4], -1));
+  };
+  auto residuals = [&](const Params& q, std::vector<double>& r) {
+    cv::Matx33d R;
+    cv::Vec3d t;
+    pose(q, R, t);
+    const cv::Matx33d E = skew(t) * R;
+    r.resize(x1.size());
+    for (std::size_t i = 0; i < x1.size(); ++i) r[i] = sampsonDistance(E, x1[i], x2[i]);
+  };
+  Params p(0, yaw, 0, 0, 0);
+  std::vector<double> r, rh;
+  std::vector<Params> J(x1.size());
+  for (int iter = 0; iter < 12; ++iter) {
+    residuals(p, r);
+    for (int k = 0; k < 5; ++k) {  // forward differences: the residuals are smooth
+      Params q = p;
+      constexpr double h = 1e-6;
+      q[k] += h;
+      residuals(q, rh);
+      for (std::size_t i = 0; i < x1.size(); ++i) J[i][k] = (rh[i] - r[i]) / h;
+    }
+    cv::Matx<double, 5, 5> A = cv::Matx<double, 5, 5>::zeros();
+    Params g(0, 0, 0, 0, 0);
+    for (std::size_t i = 0; i < x1.size(); ++i) {
+      const double u = r[i] / sigma, w = 1 / (1 + u * u);
+      A += w * (J[i] * J[i].t());
+      g += w * r[i] * J[i];
+    }
+    for (int k = 0; k < 5; ++k) A(k, k) *= 1 + 1e-6;  // a touch of damping: t is weakly fixed without parallax
+    Params d;
+    if (!cv::solve(A, -g, d, cv::DECOMP_CHOLESKY)) break;
+    p += d;
+    if (cv::norm(d) < 1e-10) break;
+  }
+  pose(p, rotation, translation);
+}
+
 // Steps 5 and 6 of the class comment: the centre's shift (work px, x and y)
 // from the relative pose of the two frames and the tracks' depths near the
 // centre, or nothing when the pose is not trustworthy. `consensus` is step
@@ -133,16 +212,28 @@ std::optional<cv::Point2d> poseCentreShift(const std::vector<Track>& tracks, dou
     a.push_back(t.from);
     b.push_back(t.to);
   }
-  std::vector<unsigned char> inlier;
-  // USAC with its fast settings: as accurate here as plain RANSAC at about
-  // half the cost (the five-point solver dominates). It seeds its generator
-  // afresh on every call, so results are reproducible.
-  const cv::Mat E = cv::findEssentialMat(a, b, f, c, cv::USAC_FAST, 0.99, KltDetector::kPoseInlierPx, 1000, inlier);
-  if (E.rows != 3 || E.cols != 3) return std::nullopt;  // none, or several stacked solutions
-  cv::Mat Rm, tm;
-  if (cv::recoverPose(E, a, b, Rm, tm, f, c, inlier) < KltDetector::kMinPoseInliers) return std::nullopt;
-  const cv::Matx33d R(Rm);
-  const cv::Vec3d t(tm);
+  // Normalised coordinates (pinhole: (p − c)/f, 1).
+  std::vector<cv::Vec3d> x1(a.size()), x2(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    x1[i] = {(a[i].x - c.x) / f, (a[i].y - c.y) / f, 1.0};
+    x2[i] = {(b[i].x - c.x) / f, (b[i].y - c.y) / f, 1.0};
+  }
+  const double inlierDistance = KltDetector::kPoseInlierPx / f;
+  cv::Matx33d R;
+  cv::Vec3d t;
+  fitPoseLocally(x1, x2, std::atan(consensus / f), inlierDistance, R, t);
+  // Inliers: within kPoseInlierPx of their epipolar line. Those in front of
+  // the camera and nearer than kMaxDepthBaselines carry the translation
+  // (farther ones fit any t); too few of them and the pose is not trusted.
+  const cv::Matx33d E = skew(t) * R;
+  std::vector<unsigned char> inlier(a.size(), 0);
+  int near = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::abs(sampsonDistance(E, x1[i], x2[i])) > inlierDistance) continue;
+    inlier[i] = 1;
+    if (inverseDepth(R, t, x1[i], x2[i]) > 1.0 / KltDetector::kMaxDepthBaselines) ++near;
+  }
+  if (near < KltDetector::kMinPoseInliers) return std::nullopt;
   // Driving forward, scene points come nearer: t (camera 2 from camera 1) points backwards.
   if (-t[2] < KltDetector::kMinForwardTranslation) return std::nullopt;
   const cv::Vec3d axis(R(0, 2), R(1, 2), R(2, 2));  // R·(0,0,1): where the centre's direction went
@@ -150,24 +241,18 @@ std::optional<cv::Point2d> poseCentreShift(const std::vector<Track>& tracks, dou
 
   double weight = 0, weightedRho = 0;
   const double s2 = 2 * KltDetector::kCentreSigmaPx * KltDetector::kCentreSigmaPx;
-  for (std::size_t i = 0; i < tracks.size(); ++i) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
     if (!inlier[i]) continue;
-    const cv::Vec3d q = R * cv::Vec3d((a[i].x - c.x) / f, (a[i].y - c.y) / f, 1.0);
-    const double xn = (b[i].x - c.x) / f, yn = (b[i].y - c.y) / f;
-    // (q + ρt) projects to (xn, yn): two equations linear in ρ.
-    const double c1 = xn * t[2] - t[0], c2 = yn * t[2] - t[1];
-    const double b1 = q[0] - xn * q[2], b2 = q[1] - yn * q[2];
-    const double den = c1 * c1 + c2 * c2;
-    if (den < 1e-12) continue;  // on the epipole: no depth information
-    const double rho = std::max(0.0, (c1 * b1 + c2 * b2) / den);
     const double dx = a[i].x - c.x, dy = a[i].y - c.y;
     const double w = std::exp(-(dx * dx + dy * dy) / s2);
     weight += w;
-    weightedRho += w * rho;
+    weightedRho += w * std::max(0.0, inverseDepth(R, t, x1[i], x2[i]));
   }
   const double rho = weight >= KltDetector::kMinCentreWeight ? weightedRho / weight : 0.0;
   const cv::Vec3d p = axis + rho * t;
-  if (p[2] <= 1e-6) return std::nullopt;
+  const cv::Point2d rotationOnly(f * axis[0] / axis[2], f * axis[1] / axis[2]);
+  // A parallax beyond kMaxParallaxPx comes from a poorly fixed t, not from the scene.
+  if (p[2] <= 1e-6 || std::abs(f * p[0] / p[2] - rotationOnly.x) > KltDetector::kMaxParallaxPx) return rotationOnly;
   return cv::Point2d(f * p[0] / p[2], f * p[1] / p[2]);
 }
 

@@ -28,15 +28,17 @@ namespace digihead {
 ///     distant points; near road, grass and parallax sit low) and towards the
 ///     centre column (least horizontal parallax when driving forward). The estimate
 ///     is the weighted mean of the best hypothesis's agreeing tracks.
-///  5. With a known focal length, the relative pose: an essential matrix
-///     from all tracks (five-point RANSAC, kPoseInlierPx) and its rotation R
-///     and translation direction t. Near roadside trees and grass, which
-///     mislead step 4 in bends, now help: their parallax is what fixes t.
-///     The pose is used when at least kMinPoseInliers tracks pass the
-///     cheirality check, the camera moved mostly forward (|t_z| ≥
-///     kMinForwardTranslation) and R moves the centre within kPoseGatePx of
-///     step 4's estimate (the guard against a wrong RANSAC solution); else
-///     step 4's estimate stands.
+///  5. With a known focal length, the relative pose: rotation R and
+///     translation direction t fitted to all tracks by robust Gauss–Newton on
+///     their Sampson epipolar distances (Cauchy weights of scale
+///     kPoseInlierPx), started at step 4's yaw and straight ahead. Near
+///     roadside trees and grass, which mislead step 4 in bends, now help:
+///     their parallax is what fixes t. The pose is used when at least
+///     kMinPoseInliers tracks within kPoseInlierPx of their epipolar line lie
+///     in front and nearer than kMaxDepthBaselines (farther ones fit any t),
+///     the camera moved mostly forward (|t_z| ≥ kMinForwardTranslation) and R
+///     moves the centre within kPoseGatePx of step 4's estimate; else step
+///     4's estimate stands.
 ///  6. The centre's own parallax. The truth of a movement is where the scene
 ///     point at the centre of frame t−lag went, so a near point (the road
 ///     20 m ahead on a mountain road) moves more than R alone says. Each pose
@@ -45,7 +47,8 @@ namespace digihead {
 ///     their mean weighted by a Gaussian of kCentreSigmaPx around the centre,
 ///     and the estimate is the projection of R·(0,0,1) + ρ·t. With too little
 ///     weight nearby (under kMinCentreWeight, e.g. the centre is on the sky)
-///     the centre is taken as far: R alone.
+///     the centre is taken as far: R alone; so it is when the parallax would
+///     exceed kMaxParallaxPx (a poorly fixed t, not the scene).
 /// Flags: kUniformTexture (no corner above an absolute strength),
 /// kTooFewPoints (fewer than kMinTracks tracks: no estimate; fewer than
 /// kMinInliers agreeing: an estimate, flagged, with low confidence),
@@ -72,6 +75,8 @@ class KltDetector final : public MovementDetector {
   static constexpr float kMinCornerStrength = 2e-4f;
   static constexpr double kPoseInlierPx = 0.5;  ///< work pixels from the epipolar line
   static constexpr int kMinPoseInliers = 8;
+  static constexpr double kMaxDepthBaselines = 50;  ///< as OpenCV's recoverPose
+  static constexpr double kMaxParallaxPx = 25.0;   ///< work pixels
   static constexpr double kMinForwardTranslation = 0.7;
   static constexpr double kPoseGatePx = 6.0;  ///< work pixels
   static constexpr double kCentreSigmaPx = 40.0;  ///< work pixels
