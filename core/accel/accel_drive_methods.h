@@ -25,12 +25,11 @@ struct AccelMethodOptions {
   std::string visualMethod = "klt";            ///< the visual detector "fused" starts from
   DriveDetectionOptions visual;                ///< how that detector runs
   /// Besides its flags, a visual estimate below confidence 0.05 takes the
-  /// accelerometer's: the value measured on the full-length drives, same-drive
-  /// and cross-drive (docs/accelerometer.md, "Fusion"); 0 is the flags-only
-  /// rule. It was 0.3 until klt fitted the relative pose: since then a small
-  /// share of agreeing tracks no longer means a wrong estimate, and 0.3 handed
-  /// the accelerometer frames vision had right (cross-drive fused > klt).
-  FusionOptions fusion{kTooFewPoints | kUniformTexture | kGlare | kNoEstimate, 0.05};
+  /// accelerometer's: the value at which fused beats the best single method
+  /// same-drive and cross-drive (docs/accelerometer.md, "Fusion"). It was 0.3
+  /// before klt fitted the relative pose; since then a small share of
+  /// agreeing tracks no longer means a wrong estimate.
+  FusionOptions fusion{.minConfidence = 0.05};
 };
 
 /// The evaluation's accelerometer methods:

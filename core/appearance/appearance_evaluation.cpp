@@ -84,7 +84,7 @@ AccuracyCurve AppearanceScores::curve(Annotator annotator, const std::vector<std
     for (const AppearanceBlockScore& b : blocks) {
       if (b.safe + b.unsafe == 0) continue;
       gold += b.safe + b.unsafe;
-      entries.push_back({b.confidence, b.safe, b.unsafe});  // widened
+      entries.push_back({b.confidence, b.safe, b.unsafe});
     }
   });
   return curveOf(entries, gold);

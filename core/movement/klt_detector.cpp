@@ -119,7 +119,8 @@ const KltPreparedFrame& kltPrepared(const PreparedFrame& p) {
   return *k;
 }
 
-// Rotation matrix of the rotation vector w (Rodrigues' formula).
+// Rotation matrix of the rotation vector w (Rodrigues' formula; cv::Rodrigues
+// goes through cv::Mat and allocates, and this runs ~70 times a pair).
 cv::Matx33d rotationOf(const cv::Vec3d& w) {
   const double th = cv::norm(w);
   if (th < 1e-12) return cv::Matx33d::eye();
@@ -205,52 +206,47 @@ void fitPoseLocally(const std::vector<cv::Vec3d>& x1, const std::vector<cv::Vec3
 // 4's horizontal estimate; f the focal length and c the centre, work px.
 std::optional<cv::Point2d> poseCentreShift(const std::vector<Track>& tracks, double f, cv::Point2d c, double consensus) {
   if (static_cast<int>(tracks.size()) < KltDetector::kMinPoseInliers) return std::nullopt;
-  std::vector<cv::Point2f> a, b;
-  a.reserve(tracks.size());
-  b.reserve(tracks.size());
-  for (const Track& t : tracks) {
-    a.push_back(t.from);
-    b.push_back(t.to);
-  }
   // Normalised coordinates (pinhole: (p − c)/f, 1).
-  std::vector<cv::Vec3d> x1(a.size()), x2(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    x1[i] = {(a[i].x - c.x) / f, (a[i].y - c.y) / f, 1.0};
-    x2[i] = {(b[i].x - c.x) / f, (b[i].y - c.y) / f, 1.0};
+  std::vector<cv::Vec3d> x1(tracks.size()), x2(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    x1[i] = {(tracks[i].from.x - c.x) / f, (tracks[i].from.y - c.y) / f, 1.0};
+    x2[i] = {(tracks[i].to.x - c.x) / f, (tracks[i].to.y - c.y) / f, 1.0};
   }
   const double inlierDistance = KltDetector::kPoseInlierPx / f;
   cv::Matx33d R;
   cv::Vec3d t;
   fitPoseLocally(x1, x2, std::atan(consensus / f), inlierDistance, R, t);
-  // Inliers: within kPoseInlierPx of their epipolar line. Those in front of
-  // the camera and nearer than kMaxDepthBaselines carry the translation
-  // (farther ones fit any t); too few of them and the pose is not trusted.
+  // Inliers: within kPoseInlierPx of their epipolar line, with their inverse
+  // depths. Those in front of the camera and nearer than kMaxDepthBaselines
+  // carry the translation (farther ones fit any t); too few of them and the
+  // pose is not trusted.
   const cv::Matx33d E = skew(t) * R;
-  std::vector<unsigned char> inlier(a.size(), 0);
+  std::vector<std::pair<std::size_t, double>> inliers;  // (track, ρ)
   int near = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
     if (std::abs(sampsonDistance(E, x1[i], x2[i])) > inlierDistance) continue;
-    inlier[i] = 1;
-    if (inverseDepth(R, t, x1[i], x2[i]) > 1.0 / KltDetector::kMaxDepthBaselines) ++near;
+    const double rho = inverseDepth(R, t, x1[i], x2[i]);
+    inliers.emplace_back(i, rho);
+    if (rho > 1.0 / KltDetector::kMaxDepthBaselines) ++near;
   }
   if (near < KltDetector::kMinPoseInliers) return std::nullopt;
   // Driving forward, scene points come nearer: t (camera 2 from camera 1) points backwards.
   if (-t[2] < KltDetector::kMinForwardTranslation) return std::nullopt;
   const cv::Vec3d axis(R(0, 2), R(1, 2), R(2, 2));  // R·(0,0,1): where the centre's direction went
-  if (axis[2] <= 0 || std::abs(f * axis[0] / axis[2] - consensus) > KltDetector::kPoseGatePx) return std::nullopt;
+  if (axis[2] <= 0) return std::nullopt;
+  const cv::Point2d rotationOnly(f * axis[0] / axis[2], f * axis[1] / axis[2]);
+  if (std::abs(rotationOnly.x - consensus) > KltDetector::kPoseGatePx) return std::nullopt;
 
   double weight = 0, weightedRho = 0;
   const double s2 = 2 * KltDetector::kCentreSigmaPx * KltDetector::kCentreSigmaPx;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!inlier[i]) continue;
-    const double dx = a[i].x - c.x, dy = a[i].y - c.y;
+  for (const auto& [i, rho] : inliers) {
+    const double dx = tracks[i].from.x - c.x, dy = tracks[i].from.y - c.y;
     const double w = std::exp(-(dx * dx + dy * dy) / s2);
     weight += w;
-    weightedRho += w * std::max(0.0, inverseDepth(R, t, x1[i], x2[i]));
+    weightedRho += w * std::max(0.0, rho);
   }
   const double rho = weight >= KltDetector::kMinCentreWeight ? weightedRho / weight : 0.0;
   const cv::Vec3d p = axis + rho * t;
-  const cv::Point2d rotationOnly(f * axis[0] / axis[2], f * axis[1] / axis[2]);
   // A parallax beyond kMaxParallaxPx comes from a poorly fixed t, not from the scene.
   if (p[2] <= 1e-6 || std::abs(f * p[0] / p[2] - rotationOnly.x) > KltDetector::kMaxParallaxPx) return rotationOnly;
   return cv::Point2d(f * p[0] / p[2], f * p[1] / p[2]);
