@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eval/region_evaluation.h"
+#include "movement/corner_response.h"
 #include "movement/movement_detector.h"
 #include "movement/thesis_point_detector.h"
 #include "pgrid/probability_grid.h"
@@ -99,6 +100,29 @@ void kltPrepare(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(kltPrepare)->Unit(benchmark::kMillisecond);
+
+// klt's corner strength (ours, one pass) against OpenCV's cornerMinEigenVal
+// and the maximum it needs beside it (the baseline, in the same run).
+void cornerResponse(benchmark::State& state) {
+  const cv::Mat frame = greyHalf(0);
+  cv::Mat eig;
+  for (auto _ : state) benchmark::DoNotOptimize(minEigenvalueResponse(frame, eig));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(cornerResponse)->Unit(benchmark::kMillisecond);
+
+void cornerResponseOpenCv(benchmark::State& state) {
+  const cv::Mat frame = greyHalf(0);
+  cv::Mat eig;
+  for (auto _ : state) {
+    cv::cornerMinEigenVal(frame, eig, 3);
+    double maxVal = 0;
+    cv::minMaxLoc(eig, nullptr, &maxVal);
+    benchmark::DoNotOptimize(maxVal);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(cornerResponseOpenCv)->Unit(benchmark::kMillisecond);
 
 // klt's per-pair work (LK tracking both ways, outlier rejection) on prepared frames.
 void kltTrackPair(benchmark::State& state) {

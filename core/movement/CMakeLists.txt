@@ -3,8 +3,11 @@ target_sources(digihead_core PRIVATE
   movement_detector.cpp
   vector_composition.cpp
   thesis_point_detector.cpp
+  corner_response.cpp
   klt_detector.cpp
   detection_file.cpp
   drive_movement_detection.cpp
   annotation_schedule.cpp
 )
+# sqrt never sees a negative here; without errno to set, the loop vectorises.
+set_source_files_properties(corner_response.cpp TARGET_DIRECTORY digihead_core PROPERTIES COMPILE_OPTIONS -fno-math-errno)

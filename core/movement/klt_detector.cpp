@@ -9,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "movement/corner_response.h"
+
 namespace digihead {
 
 namespace {
@@ -49,27 +51,28 @@ struct Track {
   double weight = 1;
 };
 
-// Corners of `grey`, strongest first within each grid cell.
+// Corners of `grey`, strongest first within each grid cell: local maxima
+// (over a (2·kCornerSuppression+1)² square) of the Shi–Tomasi response.
 std::vector<cv::Point2f> findCorners(const cv::Mat& grey, bool& uniform) {
-  cv::Mat eig, dil;
-  cv::cornerMinEigenVal(grey, eig, 3);
-  double maxVal = 0;
-  cv::minMaxLoc(eig, nullptr, &maxVal);
+  cv::Mat eig;
+  const float maxVal = minEigenvalueResponse(grey, eig);
   uniform = maxVal < KltDetector::kMinCornerStrength;
   std::vector<cv::Point2f> corners;
   if (uniform) return corners;
   const float thr = static_cast<float>(std::max<double>(KltDetector::kMinCornerStrength, kRelativeCornerQuality * maxVal));
-  const int k = 2 * kCornerSuppression + 1;
-  cv::dilate(eig, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
   const int border = KltDetector::kLkWindow / 2 + 1;
   const int cols = KltDetector::kGridColumns, rows = KltDetector::kGridRows;
   std::vector<std::vector<std::pair<float, cv::Point>>> cells(static_cast<std::size_t>(cols * rows));
+  cv::Mat dil;
+  const int k = 2 * kCornerSuppression + 1;
+  cv::dilate(eig, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
   for (int y = border; y < grey.rows - border; ++y) {
     const float* e = eig.ptr<float>(y);
     const float* d = dil.ptr<float>(y);
     const int cy = y * rows / grey.rows;
+    // One test, true only at the few local maxima: it predicts well.
     for (int x = border; x < grey.cols - border; ++x)
-      if (e[x] >= thr && e[x] >= d[x])
+      if (e[x] >= std::max(thr, d[x]))
         cells[static_cast<std::size_t>(cy * cols + x * cols / grey.cols)].push_back({e[x], {x, y}});
   }
   for (auto& c : cells) {
@@ -81,6 +84,16 @@ std::vector<cv::Point2f> findCorners(const cv::Mat& grey, bool& uniform) {
     for (std::size_t i = 0; i < n; ++i) corners.emplace_back(static_cast<float>(c[i].second.x), static_cast<float>(c[i].second.y));
   }
   return corners;
+}
+
+// More than kGlareFraction of the pixels at kGlareLevel or above.
+bool isGlare(const cv::Mat& grey) {
+  std::size_t bright = 0;
+  for (int y = 0; y < grey.rows; ++y) {
+    const unsigned char* row = grey.ptr<unsigned char>(y);
+    for (int x = 0; x < grey.cols; ++x) bright += row[x] >= kGlareLevel;
+  }
+  return static_cast<double>(bright) > kGlareFraction * static_cast<double>(grey.total());
 }
 
 // Global shift of the central part of `a` in `b` (both small), in their pixels.
@@ -261,8 +274,7 @@ std::unique_ptr<const PreparedFrame> KltDetector::prepare(const cv::Mat& frame, 
   p->inputType = frame.type();
   p->roles = roles;
   cv::Mat g = toGrey(frame);
-  if (roles & kAsLater)
-    p->glare = static_cast<double>(cv::countNonZero(g >= kGlareLevel)) > kGlareFraction * static_cast<double>(g.total());
+  if (roles & kAsLater) p->glare = isGlare(g);
   double scale = m_options.inputScale;
   while (g.cols > kWorkWidth && g.rows > kWorkHeight) {
     cv::pyrDown(g, g);
@@ -271,16 +283,21 @@ std::unique_ptr<const PreparedFrame> KltDetector::prepare(const cv::Mat& frame, 
   p->scale = scale;
   p->workSize = g.size();
   if (roles & kAsEarlier) p->corners = findCorners(g, p->uniform);
-  // Coarse-to-fine: a global guess from a small pyramid level seeds LK.
+  const int levels = cv::buildOpticalFlowPyramid(g, p->pyramid, cv::Size(kLkWindow, kLkWindow), kLkLevels);
+  // Coarse-to-fine: a global guess from a small pyramid level seeds LK. The
+  // LK pyramid's levels are the same pyrDown() halvings, so they are reused
+  // (its entries alternate image, derivatives).
   cv::Mat c = g;
+  int level = 0;
   double coarse = 1;
   while (c.cols > kCoarseWidth) {
-    cv::pyrDown(c, c);
+    if (level < levels) c = p->pyramid[static_cast<std::size_t>(2 * (level + 1))];
+    else cv::pyrDown(c, c);
+    ++level;
     coarse *= 2;
   }
   p->coarse = c;
   p->coarseFactor = coarse;
-  cv::buildOpticalFlowPyramid(g, p->pyramid, cv::Size(kLkWindow, kLkWindow), kLkLevels);
   return p;
 }
 
@@ -323,9 +340,26 @@ MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, cons
   const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
   cv::calcOpticalFlowPyrLK(pa.pyramid, pb.pyramid, corners, forward, okF, err, win, kLkLevels, term,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
-  backward = corners;
-  cv::calcOpticalFlowPyrLK(pb.pyramid, pa.pyramid, forward, backward, okB, err, win, kLkLevels, term,
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  // Back only from the points that were tracked forward: LK treats each point
+  // on its own, so this is exactly the full backward pass for those.
+  std::vector<cv::Point2f> fromB, toB;
+  std::vector<std::size_t> tracked;
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    if (okF[i]) {
+      tracked.push_back(i);
+      fromB.push_back(forward[i]);
+      toB.push_back(corners[i]);
+    }
+  std::vector<unsigned char> okTracked;
+  if (!tracked.empty())
+    cv::calcOpticalFlowPyrLK(pb.pyramid, pa.pyramid, fromB, toB, okTracked, err, win, kLkLevels, term,
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
+  backward.assign(corners.size(), cv::Point2f());
+  okB.assign(corners.size(), 0);
+  for (std::size_t k = 0; k < tracked.size(); ++k) {
+    backward[tracked[k]] = toB[k];
+    okB[tracked[k]] = okTracked[k];
+  }
 
   // With a known focal length each track's shift becomes the yaw angle that
   // explains it; without one the tracks are taken as a plain translation.
