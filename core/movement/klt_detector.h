@@ -62,7 +62,7 @@ class KltDetector final : public MovementDetector {
   static constexpr int kGridRows = 6;
   static constexpr int kCornersPerCell = 4;
   static constexpr int kLkLevels = 2;
-  static constexpr int kLkWindow = 11;
+  static constexpr int kLkWindow = 9;  ///< 8 SIMD pixels + 1 in OpenCV 4.6's LK rows (docs/movement.md)
   static constexpr double kForwardBackwardPx = 0.5;  ///< work pixels
   static constexpr double kInlierPx = 1.0;           ///< work pixels, horizontal
   /// Vertical agreement is looser: driving forward, even fairly distant
