@@ -6,6 +6,7 @@ target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PR
 
 # One executable for all core tests; each concern's folder adds its files.
 add_executable(digihead_core_tests)
+add_subdirectory(core/common)
 add_subdirectory(core/drive)
 add_subdirectory(core/movement)
 add_subdirectory(core/synth)

@@ -1,11 +1,9 @@
 #include "appearance/appearance_annotation.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -13,9 +11,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include "drive/annotation_store.h"
+#include "common/parallel_items.h"
 #include "drive/atomic_file.h"
 #include "pgrid/drive_annotation.h"
 
@@ -150,35 +148,20 @@ AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const Appe
   const std::vector<int> pngParams =
       options.pngCompression >= 0 ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, options.pngCompression} : std::vector<int>{};
   tbb::enumerable_thread_specific<std::unique_ptr<FrameSource>> readers([&] { return source->clone(); });
-  std::atomic<std::size_t> done{0};
-  std::mutex errMutex;
-  std::exception_ptr error;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frames.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      if (job.stopRequested()) return;
-      try {
-        const cv::Mat bgr = readers.local()->read(frames[k], FrameMode::Color);
-        const AppearanceFrameAnnotation a = annotateFrame(model, bgr, classes[k], rule, options.annotator, {}, options.confidence);
-        std::vector<unsigned char> png;
-        cv::imencode(".png", a.mask, png, pngParams);
-        writeFileAtomically(out / "regions" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
-        if (options.confidence) {
-          cv::imencode(".png", a.confidenceImage, png, pngParams);
-          writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
-        }
-        if (options.overlay)  // the same preview as annotateDrive's
-          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(bgr, a.mask),
-                              WriteDurability::Deferred);
-        job.report(++done, frames.size());
-      } catch (...) {
-        std::lock_guard lock(errMutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
+  forEachItemInParallel(frames.size(), job, [&](std::size_t k) {
+    const cv::Mat bgr = readers.local()->read(frames[k], FrameMode::Color);
+    const AppearanceFrameAnnotation a = annotateFrame(model, bgr, classes[k], rule, options.annotator, {}, options.confidence);
+    std::vector<unsigned char> png;
+    cv::imencode(".png", a.mask, png, pngParams);
+    writeFileAtomically(out / "regions" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
+    if (options.confidence) {
+      cv::imencode(".png", a.confidenceImage, png, pngParams);
+      writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
     }
+    if (options.overlay)  // the same preview as annotateDrive's
+      writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(bgr, a.mask),
+                          WriteDurability::Deferred);
   });
-  if (error) std::rethrow_exception(error);
-  if (job.stopRequested()) throw JobCancelled{};
   syncOutputs(out);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -13,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "common/error.h"
+#include "common/parallel_items.h"
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
 #include "pgrid/frame_subsample.h"
@@ -109,50 +109,38 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
     d.testWithoutClass += missing;
   }
 
-  std::atomic<std::size_t> done{0};
-  std::mutex errMutex;
-  std::exception_ptr error;
-  tbb::parallel_for(std::size_t(0), jobs.size(), [&](std::size_t j) {
-    if (job.stopRequested()) return;
-    try {
-      const Job& jb = jobs[j];
-      const cv::Mat mask = AnnotationStore(jb.store).readMask(jb.frame, d.m_size);
-      std::vector<std::uint16_t> s(n, 0), u(n, 0), rs(n, 0), ru(n, 0);
-      for (int y = d.r0 * options.cell; y < std::min(d.r1 * options.cell, d.m_size.height); ++y) {
-        const unsigned char* m = mask.ptr<unsigned char>(y);
-        const bool inRoiRow = y >= roi.y && y < roi.y + roi.height;
-        const std::size_t rowBase = static_cast<std::size_t>(y / options.cell - d.r0) * static_cast<std::size_t>(cols);
-        for (int x = d.c0 * options.cell; x < std::min(d.c1 * options.cell, d.m_size.width); ++x) {
-          const std::size_t i = rowBase + static_cast<std::size_t>(x / options.cell - d.c0);
-          const bool inRoi = inRoiRow && x >= roi.x && x < roi.x + roi.width;
-          if (m[x] == 1) {
-            ++s[i];
-            rs[i] += inRoi;
-          } else if (m[x] == 2) {
-            ++u[i];
-            ru[i] += inRoi;
-          }
+  forEachItemInParallel(jobs.size(), job, [&](std::size_t j) {
+    const Job& jb = jobs[j];
+    const cv::Mat mask = AnnotationStore(jb.store).readMask(jb.frame, d.m_size);
+    std::vector<std::uint16_t> s(n, 0), u(n, 0), rs(n, 0), ru(n, 0);
+    for (int y = d.r0 * options.cell; y < std::min(d.r1 * options.cell, d.m_size.height); ++y) {
+      const unsigned char* m = mask.ptr<unsigned char>(y);
+      const bool inRoiRow = y >= roi.y && y < roi.y + roi.height;
+      const std::size_t rowBase = static_cast<std::size_t>(y / options.cell - d.r0) * static_cast<std::size_t>(cols);
+      for (int x = d.c0 * options.cell; x < std::min(d.c1 * options.cell, d.m_size.width); ++x) {
+        const std::size_t i = rowBase + static_cast<std::size_t>(x / options.cell - d.c0);
+        const bool inRoi = inRoiRow && x >= roi.x && x < roi.x + roi.width;
+        if (m[x] == 1) {
+          ++s[i];
+          rs[i] += inRoi;
+        } else if (m[x] == 2) {
+          ++u[i];
+          ru[i] += inRoi;
         }
       }
-      if (jb.isTrain) {
-        TrainFrame& tf = d.m_train[jb.index];
-        tf.safe = std::move(s);
-        tf.unsafe = std::move(u);
-        tf.roiSafe = std::move(rs);
-        tf.roiUnsafe = std::move(ru);
-      } else {
-        TestFrame& tf = d.m_test[jb.index];
-        tf.goldSafe = std::move(rs);
-        tf.goldUnsafe = std::move(ru);
-      }
-      job.report(++done, jobs.size());
-    } catch (...) {
-      std::lock_guard lock(errMutex);
-      if (!error) error = std::current_exception();
+    }
+    if (jb.isTrain) {
+      TrainFrame& tf = d.m_train[jb.index];
+      tf.safe = std::move(s);
+      tf.unsafe = std::move(u);
+      tf.roiSafe = std::move(rs);
+      tf.roiUnsafe = std::move(ru);
+    } else {
+      TestFrame& tf = d.m_test[jb.index];
+      tf.goldSafe = std::move(rs);
+      tf.goldUnsafe = std::move(ru);
     }
   });
-  if (error) std::rethrow_exception(error);
-  if (job.stopRequested()) throw JobCancelled{};
   return d;
 }
 

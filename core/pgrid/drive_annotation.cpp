@@ -1,15 +1,14 @@
 #include "pgrid/drive_annotation.h"
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <mutex>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
+#include "common/parallel_items.h"
 #include "drive/atomic_file.h"
 
 namespace fs = std::filesystem;
@@ -88,41 +87,23 @@ DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, con
 
   std::optional<tbb::global_control> limit;
   if (options.workers > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.workers));
-  std::atomic<std::size_t> done{0};
-  std::mutex errMutex;
-  std::exception_ptr error;
-  // Chunks of frames per task; an overlay needs a frame reader per task.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frames.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::unique_ptr<FrameSource> reader;
-    for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      if (job.stopRequested()) return;
-      try {
-        const std::size_t ci = static_cast<std::size_t>(classIndex[k]);
-        // Regenerable bulk output: no fsync per file (it capped throughput at
-        // ~150 frames/s), one flush when the run is complete.
-        const auto deferred = WriteDurability::Deferred;
-        writeFileAtomically(out / "regions" / frameName(frames[k], "png"), maskPng[ci], deferred);
-        if (options.confidence) writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), confPng[ci], deferred);
-        if (options.overlay) {
-          if (!reader) reader = source->clone();
-          cv::Mat img = options.unreadable ? options.unreadable->read(*reader, frames[k], FrameMode::Color)
-                                           : reader->read(frames[k], FrameMode::Color);
-          if (img.empty()) {  // unreadable and skipped: the mask is written, the preview is not
-            job.report(++done, frames.size());
-            continue;
-          }
-          writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(img, labels[ci]), deferred);
-        }
-        job.report(++done, frames.size());
-      } catch (...) {
-        std::lock_guard lock(errMutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
+  // Frame readers for the overlays, one per worker thread.
+  tbb::enumerable_thread_specific<std::unique_ptr<FrameSource>> readers([&] { return source->clone(); });
+  forEachItemInParallel(frames.size(), job, [&](std::size_t k) {
+    const std::size_t ci = static_cast<std::size_t>(classIndex[k]);
+    // Regenerable bulk output: no fsync per file (it capped throughput at
+    // ~150 frames/s), one flush when the run is complete.
+    const auto deferred = WriteDurability::Deferred;
+    writeFileAtomically(out / "regions" / frameName(frames[k], "png"), maskPng[ci], deferred);
+    if (options.confidence) writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), confPng[ci], deferred);
+    if (options.overlay) {
+      FrameSource& reader = *readers.local();
+      cv::Mat img = options.unreadable ? options.unreadable->read(reader, frames[k], FrameMode::Color)
+                                       : reader.read(frames[k], FrameMode::Color);
+      if (img.empty()) return;  // unreadable and skipped: the mask is written, the preview is not
+      writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(img, labels[ci]), deferred);
     }
-  });
-  if (error) std::rethrow_exception(error);
-  if (job.stopRequested()) throw JobCancelled{};
+  }, 64);
   syncOutputs(out);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

@@ -1,12 +1,10 @@
 #include "pgrid/grid_training.h"
 
 #include <algorithm>
-#include <atomic>
-#include <mutex>
 
 #include <tbb/combinable.h>
-#include <tbb/parallel_for.h>
 
+#include "common/parallel_items.h"
 #include "drive/annotation_store.h"
 #include "eval/sweep.h"
 #include "pgrid/frame_subsample.h"
@@ -48,23 +46,11 @@ GridTrainingResult trainPGridSet(const std::vector<GridTrainingDrive>& drives, c
   // Each worker accumulates its own per-class grids; they are merged at the end.
   const std::size_t nc = static_cast<std::size_t>(classifier.classCount());
   tbb::combinable<std::vector<ProbabilityGrid>> local([nc] { return std::vector<ProbabilityGrid>(nc); });
-  std::atomic<std::size_t> done{0};
-  std::mutex errMutex;
-  std::exception_ptr error;
-  tbb::parallel_for(std::size_t(0), chosen.size(), [&](std::size_t k) {
-    if (job.stopRequested()) return;
-    try {
-      const Item& it = items[chosen[k]];
-      const cv::Mat mask = AnnotationStore(drives[it.drive].store).readMask(it.frame, *size);
-      local.local()[static_cast<std::size_t>(classifier.index(it.cls))].add(mask);
-      job.report(++done, chosen.size());
-    } catch (...) {
-      std::lock_guard lock(errMutex);
-      if (!error) error = std::current_exception();
-    }
+  forEachItemInParallel(chosen.size(), job, [&](std::size_t k) {
+    const Item& it = items[chosen[k]];
+    const cv::Mat mask = AnnotationStore(drives[it.drive].store).readMask(it.frame, *size);
+    local.local()[static_cast<std::size_t>(classifier.index(it.cls))].add(mask);
   });
-  if (error) std::rethrow_exception(error);
-  if (job.stopRequested()) throw JobCancelled{};
   local.combine_each([&](const std::vector<ProbabilityGrid>& grids) {
     for (std::size_t c = 0; c < nc; ++c) result.set.addGrid(classifier.fromIndex(static_cast<int>(c)), grids[c]);
   });

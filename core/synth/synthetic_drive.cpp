@@ -1,19 +1,17 @@
 #include "synth/synthetic_drive.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "common/error.h"
+#include "common/parallel_items.h"
 #include "drive/annotation_store.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
@@ -108,64 +106,52 @@ SynthReport generateSyntheticDrive(const SynthOptions& o, const fs::path& outDir
   std::vector<TruthRow> truth(static_cast<std::size_t>(N));
   std::vector<double> truthYaw(static_cast<std::size_t>(N), 0), truthKind(static_cast<std::size_t>(N), 0),
       truthDist(static_cast<std::size_t>(N), 0);
-  std::atomic<std::size_t> done{0};
-  std::atomic<bool> failed{false};
-  std::mutex errorMutex;
-  std::exception_ptr error;
   tbb::enumerable_thread_specific<std::unique_ptr<FrameRenderer>> renderers;
   const int threads = run.threads > 0 ? run.threads : tbb::info::default_concurrency();
   rep.threads = threads;
   tbb::task_arena arena(threads);
   const auto tLoop = Clock::now();
   const std::vector<int> jpegParams = {cv::IMWRITE_JPEG_QUALITY, o.jpegQuality, cv::IMWRITE_JPEG_OPTIMIZE, 1};
+  // The renders already written stay whole if a later frame fails or the job is cancelled.
   arena.execute([&] {
-    tbb::parallel_for(0, N, [&](int t) {
-      if (failed || job.stopRequested()) return;
-      try {
-        auto& r = renderers.local();
-        if (!r) r = std::make_unique<FrameRenderer>(world, k, o.reverse);
-        const VehicleFrame& f = frames[static_cast<std::size_t>(t)];
-        cv::Mat bgr, labels;
-        r->render(f, traffic.panelsAt(t), hashSeed(o.seed, 0xF4A3E, static_cast<std::uint64_t>(t)), bgr, labels);
-        std::vector<unsigned char> jpg;
-        cv::imencode(".jpg", bgr, jpg, jpegParams);
-        // Ground truth movement: the static scene point on the centre ray of
-        // frame t−lag, projected into frame t (a sky ray: its direction).
-        if (t >= lag) {
-          const TruthDot td = computeTruthDot(world, k, frames[static_cast<std::size_t>(t - lag)].camera, f.camera);
-          const cv::Point2d px = td.dot;
-          const bool ok = td.valid;
-          const std::size_t i = static_cast<std::size_t>(t);
-          truthYaw[i] = td.yawChangeDeg;
-          truthKind[i] = td.hit.kind;
-          truthDist[i] = td.hit.distance;
-          if (ok && px.x >= -0.5 && px.x <= o.size.width - 0.5 && px.y >= -0.5 && px.y <= o.size.height - 0.5) {
-            truth[i].present = true;
-            truth[i].dot = MovementDot{t, px.x, px.y, {}};
-          }
+    forEachItemInParallel(static_cast<std::size_t>(N), job, [&](std::size_t item) {
+      const int t = static_cast<int>(item);
+      auto& r = renderers.local();
+      if (!r) r = std::make_unique<FrameRenderer>(world, k, o.reverse);
+      const VehicleFrame& f = frames[static_cast<std::size_t>(t)];
+      cv::Mat bgr, labels;
+      r->render(f, traffic.panelsAt(t), hashSeed(o.seed, 0xF4A3E, static_cast<std::uint64_t>(t)), bgr, labels);
+      std::vector<unsigned char> jpg;
+      cv::imencode(".jpg", bgr, jpg, jpegParams);
+      // Ground truth movement: the static scene point on the centre ray of
+      // frame t−lag, projected into frame t (a sky ray: its direction).
+      if (t >= lag) {
+        const TruthDot td = computeTruthDot(world, k, frames[static_cast<std::size_t>(t - lag)].camera, f.camera);
+        const cv::Point2d px = td.dot;
+        const bool ok = td.valid;
+        const std::size_t i = static_cast<std::size_t>(t);
+        truthYaw[i] = td.yawChangeDeg;
+        truthKind[i] = td.hit.kind;
+        truthDist[i] = td.hit.distance;
+        if (ok && px.x >= -0.5 && px.x <= o.size.width - 0.5 && px.y >= -0.5 && px.y <= o.size.height - 0.5) {
+          truth[i].present = true;
+          truth[i].dot = MovementDot{t, px.x, px.y, {}};
         }
-        if (run.writeFiles) {
-          char name[32];
-          std::snprintf(name, sizeof name, "%06d.jpg", t);
-          // Regenerable bulk output: no fsync per file, one flush at the end.
-          const auto deferred = WriteDurability::Deferred;
-          writeFileAtomically(outDir / "frames" / name, std::span<const unsigned char>(jpg.data(), jpg.size()), deferred);
-          truthStore.writeMask(t, labels, 1, deferred);
-          if (annotated[static_cast<std::size_t>(t)])
-            handStore.writeMask(t, simulateHandRegions(labels, hashSeed(o.seed, 0xA77, static_cast<std::uint64_t>(t))), 1,
-                                deferred);
-        }
-        job.report(++done, static_cast<std::size_t>(N));
-      } catch (...) {
-        std::lock_guard lock(errorMutex);
-        if (!error) error = std::current_exception();
-        failed = true;
+      }
+      if (run.writeFiles) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%06d.jpg", t);
+        // Regenerable bulk output: no fsync per file, one flush at the end.
+        const auto deferred = WriteDurability::Deferred;
+        writeFileAtomically(outDir / "frames" / name, std::span<const unsigned char>(jpg.data(), jpg.size()), deferred);
+        truthStore.writeMask(t, labels, 1, deferred);
+        if (annotated[static_cast<std::size_t>(t)])
+          handStore.writeMask(t, simulateHandRegions(labels, hashSeed(o.seed, 0xA77, static_cast<std::uint64_t>(t))), 1,
+                              deferred);
       }
     });
   });
   rep.renderSeconds = since(tLoop);
-  if (error) std::rethrow_exception(error);
-  if (job.stopRequested()) throw JobCancelled{};
 
   // Truth and hand movement dots.
   MovementDots truthDots, handDots;
