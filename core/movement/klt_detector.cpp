@@ -15,7 +15,7 @@ namespace digihead {
 
 namespace {
 
-constexpr double kGlareLevel = 250;
+constexpr unsigned char kGlareLevel = 250;  // compared as bytes, so the count vectorises
 constexpr double kGlareFraction = 0.25;
 constexpr double kRelativeCornerQuality = 0.01;
 constexpr int kCornerSuppression = 2;  // radius of the corner non-maximum suppression
@@ -91,7 +91,9 @@ bool isGlare(const cv::Mat& grey) {
   std::size_t bright = 0;
   for (int y = 0; y < grey.rows; ++y) {
     const unsigned char* row = grey.ptr<unsigned char>(y);
-    for (int x = 0; x < grey.cols; ++x) bright += row[x] >= kGlareLevel;
+    unsigned inRow = 0;
+    for (int x = 0; x < grey.cols; ++x) inRow += row[x] >= kGlareLevel ? 1u : 0u;
+    bright += inRow;
   }
   return static_cast<double>(bright) > kGlareFraction * static_cast<double>(grey.total());
 }
