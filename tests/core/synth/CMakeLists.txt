@@ -3,5 +3,6 @@ target_sources(digihead_core_tests PRIVATE
   synth_drive_test.cpp
   synth_regions_test.cpp
   synth_truth_test.cpp
+  mip_texture_test.cpp
   synth_test_scene.cpp
 )
