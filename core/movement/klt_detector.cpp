@@ -75,8 +75,15 @@ std::vector<cv::Point2f> findCorners(const cv::Mat& grey, bool& uniform) {
       if (e[x] >= std::max(thr, d[x]))
         cells[static_cast<std::size_t>(cy * cols + x * cols / grey.cols)].push_back({e[x], {x, y}});
   }
-  for (auto& c : cells) {
-    const auto n = std::min<std::size_t>(c.size(), KltDetector::kCornersPerCell);
+  for (std::size_t ci = 0; ci < cells.size(); ++ci) {
+    auto& c = cells[ci];
+    // The movement is that of the centre's content, and step 6 reads the
+    // centre's parallax from the tracks around it: the 2×2 cells at the
+    // centre take more corners.
+    const int gx = static_cast<int>(ci) % cols, gy = static_cast<int>(ci) / cols;
+    const bool central = (gx == cols / 2 - 1 || gx == cols / 2) && (gy == rows / 2 - 1 || gy == rows / 2);
+    const auto n = std::min<std::size_t>(
+        c.size(), static_cast<std::size_t>(central ? KltDetector::kCentreCornersPerCell : KltDetector::kCornersPerCell));
     std::partial_sort(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n), c.end(), [](const auto& a, const auto& b) {
       if (a.first != b.first) return a.first > b.first;
       return a.second.y != b.second.y ? a.second.y < b.second.y : a.second.x < b.second.x;

@@ -13,7 +13,8 @@ namespace digihead {
 ///     cross-correlation over ±maxShiftFraction of the width — a shift of a
 ///     quarter of the frame is a few pixels there. This global guess seeds LK.
 ///  2. Corners (minimum-eigenvalue, spread over a kGridColumns × kGridRows
-///     grid) of frame t−lag are tracked into frame t with pyramidal LK
+///     grid, kCornersPerCell a cell and kCentreCornersPerCell in the 2×2
+///     cells at the centre) of frame t−lag are tracked into frame t with pyramidal LK
 ///     (kLkLevels levels) from the guess, then back; a point whose
 ///     back-tracked position misses its start by > kForwardBackwardPx is dropped.
 ///  3. With a known focal length (options.focalPx), each track is turned into
@@ -61,6 +62,7 @@ class KltDetector final : public MovementDetector {
   static constexpr int kGridColumns = 8;
   static constexpr int kGridRows = 6;
   static constexpr int kCornersPerCell = 4;
+  static constexpr int kCentreCornersPerCell = 16;  ///< in the 2×2 cells at the centre (docs/movement.md)
   static constexpr int kLkLevels = 2;
   static constexpr int kLkWindow = 9;  ///< 8 SIMD pixels + 1 in OpenCV 4.6's LK rows (docs/movement.md)
   static constexpr double kForwardBackwardPx = 0.5;  ///< work pixels
