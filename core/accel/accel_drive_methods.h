@@ -24,12 +24,13 @@ struct AccelMethodOptions {
   CrossValidationOptions cv;                   ///< folds when training without a model
   std::string visualMethod = "klt";            ///< the visual detector "fused" starts from
   DriveDetectionOptions visual;                ///< how that detector runs
-  /// Besides its flags, a visual estimate below confidence 0.05 takes the
-  /// accelerometer's: the value at which fused beats the best single method
-  /// same-drive and cross-drive (docs/accelerometer.md, "Fusion"). It was 0.3
-  /// before klt fitted the relative pose; since then a small share of
-  /// agreeing tracks no longer means a wrong estimate.
-  FusionOptions fusion{.minConfidence = 0.05};
+  /// The accelerometer replaces exactly the frames vision flags (no
+  /// estimate, too few points, uniform texture, glare). A confidence floor
+  /// helped while klt was weaker (0.3, then 0.05 after the pose steps); with
+  /// the centre corners every floor from 0 to 0.03 gives the same result on
+  /// the sample drives and 0.05 already loses a row (docs/accelerometer.md),
+  /// so there is none.
+  FusionOptions fusion;
 };
 
 /// The evaluation's accelerometer methods:
