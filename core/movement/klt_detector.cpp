@@ -141,17 +141,17 @@ const KltPreparedFrame& kltPrepared(const PreparedFrame& p) {
   return *k;
 }
 
+// The cross-product matrix of v: skew(v)·x = v × x.
+cv::Matx33d skew(const cv::Vec3d& v) { return {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0}; }
+
 // Rotation matrix of the rotation vector w (Rodrigues' formula; cv::Rodrigues
 // goes through cv::Mat and allocates, and this runs ~70 times a pair).
 cv::Matx33d rotationOf(const cv::Vec3d& w) {
   const double th = cv::norm(w);
   if (th < 1e-12) return cv::Matx33d::eye();
-  const cv::Vec3d k = w / th;
-  const cv::Matx33d K(0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0);
+  const cv::Matx33d K = skew(w / th);
   return cv::Matx33d::eye() + std::sin(th) * K + (1 - std::cos(th)) * (K * K);
 }
-
-cv::Matx33d skew(const cv::Vec3d& v) { return {0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0}; }
 
 // Signed Sampson distance of the pair (x1, x2) (normalised coordinates) from
 // the epipolar geometry E: first-order distance to the nearest consistent pair.
@@ -342,33 +342,27 @@ MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, cons
       coarseShift(pa.coarse, pb.coarse, m_options.maxShiftFraction, m_options.maxShiftYFraction) * pa.coarseFactor;
 
   const cv::Size win(kLkWindow, kLkWindow);
-  std::vector<cv::Point2f> forward(corners.size()), backward;
+  std::vector<cv::Point2f> forward(corners.size());
   for (std::size_t i = 0; i < corners.size(); ++i) forward[i] = corners[i] + guess;
-  std::vector<unsigned char> okF, okB;
+  std::vector<unsigned char> okF;
   std::vector<float> err;
   const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
   cv::calcOpticalFlowPyrLK(pa.pyramid, pb.pyramid, corners, forward, okF, err, win, kLkLevels, term,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
   // Back only from the points that were tracked forward: LK treats each point
   // on its own, so this is exactly the full backward pass for those.
-  std::vector<cv::Point2f> fromB, toB;
   std::vector<std::size_t> tracked;
+  std::vector<cv::Point2f> fromB, toB;
   for (std::size_t i = 0; i < corners.size(); ++i)
     if (okF[i]) {
       tracked.push_back(i);
       fromB.push_back(forward[i]);
       toB.push_back(corners[i]);
     }
-  std::vector<unsigned char> okTracked;
+  std::vector<unsigned char> okB;
   if (!tracked.empty())
-    cv::calcOpticalFlowPyrLK(pb.pyramid, pa.pyramid, fromB, toB, okTracked, err, win, kLkLevels, term,
+    cv::calcOpticalFlowPyrLK(pb.pyramid, pa.pyramid, fromB, toB, okB, err, win, kLkLevels, term,
                              cv::OPTFLOW_USE_INITIAL_FLOW);
-  backward.assign(corners.size(), cv::Point2f());
-  okB.assign(corners.size(), 0);
-  for (std::size_t k = 0; k < tracked.size(); ++k) {
-    backward[tracked[k]] = toB[k];
-    okB[tracked[k]] = okTracked[k];
-  }
 
   // With a known focal length each track's shift becomes the yaw angle that
   // explains it; without one the tracks are taken as a plain translation.
@@ -376,9 +370,10 @@ MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, cons
   const cv::Size work = pa.workSize;
   const double cx = (work.width - 1) / 2.0;
   std::vector<Track> tracks;
-  for (std::size_t i = 0; i < corners.size(); ++i) {
-    if (!okF[i] || !okB[i]) continue;
-    const cv::Point2f fb = backward[i] - corners[i];
+  for (std::size_t k = 0; k < tracked.size(); ++k) {
+    const std::size_t i = tracked[k];
+    if (!okB[k]) continue;
+    const cv::Point2f fb = toB[k] - corners[i];
     if (fb.x * fb.x + fb.y * fb.y > kForwardBackwardPx * kForwardBackwardPx) continue;
     Track t;
     t.from = corners[i];
