@@ -15,6 +15,7 @@
 #include "drive/annotation_store.h"
 #include "common/parallel_items.h"
 #include "drive/atomic_file.h"
+#include "drive/frame_file_name.h"
 #include "pgrid/drive_annotation.h"
 
 namespace fs = std::filesystem;
@@ -107,16 +108,6 @@ AppearanceFrameAnnotation annotateFrame(const AppearanceModel& model, const cv::
   return a;
 }
 
-namespace {
-
-std::string frameName(int frame, const char* ext) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%06d.%s", frame, ext);
-  return buf;
-}
-
-}  // namespace
-
 AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const AppearanceModel& model, const FrameShifts& shifts,
                                                   const fs::path& out, const AppearanceDriveOptions& options,
                                                   const JobControl& job) {
@@ -153,13 +144,13 @@ AppearanceDriveResult annotateDriveWithAppearance(const Drive& drive, const Appe
     const AppearanceFrameAnnotation a = annotateFrame(model, bgr, classes[k], rule, options.annotator, {}, options.confidence);
     std::vector<unsigned char> png;
     cv::imencode(".png", a.mask, png, pngParams);
-    writeFileAtomically(out / "regions" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
+    writeFileAtomically(out / "regions" / frameFileName(frames[k], "png"), png, WriteDurability::Deferred);
     if (options.confidence) {
       cv::imencode(".png", a.confidenceImage, png, pngParams);
-      writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), png, WriteDurability::Deferred);
+      writeFileAtomically(out / "confidence" / frameFileName(frames[k], "png"), png, WriteDurability::Deferred);
     }
     if (options.overlay)  // the same preview as annotateDrive's
-      writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(bgr, a.mask),
+      writeFileAtomically(out / "overlay" / frameFileName(frames[k], "jpg"), encodeRegionOverlay(bgr, a.mask),
                           WriteDurability::Deferred);
   });
   syncOutputs(out);

@@ -7,6 +7,7 @@ target_sources(digihead_core PRIVATE
   drive_lock.cpp
   drive_summary.cpp
   frame_cache.cpp
+  frame_file_name.cpp
   frame_source.cpp
   number_format.cpp
   png_header.cpp

@@ -11,6 +11,7 @@
 #include "common/error.h"
 #include "drive/atomic_file.h"
 #include "drive/csv_table.h"
+#include "drive/frame_file_name.h"
 #include "drive/number_format.h"
 #include "drive/png_header.h"
 
@@ -143,9 +144,7 @@ void writeRegionMask(const fs::path& path, const cv::Mat& mask, int pngCompressi
 // ------------------------------------------------------------ store
 
 fs::path AnnotationStore::maskPath(int frame) const {
-  char name[32];
-  std::snprintf(name, sizeof name, "%06d.png", frame);
-  return regionsDir() / name;
+  return regionsDir() / frameFileName(frame, "png");
 }
 
 bool AnnotationStore::hasMovement() const {

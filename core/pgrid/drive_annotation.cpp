@@ -10,20 +10,11 @@
 
 #include "common/parallel_items.h"
 #include "drive/atomic_file.h"
+#include "drive/frame_file_name.h"
 
 namespace fs = std::filesystem;
 
 namespace digihead {
-
-namespace {
-
-std::string frameName(int frame, const char* ext) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%06d.%s", frame, ext);
-  return buf;
-}
-
-}  // namespace
 
 cv::Mat regionOverlay(const cv::Mat& bgr, const cv::Mat& labels) {
   cv::Mat tint(bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
@@ -94,14 +85,14 @@ DriveAnnotationResult annotateDrive(const Drive& drive, const PGridSet& set, con
     // Regenerable bulk output: no fsync per file (it capped throughput at
     // ~150 frames/s), one flush when the run is complete.
     const auto deferred = WriteDurability::Deferred;
-    writeFileAtomically(out / "regions" / frameName(frames[k], "png"), maskPng[ci], deferred);
-    if (options.confidence) writeFileAtomically(out / "confidence" / frameName(frames[k], "png"), confPng[ci], deferred);
+    writeFileAtomically(out / "regions" / frameFileName(frames[k], "png"), maskPng[ci], deferred);
+    if (options.confidence) writeFileAtomically(out / "confidence" / frameFileName(frames[k], "png"), confPng[ci], deferred);
     if (options.overlay) {
       FrameSource& reader = *readers.local();
       cv::Mat img = options.unreadable ? options.unreadable->read(reader, frames[k], FrameMode::Color)
                                        : reader.read(frames[k], FrameMode::Color);
       if (img.empty()) return;  // unreadable and skipped: the mask is written, the preview is not
-      writeFileAtomically(out / "overlay" / frameName(frames[k], "jpg"), encodeRegionOverlay(img, labels[ci]), deferred);
+      writeFileAtomically(out / "overlay" / frameFileName(frames[k], "jpg"), encodeRegionOverlay(img, labels[ci]), deferred);
     }
   }, 64);
   syncOutputs(out);

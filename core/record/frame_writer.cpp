@@ -8,14 +8,11 @@
 
 #include "common/error.h"
 #include "drive/atomic_file.h"
+#include "drive/frame_file_name.h"
 
 namespace digihead {
 
-std::string FrameWriter::jpegName(int frame) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%06d.jpg", frame);
-  return buf;
-}
+std::string FrameWriter::jpegName(int frame) { return frameFileName(frame, "jpg"); }
 
 FrameWriter::FrameWriter(FrameWriterParams p) : m_p(std::move(p)) {
   std::error_code ec;

@@ -15,6 +15,7 @@
 #include "drive/annotation_store.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
+#include "drive/frame_file_name.h"
 #include "drive/number_format.h"
 #include "synth/accel_simulator.h"
 #include "synth/annotation_simulator.h"
@@ -139,8 +140,7 @@ SynthReport generateSyntheticDrive(const SynthOptions& o, const fs::path& outDir
         }
       }
       if (run.writeFiles) {
-        char name[32];
-        std::snprintf(name, sizeof name, "%06d.jpg", t);
+        const std::string name = frameFileName(t, "jpg");
         // Regenerable bulk output: no fsync per file, one flush at the end.
         const auto deferred = WriteDurability::Deferred;
         writeFileAtomically(outDir / "frames" / name, std::span<const unsigned char>(jpg.data(), jpg.size()), deferred);
