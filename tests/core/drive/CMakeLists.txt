@@ -7,5 +7,6 @@ target_sources(digihead_core_tests PRIVATE
   csv_table_test.cpp
   drive_test.cpp
   frame_cache_test.cpp
+  frame_file_name_test.cpp
   frame_source_test.cpp
 )
