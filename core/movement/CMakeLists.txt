@@ -4,6 +4,7 @@ target_sources(digihead_core PRIVATE
   vector_composition.cpp
   thesis_point_detector.cpp
   corner_response.cpp
+  ground_plane_depth.cpp
   klt_detector.cpp
   detection_file.cpp
   drive_movement_detection.cpp

@@ -10,6 +10,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "movement/corner_response.h"
+#include "movement/ground_plane_depth.h"
 
 namespace digihead {
 
@@ -267,7 +268,13 @@ std::optional<cv::Point2d> poseCentreShift(const std::vector<Track>& tracks, dou
     weight += w;
     weightedRho += w * std::max(0.0, rho);
   }
-  const double rho = weight >= KltDetector::kMinCentreWeight ? weightedRho / weight : 0.0;
+  double rho = weight >= KltDetector::kMinCentreWeight ? weightedRho / weight : 0.0;
+  // Where the centre looks at the road, the road's own plane says more than
+  // the mean of the (mostly farther) tracks around it.
+  std::vector<DepthSample> samples;
+  samples.reserve(inliers.size());
+  for (const auto& [i, r] : inliers) samples.push_back({x1[i][0], x1[i][1], r});
+  if (const auto ground = groundPlaneInverseDepth(samples)) rho = *ground;
   const cv::Vec3d p = axis + rho * t;
   // A parallax beyond kMaxParallaxPx comes from a poorly fixed t, not from the scene.
   if (p[2] <= 1e-6 || std::abs(f * p[0] / p[2] - rotationOnly.x) > KltDetector::kMaxParallaxPx) return rotationOnly;

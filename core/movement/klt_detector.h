@@ -46,9 +46,14 @@ namespace digihead {
 ///     inlier's inverse depth ρ (in baselines: the point seen along ray d
 ///     lands on R·d + ρ·t) is solved by least squares; ρ at the centre is
 ///     their mean weighted by a Gaussian of kCentreSigmaPx around the centre,
-///     and the estimate is the projection of R·(0,0,1) + ρ·t. With too little
-///     weight nearby (under kMinCentreWeight, e.g. the centre is on the sky)
-///     the centre is taken as far: R alone; so it is when the parallax would
+///     and the estimate is the projection of R·(0,0,1) + ρ·t. Where the
+///     inliers near the centre lie on a plane seen from above — the road the
+///     centre looks at — ρ is that plane's at the centre instead
+///     (groundPlaneInverseDepth: the road's own tracks below the centre are
+///     mostly lost, so the mean is that of farther things and about half the
+///     road's ρ; docs/movement.md). With too little weight nearby (under
+///     kMinCentreWeight, e.g. the centre is on the sky) and no plane, the
+///     centre is taken as far: R alone; so it is when the parallax would
 ///     exceed kMaxParallaxPx (a poorly fixed t, not the scene).
 /// Flags: kUniformTexture (no corner above an absolute strength),
 /// kTooFewPoints (fewer than kMinTracks tracks: no estimate; fewer than

@@ -3,6 +3,7 @@ target_sources(digihead_core_tests PRIVATE
   vector_composition_test.cpp
   movement_detector_test.cpp
   corner_response_test.cpp
+  ground_plane_depth_test.cpp
   klt_pose_test.cpp
   drive_movement_detection_test.cpp
   annotation_schedule_test.cpp
