@@ -126,3 +126,29 @@ TEST(KltPose, WithoutAFocalLengthTheConsensusStands) {
   EXPECT_NEAR(without.shiftX, BendScene::apply(infinity, s.c).x - s.c.x, 1.5);
   EXPECT_NE(without.shiftX, withF.shiftX);
 }
+
+// The mountain drives' case (docs/movement.md): the road just below the
+// centre gives no tracks (here it is blank), so what is tracked near the
+// centre is the road further ahead, between the horizon and the centre row,
+// and the far background above it. The mean inverse depth of those tracks is
+// about half the road's at the centre; the road's plane through them, read
+// at the centre, is not.
+TEST(KltPose, CentreOnTheRoadWhoseNearPartIsUntracked) {
+  const BendScene s;
+  const int horizon = static_cast<int>(s.c.y - s.f * std::tan(s.pitch));  // ≈ 206
+  for (const double yaw : {-3.0, 3.0}) {
+    cv::Matx33d ground, infinity;
+    s.homographies(yaw, 1.5, ground, infinity);
+    const double truth = BendScene::apply(ground, s.c).x - s.c.x;
+    const double rotationOnly = BendScene::apply(infinity, s.c).x - s.c.x;
+    ASSERT_GT(std::abs(truth - rotationOnly), 2.0);
+    cv::Mat earlier = test::texturedCanvas(s.size, 11);
+    // Blank road from 4 rows below the centre down: no corners there.
+    earlier(cv::Rect(0, static_cast<int>(s.c.y) + 4, s.size.width, s.size.height - static_cast<int>(s.c.y) - 4))
+        .setTo(cv::Scalar::all(128));
+    const cv::Mat later = s.later(earlier, ground, infinity, horizon);
+    const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
+    ASSERT_TRUE(e.valid());
+    EXPECT_NEAR(e.shiftX, truth, 0.5) << "yaw " << yaw << ", rotation alone " << rotationOnly;
+  }
+}
