@@ -45,6 +45,7 @@ struct BendScene {
     ground = K() * (R + t * n.t() * (1.0 / height)) * K().inv();
     infinity = K() * R * K().inv();
   }
+  int horizonRow() const { return static_cast<int>(c.y - f * std::tan(pitch)); }  // ≈ 206
   static cv::Point2d apply(const cv::Matx33d& H, cv::Point2d p) {
     const cv::Vec3d q = H * cv::Vec3d(p.x, p.y, 1);
     return {q[0] / q[2], q[1] / q[2]};
@@ -66,6 +67,20 @@ struct BendScene {
   }
 };
 
+// A bend's homographies with the centre's true shift (its ground point) and
+// the shift of the rotation alone.
+struct Bend {
+  cv::Matx33d ground, infinity;
+  double truth = 0, rotationOnly = 0;
+};
+Bend bend(const BendScene& s, double yawDeg, double forwardM) {
+  Bend b;
+  s.homographies(yawDeg, forwardM, b.ground, b.infinity);
+  b.truth = BendScene::apply(b.ground, s.c).x - s.c.x;
+  b.rotationOnly = BendScene::apply(b.infinity, s.c).x - s.c.x;
+  return b;
+}
+
 MovementDetectorOptions kltOptions(const BendScene& s) {
   MovementDetectorOptions o;  // full-resolution colour frames: inputScale 1
   o.focalPx = s.f;
@@ -79,18 +94,14 @@ MovementDetectorOptions kltOptions(const BendScene& s) {
 // the ground tracks; the rotation alone is several pixels off.
 TEST(KltPose, CentreOnTheNearGroundMovesWithItsParallax) {
   const BendScene s;
-  const int horizon = static_cast<int>(s.c.y - s.f * std::tan(s.pitch));  // ≈ 206
   for (const double yaw : {-3.0, 3.0}) {
-    cv::Matx33d ground, infinity;
-    s.homographies(yaw, 1.5, ground, infinity);
-    const double truth = BendScene::apply(ground, s.c).x - s.c.x;
-    const double rotationOnly = BendScene::apply(infinity, s.c).x - s.c.x;
-    ASSERT_GT(std::abs(truth - rotationOnly), 2.0) << "the scene must have parallax at the centre";
+    const Bend b = bend(s, yaw, 1.5);
+    ASSERT_GT(std::abs(b.truth - b.rotationOnly), 2.0) << "the scene must have parallax at the centre";
     const cv::Mat earlier = test::texturedCanvas(s.size, 7);
-    const cv::Mat later = s.later(earlier, ground, infinity, horizon);
+    const cv::Mat later = s.later(earlier, b.ground, b.infinity, s.horizonRow());
     const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
     ASSERT_TRUE(e.valid());
-    EXPECT_NEAR(e.shiftX, truth, 1.0) << "yaw " << yaw << ", rotation alone " << rotationOnly;
+    EXPECT_NEAR(e.shiftX, b.truth, 1.0) << "yaw " << yaw << ", rotation alone " << b.rotationOnly;
   }
 }
 
@@ -135,20 +146,16 @@ TEST(KltPose, WithoutAFocalLengthTheConsensusStands) {
 // at the centre, is not.
 TEST(KltPose, CentreOnTheRoadWhoseNearPartIsUntracked) {
   const BendScene s;
-  const int horizon = static_cast<int>(s.c.y - s.f * std::tan(s.pitch));  // ≈ 206
   for (const double yaw : {-3.0, 3.0}) {
-    cv::Matx33d ground, infinity;
-    s.homographies(yaw, 1.5, ground, infinity);
-    const double truth = BendScene::apply(ground, s.c).x - s.c.x;
-    const double rotationOnly = BendScene::apply(infinity, s.c).x - s.c.x;
-    ASSERT_GT(std::abs(truth - rotationOnly), 2.0);
+    const Bend b = bend(s, yaw, 1.5);
+    ASSERT_GT(std::abs(b.truth - b.rotationOnly), 2.0);
     cv::Mat earlier = test::texturedCanvas(s.size, 11);
     // Blank road from 4 rows below the centre down: no corners there.
     earlier(cv::Rect(0, static_cast<int>(s.c.y) + 4, s.size.width, s.size.height - static_cast<int>(s.c.y) - 4))
         .setTo(cv::Scalar::all(128));
-    const cv::Mat later = s.later(earlier, ground, infinity, horizon);
+    const cv::Mat later = s.later(earlier, b.ground, b.infinity, s.horizonRow());
     const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
     ASSERT_TRUE(e.valid());
-    EXPECT_NEAR(e.shiftX, truth, 0.5) << "yaw " << yaw << ", rotation alone " << rotationOnly;
+    EXPECT_NEAR(e.shiftX, b.truth, 0.5) << "yaw " << yaw << ", rotation alone " << b.rotationOnly;
   }
 }
