@@ -19,8 +19,25 @@ constexpr double kAmbient = 0.42, kSunLight = 0.78;
 inline float coverage(double halfWidth, double dist, double footprint) {
   // Fraction of a pixel of size `footprint` covered by a line of half-width `halfWidth`
   // whose centre is `dist` away: cheap anti-aliasing of road markings.
-  return static_cast<float>(std::clamp((halfWidth - std::abs(dist)) / std::max(footprint, 1e-4) + 0.5, 0.0, 1.0));
+  const double inside = halfWidth - std::abs(dist), f = std::max(footprint, 1e-4);
+  // More than a footprint away the quotient is beyond ±1 whatever its rounding,
+  // so the clamped value is known without dividing (most pixels are far from paint).
+  if (inside < -f) return 0.f;
+  if (inside > f) return 1.f;
+  return static_cast<float>(std::clamp(inside / f + 0.5, 0.0, 1.0));
 }
+// a, b and the ray's depth factor 1/den at both ends of a panel's row span.
+struct RowSpan { double aFirst, aLast, aMin, aMax, bMin, bMax; };
+// False when the denominator may reach zero inside the span (the panel seen
+// edge-on): then nothing about the row is monotone and every pixel is tested.
+inline bool rowSpan(double den, double na, double nb, double dDen, double dA, double dB, int steps, RowSpan& r) {
+  const double den1 = den + steps * dDen;
+  if (!(std::min(std::abs(den), std::abs(den1)) > 1e-9) || (den > 0) != (den1 > 0)) return false;
+  const double a0 = na / den, a1 = (na + steps * dA) / den1, b0 = nb / den, b1 = (nb + steps * dB) / den1;
+  r = {a0, a1, std::min(a0, a1), std::max(a0, a1), std::min(b0, b1), std::max(b0, b1)};
+  return std::isfinite(r.aMin) && std::isfinite(r.aMax) && std::isfinite(r.bMin) && std::isfinite(r.bMax);
+}
+
 inline void mix(float* c, const float* m, float t) {
   for (int k = 0; k < 3; ++k) c[k] += (m[k] - c[k]) * t;
 }
@@ -43,6 +60,8 @@ FrameRenderer::FrameRenderer(const SynthWorld& world, const CameraIntrinsics& k,
   m_depth.create(size, CV_32FC1);
   m_panelDepth.create(size, CV_64FC1);
   m_labels.create(size, CV_8UC1);
+  m_blocksPerRow = (size.width + kDepthBlock - 1) / kDepthBlock;
+  m_blockMaxDepth.assign(static_cast<std::size_t>(m_blocksPerRow) * size.height, kInf);
   SynthRandom r(0x5E75, 1);
   m_noise.resize(std::size_t(1) << kNoiseBits);
   for (float& v : m_noise) v = static_cast<float>(r.normal());
@@ -243,8 +262,9 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
             const double al = std::abs(lat), aa = std::abs(along);
             paint = std::max(paint, coverage(0.05, al - 0.14, fp));
             if (paint > 0) paintCol = kYellowPaint;
-            const double dash = std::fmod(std::abs(alongW), 9.0);
-            const float lane = coverage(0.06, al - road.laneWidth, fp) * coverage(1.5, dash - 1.5, fpd);
+            // The dash pattern only matters on the lane line (0 · anything = 0).
+            const float laneLine = coverage(0.06, al - road.laneWidth, fp);
+            const float lane = laneLine == 0.f ? 0.f : laneLine * coverage(1.5, std::fmod(std::abs(alongW), 9.0) - 1.5, fpd);
             const float park = coverage(0.06, al - th, fp);
             float cross = 0;
             if (aa > ha + rc + 1 && aa < ha + rc + 4 && al < ha - 0.4)
@@ -277,7 +297,8 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
           const float track = 1.0f - 0.12f * static_cast<float>(tq * tq);
           const float v = 0.22f * a * st * track;
           c[0] = v * 1.02f; c[1] = v; c[2] = v * 0.97f;
-          const float centre = coverage(0.06, dd, fp) * coverage(2.0, std::fmod(s + 1000.0, 12.0) - 2.0, fpd);
+          const float centreLine = coverage(0.06, dd, fp);
+          const float centre = centreLine == 0.f ? 0.f : centreLine * coverage(2.0, std::fmod(s + 1000.0, 12.0) - 2.0, fpd);
           const float edge = coverage(0.075, ad - (th + 0.075), fp);
           if (centre > 0) { paint = centre; paintCol = kYellowPaint; }
           if (edge > paint) { paint = edge; paintCol = kWhitePaint; }
@@ -389,10 +410,65 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
       float* dep = m_depth.ptr<float>(y);
       double* panelDep = m_panelDepth.ptr<double>(y);
       unsigned char* lab = m_labels.ptr<unsigned char>(y);
+      float* blockMax = m_blockMaxDepth.data() + static_cast<std::size_t>(y) * m_blocksPerRow;
       const Eigen::Vector3d rowDir = m_r0 + y * m_rv + it.x0 * m_ru;
       double den = n.dot(rowDir), na = A.dot(rowDir), nb = Bv.dot(rowDir);
       const double dirLen = (rowDir + 0.5 * (it.x1 - it.x0) * m_ru).norm();
-      for (int x = it.x0; x <= it.x1; ++x, den += dDen, na += dA, nb += dB) {
+      // Which pixels of the row can be drawn at all. Along a row a, b and the
+      // ray parameter are ratios of linear functions of x, so monotone where the
+      // denominator keeps its sign: the row's a-range where the outline can be
+      // solid maps to one x-interval, found in closed form and widened by two
+      // pixels; whole blocks behind what is already drawn are skipped. Both are
+      // conservative, so exactly the same pixels are drawn as by testing each.
+      int xs = it.x0, xe = it.x1;
+      bool blocks = false;
+      RowSpan row;
+      if (rowSpan(den, na, nb, dDen, dA, dB, it.x1 - it.x0, row)) {
+        double aLo, aHi;
+        if (row.bMax < -1e-7 || row.bMin > 1 + 1e-7) continue;
+        if (!panelCoverableSpan(p, std::max(0.0, row.bMin - 1e-7), std::min(1.0, row.bMax + 1e-7), wdt, hgt, aLo, aHi)) continue;
+        if (row.aMax < aLo - 1e-7 || row.aMin > aHi + 1e-7) continue;
+        if (row.aMax - row.aMin > 1e-6) {
+          // a is monotone on the row: it enters [aLo, aHi] at one crossing and leaves at the other.
+          const bool rising = row.aLast > row.aFirst;
+          const double aIn = rising ? aLo : aHi, aOut = rising ? aHi : aLo;
+          auto crossing = [&](double av) { return (av * den - na) / (dA - av * dDen); };
+          const bool startsInside = rising ? row.aFirst >= aIn : row.aFirst <= aIn;
+          const bool endsInside = rising ? row.aLast <= aOut : row.aLast >= aOut;
+          const int steps = it.x1 - it.x0;
+          if (!startsInside) {
+            const double k = crossing(aIn);
+            if (std::isfinite(k)) xs = it.x0 + std::clamp(static_cast<int>(std::floor(k)) - 2, 0, steps);
+          }
+          if (!endsInside) {
+            const double k = crossing(aOut);
+            if (std::isfinite(k)) xe = it.x0 + std::clamp(static_cast<int>(std::ceil(k)) + 2, 0, steps);
+          }
+        }
+        blocks = true;
+      }
+      // Skipped pixels still advance the incremental sums one step at a time,
+      // so that every drawn pixel sees bit-for-bit the values it always did.
+      auto advance = [dDen, dA, dB](int steps, double& d, double& a, double& b) {
+        double d1 = d, a1 = a, b1 = b;
+        for (int k = 0; k < steps; ++k) { d1 += dDen; a1 += dA; b1 += dB; }
+        d = d1; a = a1; b = b1;
+      };
+      advance(xs - it.x0, den, na, nb);
+      int drawnLo = W, drawnHi = -1;
+      for (int x = xs; x <= xe; ++x, den += dDen, na += dA, nb += dB) {
+        if (blocks && (x == xs || (x & (kDepthBlock - 1)) == 0)) {
+          // Nearest this panel gets over the block's remaining pixels, with a
+          // margin far above rounding: if even that is behind every pixel
+          // drawn there, none of them would pass the depth test.
+          const int bEnd = std::min(xe, x | (kDepthBlock - 1));
+          const double l0 = nOC / den, l1 = nOC / (den + (bEnd - x) * dDen);
+          if (std::min(l0, l1) * (1 - 1e-9) >= blockMax[x / kDepthBlock]) {
+            advance(bEnd - x, den, na, nb);
+            x = bEnd;
+            continue;
+          }
+        }
         if (std::abs(den) < 1e-12) continue;
         const double inv = 1.0 / den;
         const double lambda = nOC * inv;
@@ -491,6 +567,12 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
         dep[x] = static_cast<float>(lambda);
         panelDep[x] = lambda;
         lab[x] = kUnsafe;
+        drawnLo = std::min(drawnLo, x);
+        drawnHi = x;
+      }
+      for (int j = drawnLo / kDepthBlock; j <= drawnHi / kDepthBlock && drawnHi >= 0; ++j) {
+        const int b0 = j * kDepthBlock, b1 = std::min(W, b0 + kDepthBlock);
+        blockMax[j] = *std::max_element(dep + b0, dep + b1);
       }
     }
   }
@@ -576,6 +658,7 @@ void FrameRenderer::render(const VehicleFrame& f, const std::vector<Panel>& movi
   m_depth.setTo(cv::Scalar(kInf));
   m_panelDepth.setTo(cv::Scalar(std::numeric_limits<double>::infinity()));
   m_labels.setTo(cv::Scalar(kUnsafe));
+  std::fill(m_blockMaxDepth.begin(), m_blockMaxDepth.end(), kInf);
   // Panels first, so the ground shades only the pixels no panel hides. The
   // result is bit-identical to drawing the ground first: panelDepth keeps each
   // panel's exact depth for the ground's test.

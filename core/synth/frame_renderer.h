@@ -48,6 +48,9 @@ class FrameRenderer {
   cv::Mat m_depth;     // CV_32FC1, camera depth (m); +inf for sky
   cv::Mat m_panelDepth;  // CV_64FC1, depth of the nearest panel; +inf where none
   cv::Mat m_labels;    // CV_8UC1
+  static constexpr int kDepthBlock = 16;  // pixels per block of a row's coarse depth buffer
+  int m_blocksPerRow = 0;
+  std::vector<float> m_blockMaxDepth;  // farthest m_depth in each block (+inf while any pixel is empty)
   std::vector<float> m_noise, m_noise2;  // N(0,1) tables
   std::vector<float> m_fixedPattern;     // N(0,1) per pixel and channel, the same every frame
   std::vector<float> m_vignette;

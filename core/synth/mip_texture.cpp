@@ -1,5 +1,8 @@
 #include "synth/mip_texture.h"
 
+#include <bit>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 namespace digihead {
@@ -21,6 +24,19 @@ MipTexture::MipTexture(int size, int channels, std::vector<float> data, double t
               0.25f * (at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) + at(2 * y + 1, 2 * x + 1));
         }
     m_levels.push_back(std::move(dst));
+  }
+  // Positive doubles order like their bit patterns, so each step is found by
+  // bisection over the integers: the exact first value levelByFormula() maps
+  // to that level (or above).
+  m_levelStart.assign(m_levels.size(), 0.0);
+  for (std::size_t level = 1; level < m_levels.size(); ++level) {
+    std::uint64_t lo = 0, hi = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
+    while (hi - lo > 1) {
+      const std::uint64_t mid = lo + (hi - lo) / 2;
+      if (levelByFormula(std::bit_cast<double>(mid)) >= static_cast<int>(level)) hi = mid;
+      else lo = mid;
+    }
+    m_levelStart[level] = std::bit_cast<double>(hi);
   }
 }
 

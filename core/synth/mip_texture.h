@@ -43,17 +43,26 @@ class MipTexture {
       out[k] = top + (bottom - top) * ty;
     }
   }
-  /// Mip level for a footprint of `metres` per pixel.
+  /// Mip level for a footprint of `metres` per pixel: round(log2(metres / texel)),
+  /// capped to the pyramid; levelByFormula() is the definition. The level is a
+  /// non-decreasing step function of `metres`, so it is read off the exact
+  /// steps found once at construction: no division on the renderer's path.
   int levelFor(double metres) const {
+    int level = 0;
+    while (level + 1 < levels() && metres >= m_levelStart[static_cast<std::size_t>(level + 1)]) ++level;
+    return level;
+  }
+  int levelByFormula(double metres) const {
     const double t = metres / m_texel;
     if (t <= 1.4142) return 0;
-    return std::min(levels() - 1, std::ilogb(t * 1.4142135623730951));  // round(log2 t), cheaply
+    return std::min(levels() - 1, std::ilogb(t * 1.4142135623730951));
   }
 
  private:
   int m_size = 0, m_channels = 0;
   double m_texel = 1;
   std::vector<std::vector<float>> m_levels;
+  std::vector<double> m_levelStart;  // smallest footprint of each level by levelByFormula()
 };
 
 }  // namespace digihead

@@ -34,6 +34,13 @@ bool panelCovers(const Panel& p, const TextureBank& textures, double a, double b
 /// Same, with the panel's width |u| and height |v| (metres) already known.
 bool panelCovers(const Panel& p, const TextureBank& textures, double a, double b, double width, double height);
 
+/// A conservative bound on panelCovers() over a band of heights: for every
+/// b in [bMin, bMax] ⊆ [0, 1], panelCovers(p, …, a, b, …) is false for every
+/// a outside [aLo, aHi]. Returns false when no a is covered in the band. The
+/// renderer uses it to skip the empty parts of a tree's rectangle without
+/// testing each pixel; it never changes what is drawn.
+bool panelCoverableSpan(const Panel& p, double bMin, double bMax, double width, double height, double& aLo, double& aHi);
+
 }  // namespace digihead
 
 namespace digihead {

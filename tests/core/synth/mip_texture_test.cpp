@@ -1,5 +1,7 @@
 #include "synth/mip_texture.h"
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -19,6 +21,24 @@ TEST(MipTexture, LevelGrowsByOneForEachDoubling) {
   EXPECT_EQ(t.levelFor(0.0566), 3);
   EXPECT_EQ(t.levels(), 9);          // 256 … 1 texels
   EXPECT_EQ(t.levelFor(1e30), 8);    // capped at the last level
+}
+
+TEST(MipTexture, LevelStepsAgreeWithTheFormulaEverywhere) {
+  // The renderer reads levels off precomputed steps; they must give exactly the
+  // formula's level, at and beside every step and across many decades.
+  for (const double texel : {0.012, 0.015, 0.02, 0.05, 1.0, 2 * M_PI / 512}) {
+    const MipTexture t(256, 1, std::vector<float>(256 * 256, 0.5f), texel);
+    for (double m = 1e-6; m < 1e6; m *= 1.0137) ASSERT_EQ(t.levelFor(m), t.levelByFormula(m)) << texel << " " << m;
+    for (int level = 1; level < t.levels(); ++level) {
+      // Level k starts where t·√2 reaches 2^k, i.e. metres ≈ texel · 2^k / √2.
+      const double start = texel * std::ldexp(1.0, level) / std::sqrt(2.0);
+      for (double m = start * (1 - 1e-12); m < start * (1 + 1e-12); m = std::nextafter(m, 1e300))
+        ASSERT_EQ(t.levelFor(m), t.levelByFormula(m)) << texel << " " << m;  // every double near the step
+    }
+    EXPECT_EQ(t.levelFor(0.0), 0);
+    EXPECT_EQ(t.levelFor(-1.0), 0);
+    EXPECT_EQ(t.levelFor(std::numeric_limits<double>::infinity()), t.levels() - 1);
+  }
 }
 
 TEST(MipTexture, SampleIsBilinearAndWraps) {
