@@ -4,5 +4,6 @@ target_sources(digihead_core_tests PRIVATE
   synth_regions_test.cpp
   synth_truth_test.cpp
   mip_texture_test.cpp
+  scene_panel_test.cpp
   synth_test_scene.cpp
 )
