@@ -1,5 +1,6 @@
 #include "synth/mip_texture.h"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <limits>
@@ -11,6 +12,9 @@ MipTexture::MipTexture(int size, int channels, std::vector<float> data, double t
     : m_size(size), m_channels(channels), m_texel(texelMetres) {
   if (size < 1 || (size & (size - 1)) != 0 || data.size() != static_cast<std::size_t>(size) * size * channels)
     throw std::invalid_argument("MipTexture: size must be a power of two and match the data");
+  const auto range = std::minmax_element(data.begin(), data.end());
+  m_min = *range.first;
+  m_max = *range.second;
   m_levels.push_back(std::move(data));
   for (int n = size / 2; n >= 1; n /= 2) {
     const std::vector<float>& src = m_levels.back();

@@ -21,6 +21,10 @@ class MipTexture {
   int levels() const { return static_cast<int>(m_levels.size()); }
   /// Metres (or radians, for sky textures) per level-0 texel.
   double texel() const { return m_texel; }
+  /// Smallest and largest value of level 0, over all channels: every lookup
+  /// lies within them (to float rounding), at any level.
+  float minValue() const { return m_min; }
+  float maxValue() const { return m_max; }
 
   /// Bilinear lookup at level-0 texel coordinates (u, v), into out[0..channels).
   void sample(double u, double v, int level, float* out) const {
@@ -61,6 +65,7 @@ class MipTexture {
  private:
   int m_size = 0, m_channels = 0;
   double m_texel = 1;
+  float m_min = 0, m_max = 0;
   std::vector<std::vector<float>> m_levels;
   std::vector<double> m_levelStart;  // smallest footprint of each level by levelByFormula()
 };

@@ -24,6 +24,9 @@ bool panelCovers(const Panel& p, const TextureBank& t, double a, double b, doubl
       const double cy = 0.5 * (h + trunkTop), ry = 0.5 * (h - trunkTop) * 1.05, rx = 0.5 * w;
       const double e = ((x - 0.5 * w) / rx) * ((x - 0.5 * w) / rx) + ((y - cy) / ry) * ((y - cy) / ry);
       if (e > 1.3) return false;
+      // Deep inside or far out the leaf density cannot change the answer: skip the lookup.
+      if (e < 0.35 + 0.95 * (static_cast<double>(t.foliageAlpha.minValue()) - 1e-6)) return true;
+      if (e >= 0.35 + 0.95 * (static_cast<double>(t.foliageAlpha.maxValue()) + 1e-6)) return false;
       t.foliageAlpha.sample(x / t.foliageAlpha.texel() + off, y / t.foliageAlpha.texel() + off, 0, s);
       return e < 0.35 + 0.95 * s[0];
     }
@@ -34,6 +37,8 @@ bool panelCovers(const Panel& p, const TextureBank& t, double a, double b, doubl
       const double half = 0.5 * w * (1 - (y - trunkTop) / (h - trunkTop));
       const double dx = std::abs(x - 0.5 * w);
       if (dx > 1.25 * half) return false;
+      if (dx < half * (0.55 + 0.7 * (static_cast<double>(t.foliageAlpha.minValue()) - 1e-6))) return true;
+      if (dx >= half * (0.55 + 0.7 * (static_cast<double>(t.foliageAlpha.maxValue()) + 1e-6))) return false;
       t.foliageAlpha.sample(x / t.foliageAlpha.texel() + off, y / t.foliageAlpha.texel() + off, 0, s);
       return dx < half * (0.55 + 0.7 * s[0]);
     }
