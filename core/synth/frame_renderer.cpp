@@ -395,6 +395,7 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
     const Panel& p = *it.p;
     const Eigen::Vector3d n = p.u.cross(p.v);
     const double wdt = p.u.norm(), hgt = p.v.norm();
+    const PanelOutline outline(p, tex, wdt, hgt);
     const Eigen::Vector3d uu = p.u / p.u.squaredNorm(), vv = p.v / p.v.squaredNorm();
     const Eigen::Vector3d oc = C - p.origin;
     const double nOC = n.dot(-oc);  // n·(O − C)
@@ -474,7 +475,7 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
         const double lambda = nOC * inv;
         if (lambda <= 0.2 || lambda >= dep[x]) continue;
         const double a = na * inv, b = nb * inv;
-        if (a < 0 || a > 1 || b < 0 || b > 1 || !panelCovers(p, tex, a, b, wdt, hgt)) continue;
+        if (!outline.covers(a, b)) continue;
         const double foot = lambda * dirLen / m_k.fx;
         const double px = a * wdt, py = b * hgt;
         float c[4] = {p.colour[0], p.colour[1], p.colour[2], 0};

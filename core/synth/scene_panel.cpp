@@ -12,49 +12,7 @@ bool panelCovers(const Panel& p, const TextureBank& t, double a, double b) {
 }
 
 bool panelCovers(const Panel& p, const TextureBank& t, double a, double b, double w, double h) {
-  if (a < 0 || a > 1 || b < 0 || b > 1) return false;
-  const double x = a * w, y = b * h;
-  const double off = (p.seed & 1023) * 7.0;
-  float s[1];
-  switch (p.material) {
-    case PanelMaterial::Tree: {
-      const double trunkTop = p.param * h;
-      if (std::abs(x - 0.5 * w) < 0.015 * w + 0.1 && y < trunkTop + 0.3 * (h - trunkTop)) return true;
-      if (y < 0.8 * trunkTop) return false;
-      const double cy = 0.5 * (h + trunkTop), ry = 0.5 * (h - trunkTop) * 1.05, rx = 0.5 * w;
-      const double e = ((x - 0.5 * w) / rx) * ((x - 0.5 * w) / rx) + ((y - cy) / ry) * ((y - cy) / ry);
-      if (e > 1.3) return false;
-      // Deep inside or far out the leaf density cannot change the answer: skip the lookup.
-      if (e < 0.35 + 0.95 * (static_cast<double>(t.foliageAlpha.minValue()) - 1e-6)) return true;
-      if (e >= 0.35 + 0.95 * (static_cast<double>(t.foliageAlpha.maxValue()) + 1e-6)) return false;
-      t.foliageAlpha.sample(x / t.foliageAlpha.texel() + off, y / t.foliageAlpha.texel() + off, 0, s);
-      return e < 0.35 + 0.95 * s[0];
-    }
-    case PanelMaterial::Conifer: {
-      const double trunkTop = p.param * h;
-      if (std::abs(x - 0.5 * w) < 0.015 * w + 0.1 && y < trunkTop + 0.2 * (h - trunkTop)) return true;
-      if (y < trunkTop) return false;
-      const double half = 0.5 * w * (1 - (y - trunkTop) / (h - trunkTop));
-      const double dx = std::abs(x - 0.5 * w);
-      if (dx > 1.25 * half) return false;
-      if (dx < half * (0.55 + 0.7 * (static_cast<double>(t.foliageAlpha.minValue()) - 1e-6))) return true;
-      if (dx >= half * (0.55 + 0.7 * (static_cast<double>(t.foliageAlpha.maxValue()) + 1e-6))) return false;
-      t.foliageAlpha.sample(x / t.foliageAlpha.texel() + off, y / t.foliageAlpha.texel() + off, 0, s);
-      return dx < half * (0.55 + 0.7 * s[0]);
-    }
-    case PanelMaterial::GrassWall: {
-      if (b < 0.7) return true;
-      t.tallGrassAlpha.sample(x / t.tallGrassAlpha.texel() + off, (h - y) / t.tallGrassAlpha.texel() + off, 0, s);
-      return s[0] > 0.5;  // above 70 % of the height only the blades
-    }
-    case PanelMaterial::Rock: {
-      t.stains.sample(x / 0.05 + off, y / 0.05, 0, s);
-      const double e = (a - 0.5) * (a - 0.5) / 0.25 + (b - 0.35) * (b - 0.35) / 0.42;
-      return e < 0.75 + 0.4 * (s[0] - 1);
-    }
-    default:
-      return true;
-  }
+  return PanelOutline(p, t, w, h).covers(a, b);
 }
 
 bool panelCoverableSpan(const Panel& p, double bMin, double bMax, double w, double h, double& aLo, double& aHi) {

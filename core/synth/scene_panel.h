@@ -6,9 +6,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace digihead {
+#include "synth/texture_bank.h"
 
-struct TextureBank;
+namespace digihead {
 
 /// What a panel is made of: decides its outline (coverage) and its shading.
 enum class PanelMaterial : std::uint8_t { Tree, Conifer, GrassWall, Facade, CarBody, CarFront, Pole, Post, GuardRail, Rock, Sign };
@@ -28,6 +28,23 @@ struct Panel {
   float param = 0;  ///< material-specific: trunk fraction, floor height, …
 };
 
+/// A panel's outline with everything that does not depend on the point
+/// worked out once: the renderer tests hundreds of pixels of each panel.
+/// covers() is the definition of what is solid; panelCovers() calls it.
+class PanelOutline {
+ public:
+  PanelOutline(const Panel& p, const TextureBank& textures, double width, double height);
+  /// Whether local point (a, b) ∈ [0,1]² (a along u, b along v) is solid.
+  bool covers(double a, double b) const;
+
+ private:
+  const Panel& m_p;
+  const MipTexture& m_alpha;  // the material's alpha texture (foliage, grass) or stains
+  double m_w, m_h, m_off;
+  double m_trunkHalf, m_trunkTop, m_trunkSolidTop, m_crownBottom, m_cy, m_ry, m_rx;
+  double m_alphaSureInside, m_alphaSureOutside;  // thresholds beyond which the alpha lookup cannot matter
+};
+
 /// Whether local point (a, b) ∈ [0,1]² of the panel (a along u, b along v)
 /// is solid.
 bool panelCovers(const Panel& p, const TextureBank& textures, double a, double b);
@@ -40,6 +57,68 @@ bool panelCovers(const Panel& p, const TextureBank& textures, double a, double b
 /// renderer uses it to skip the empty parts of a tree's rectangle without
 /// testing each pixel; it never changes what is drawn.
 bool panelCoverableSpan(const Panel& p, double bMin, double bMax, double width, double height, double& aLo, double& aHi);
+
+inline PanelOutline::PanelOutline(const Panel& p, const TextureBank& t, double w, double h)
+    : m_p(p),
+      m_alpha(p.material == PanelMaterial::GrassWall ? t.tallGrassAlpha
+              : p.material == PanelMaterial::Rock    ? t.stains
+                                                     : t.foliageAlpha),
+      m_w(w), m_h(h), m_off((p.seed & 1023) * 7.0) {
+  const bool tree = p.material == PanelMaterial::Tree;
+  m_trunkHalf = 0.015 * w + 0.1;
+  m_trunkTop = p.param * h;
+  m_trunkSolidTop = m_trunkTop + (tree ? 0.3 : 0.2) * (h - m_trunkTop);
+  m_crownBottom = tree ? 0.8 * m_trunkTop : m_trunkTop;
+  m_cy = 0.5 * (h + m_trunkTop);
+  m_ry = 0.5 * (h - m_trunkTop) * 1.05;
+  m_rx = 0.5 * w;
+  const double lo = static_cast<double>(m_alpha.minValue()) - 1e-6, hi = static_cast<double>(m_alpha.maxValue()) + 1e-6;
+  m_alphaSureInside = tree ? 0.35 + 0.95 * lo : 0.55 + 0.7 * lo;
+  m_alphaSureOutside = tree ? 0.35 + 0.95 * hi : 0.55 + 0.7 * hi;
+}
+
+inline bool PanelOutline::covers(double a, double b) const {
+  if (a < 0 || a > 1 || b < 0 || b > 1) return false;
+  const double w = m_w, h = m_h;
+  const double x = a * w, y = b * h;
+  float s[1];
+  switch (m_p.material) {
+    case PanelMaterial::Tree: {
+      if (std::abs(x - 0.5 * w) < m_trunkHalf && y < m_trunkSolidTop) return true;
+      if (y < m_crownBottom) return false;
+      const double e = ((x - 0.5 * w) / m_rx) * ((x - 0.5 * w) / m_rx) + ((y - m_cy) / m_ry) * ((y - m_cy) / m_ry);
+      if (e > 1.3) return false;
+      // Deep inside or far out the leaf density cannot change the answer: skip the lookup.
+      if (e < m_alphaSureInside) return true;
+      if (e >= m_alphaSureOutside) return false;
+      m_alpha.sample(x / m_alpha.texel() + m_off, y / m_alpha.texel() + m_off, 0, s);
+      return e < 0.35 + 0.95 * s[0];
+    }
+    case PanelMaterial::Conifer: {
+      if (std::abs(x - 0.5 * w) < m_trunkHalf && y < m_trunkSolidTop) return true;
+      if (y < m_trunkTop) return false;
+      const double half = 0.5 * w * (1 - (y - m_trunkTop) / (h - m_trunkTop));
+      const double dx = std::abs(x - 0.5 * w);
+      if (dx > 1.25 * half) return false;
+      if (dx < half * m_alphaSureInside) return true;
+      if (dx >= half * m_alphaSureOutside) return false;
+      m_alpha.sample(x / m_alpha.texel() + m_off, y / m_alpha.texel() + m_off, 0, s);
+      return dx < half * (0.55 + 0.7 * s[0]);
+    }
+    case PanelMaterial::GrassWall: {
+      if (b < 0.7) return true;
+      m_alpha.sample(x / m_alpha.texel() + m_off, (h - y) / m_alpha.texel() + m_off, 0, s);
+      return s[0] > 0.5;  // above 70 % of the height only the blades
+    }
+    case PanelMaterial::Rock: {
+      m_alpha.sample(x / 0.05 + m_off, y / 0.05, 0, s);
+      const double e = (a - 0.5) * (a - 0.5) / 0.25 + (b - 0.35) * (b - 0.35) / 0.42;
+      return e < 0.75 + 0.4 * (s[0] - 1);
+    }
+    default:
+      return true;
+  }
+}
 
 }  // namespace digihead
 
