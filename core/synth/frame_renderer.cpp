@@ -26,16 +26,45 @@ inline float coverage(double halfWidth, double dist, double footprint) {
   if (inside > f) return 1.f;
   return static_cast<float>(std::clamp(inside / f + 0.5, 0.0, 1.0));
 }
-// a, b and the ray's depth factor 1/den at both ends of a panel's row span.
-struct RowSpan { double aFirst, aLast, aMin, aMax, bMin, bMax; };
-// False when the denominator may reach zero inside the span (the panel seen
-// edge-on): then nothing about the row is monotone and every pixel is tested.
-inline bool rowSpan(double den, double na, double nb, double dDen, double dA, double dB, int steps, RowSpan& r) {
+// The pixels [xs, xe] of a panel's row that can be drawn. `monotone`: a, b
+// and the ray parameter are monotone along it (the denominator keeps its
+// sign), so block-wise depth bounds are valid too.
+struct RowRange { int xs, xe; bool monotone; };
+
+// A row of a panel's screen box runs x = x0 … x1 with a = na/den, b = nb/den,
+// each of na, nb, den growing by dA, dB, dDen a pixel. Where den keeps its
+// sign, a and b are monotone, so the row's a-range where the outline can be
+// solid (panelCoverableSpan over its b-range) is one x-interval, found in
+// closed form and widened by two pixels. False: nothing in the row is drawn.
+bool drawableRowRange(const Panel& p, double wdt, double hgt, double den, double na, double nb, double dDen, double dA,
+                      double dB, int x0, int x1, RowRange& r) {
+  r = {x0, x1, false};
+  const int steps = x1 - x0;
   const double den1 = den + steps * dDen;
-  if (!(std::min(std::abs(den), std::abs(den1)) > 1e-9) || (den > 0) != (den1 > 0)) return false;
-  const double a0 = na / den, a1 = (na + steps * dA) / den1, b0 = nb / den, b1 = (nb + steps * dB) / den1;
-  r = {a0, a1, std::min(a0, a1), std::max(a0, a1), std::min(b0, b1), std::max(b0, b1)};
-  return std::isfinite(r.aMin) && std::isfinite(r.aMax) && std::isfinite(r.bMin) && std::isfinite(r.bMax);
+  if (!(std::min(std::abs(den), std::abs(den1)) > 1e-9) || (den > 0) != (den1 > 0)) return true;  // edge-on: test each pixel
+  const double aFirst = na / den, aLast = (na + steps * dA) / den1, b0 = nb / den, b1 = (nb + steps * dB) / den1;
+  const double aMin = std::min(aFirst, aLast), aMax = std::max(aFirst, aLast), bMin = std::min(b0, b1), bMax = std::max(b0, b1);
+  if (!std::isfinite(aMin) || !std::isfinite(aMax) || !std::isfinite(bMin) || !std::isfinite(bMax)) return true;
+  if (bMax < -1e-7 || bMin > 1 + 1e-7) return false;
+  double aLo, aHi;
+  if (!panelCoverableSpan(p, std::max(0.0, bMin - 1e-7), std::min(1.0, bMax + 1e-7), wdt, hgt, aLo, aHi)) return false;
+  if (aMax < aLo - 1e-7 || aMin > aHi + 1e-7) return false;
+  if (aMax - aMin > 1e-6) {
+    // a enters [aLo, aHi] at one crossing and leaves at the other.
+    const bool rising = aLast > aFirst;
+    const double aIn = rising ? aLo : aHi, aOut = rising ? aHi : aLo;
+    auto crossing = [&](double av) { return (av * den - na) / (dA - av * dDen); };
+    if (rising ? aFirst < aIn : aFirst > aIn) {
+      const double k = crossing(aIn);
+      if (std::isfinite(k)) r.xs = x0 + std::clamp(static_cast<int>(std::floor(k)) - 2, 0, steps);
+    }
+    if (rising ? aLast > aOut : aLast < aOut) {
+      const double k = crossing(aOut);
+      if (std::isfinite(k)) r.xe = x0 + std::clamp(static_cast<int>(std::ceil(k)) + 2, 0, steps);
+    }
+  }
+  r.monotone = true;
+  return true;
 }
 
 inline void mix(float* c, const float* m, float t) {
@@ -415,39 +444,13 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
       const Eigen::Vector3d rowDir = m_r0 + y * m_rv + it.x0 * m_ru;
       double den = n.dot(rowDir), na = A.dot(rowDir), nb = Bv.dot(rowDir);
       const double dirLen = (rowDir + 0.5 * (it.x1 - it.x0) * m_ru).norm();
-      // Which pixels of the row can be drawn at all. Along a row a, b and the
-      // ray parameter are ratios of linear functions of x, so monotone where the
-      // denominator keeps its sign: the row's a-range where the outline can be
-      // solid maps to one x-interval, found in closed form and widened by two
-      // pixels; whole blocks behind what is already drawn are skipped. Both are
-      // conservative, so exactly the same pixels are drawn as by testing each.
-      int xs = it.x0, xe = it.x1;
-      bool blocks = false;
-      RowSpan row;
-      if (rowSpan(den, na, nb, dDen, dA, dB, it.x1 - it.x0, row)) {
-        double aLo, aHi;
-        if (row.bMax < -1e-7 || row.bMin > 1 + 1e-7) continue;
-        if (!panelCoverableSpan(p, std::max(0.0, row.bMin - 1e-7), std::min(1.0, row.bMax + 1e-7), wdt, hgt, aLo, aHi)) continue;
-        if (row.aMax < aLo - 1e-7 || row.aMin > aHi + 1e-7) continue;
-        if (row.aMax - row.aMin > 1e-6) {
-          // a is monotone on the row: it enters [aLo, aHi] at one crossing and leaves at the other.
-          const bool rising = row.aLast > row.aFirst;
-          const double aIn = rising ? aLo : aHi, aOut = rising ? aHi : aLo;
-          auto crossing = [&](double av) { return (av * den - na) / (dA - av * dDen); };
-          const bool startsInside = rising ? row.aFirst >= aIn : row.aFirst <= aIn;
-          const bool endsInside = rising ? row.aLast <= aOut : row.aLast >= aOut;
-          const int steps = it.x1 - it.x0;
-          if (!startsInside) {
-            const double k = crossing(aIn);
-            if (std::isfinite(k)) xs = it.x0 + std::clamp(static_cast<int>(std::floor(k)) - 2, 0, steps);
-          }
-          if (!endsInside) {
-            const double k = crossing(aOut);
-            if (std::isfinite(k)) xe = it.x0 + std::clamp(static_cast<int>(std::ceil(k)) + 2, 0, steps);
-          }
-        }
-        blocks = true;
-      }
+      // Only the pixels that can be drawn, and of those only the blocks not
+      // hidden behind nearer panels. Both tests are conservative, so exactly
+      // the same pixels are drawn as by testing each.
+      RowRange range;
+      if (!drawableRowRange(p, wdt, hgt, den, na, nb, dDen, dA, dB, it.x0, it.x1, range)) continue;
+      const int xs = range.xs, xe = range.xe;
+      const bool blocks = range.monotone;
       // Skipped pixels still advance the incremental sums one step at a time,
       // so that every drawn pixel sees bit-for-bit the values it always did.
       auto advance = [dDen, dA, dB](int steps, double& d, double& a, double& b) {
