@@ -82,8 +82,8 @@ void FrameRenderer::ownLaneWindow(double s, bool reverse, double& sMin, double& 
   else { sMin = s - 5; sMax = s + kOwnLaneLookAhead; }
 }
 
-FrameRenderer::FrameRenderer(const SynthWorld& world, const CameraIntrinsics& k, bool reverse)
-    : m_world(world), m_k(k), m_reverse(reverse) {
+FrameRenderer::FrameRenderer(const SynthWorld& world, const CameraIntrinsics& k, bool reverse, bool testEveryPanelPixel)
+    : m_world(world), m_k(k), m_reverse(reverse), m_testEveryPanelPixel(testEveryPanelPixel) {
   const cv::Size size = k.size;
   m_radiance.create(size, CV_32FC3);
   m_depth.create(size, CV_32FC1);
@@ -447,8 +447,8 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
       // Only the pixels that can be drawn, and of those only the blocks not
       // hidden behind nearer panels. Both tests are conservative, so exactly
       // the same pixels are drawn as by testing each.
-      RowRange range;
-      if (!drawableRowRange(p, wdt, hgt, den, na, nb, dDen, dA, dB, it.x0, it.x1, range)) continue;
+      RowRange range{it.x0, it.x1, false};
+      if (!m_testEveryPanelPixel && !drawableRowRange(p, wdt, hgt, den, na, nb, dDen, dA, dB, it.x0, it.x1, range)) continue;
       const int xs = range.xs, xe = range.xe;
       const bool blocks = range.monotone;
       // Skipped pixels still advance the incremental sums one step at a time,

@@ -23,7 +23,10 @@ namespace digihead {
 /// fixed pattern). Holds scratch buffers: one renderer per worker thread.
 class FrameRenderer {
  public:
-  FrameRenderer(const SynthWorld& world, const CameraIntrinsics& k, bool reverse);
+  /// @param testEveryPanelPixel test every pixel of each panel's screen box
+  ///        instead of skipping what cannot be drawn; slower, the same image
+  ///        (tests compare the two)
+  FrameRenderer(const SynthWorld& world, const CameraIntrinsics& k, bool reverse, bool testEveryPanelPixel = false);
 
   /// @param moving    panels of moving vehicles at this frame's time
   /// @param noiseSeed seed of this frame's sensor noise
@@ -44,6 +47,7 @@ class FrameRenderer {
   const SynthWorld& m_world;
   CameraIntrinsics m_k;
   bool m_reverse;
+  bool m_testEveryPanelPixel;
   cv::Mat m_radiance;  // CV_32FC3
   cv::Mat m_depth;     // CV_32FC1, camera depth (m); +inf for sky
   cv::Mat m_panelDepth;  // CV_64FC1, depth of the nearest panel; +inf where none

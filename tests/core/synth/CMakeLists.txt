@@ -5,5 +5,6 @@ target_sources(digihead_core_tests PRIVATE
   synth_truth_test.cpp
   mip_texture_test.cpp
   scene_panel_test.cpp
+  frame_renderer_test.cpp
   synth_test_scene.cpp
 )
