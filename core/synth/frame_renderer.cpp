@@ -626,6 +626,15 @@ void FrameRenderer::finish(const VehicleFrame& f, std::uint64_t noiseSeed, cv::M
   for (int i = 0; i < 256; ++i) sigmaOf[i] = static_cast<float>(std::sqrt(1.0 + 0.045 * i) * noiseScale * 0.7071);
   bgr.create(H, W, CV_8UC3);
   const float g = static_cast<float>(gain);
+  // Plain pointers: the byte stores below may alias anything, which would make
+  // the compiler reload every table's address from the vectors for each byte.
+  const float* const lutData = lut.data();
+  const float* const noise1 = m_noise.data();
+  const float* const noise2 = m_noise2.data();
+  const float* const fixedPattern = m_fixedPattern.data();
+  const float* const vignette = m_vignette.data();
+  const float* const glareData = glareByRadius.data();
+  const std::size_t glareSize = glareByRadius.size();
   for (int y = 0; y < H; ++y) {
     const float* rad = m_radiance.ptr<float>(y);
     unsigned char* out = bgr.ptr<unsigned char>(y);
@@ -633,19 +642,19 @@ void FrameRenderer::finish(const VehicleFrame& f, std::uint64_t noiseSeed, cv::M
     for (int x = 0; x < W; ++x) {
       const std::size_t pi = static_cast<std::size_t>(y) * W + x;
       float add = 0;
-      if (!glareByRadius.empty()) {
+      if (glareSize != 0) {
         const std::size_t ri = static_cast<std::size_t>(std::sqrt((x - sx) * (x - sx) + dy2));
-        add = ri < glareByRadius.size() ? glareByRadius[ri] : 0.f;
+        add = ri < glareSize ? glareData[ri] : 0.f;
       }
-      const float v = m_vignette[pi] * g;
+      const float v = vignette[pi] * g;
       for (int k = 0; k < 3; ++k) {
         const float lin = rad[3 * x + k] * v + add * (k == 0 ? 0.9f : 1.0f);
         const int li = std::clamp(static_cast<int>(lin * 1024.f), 0, 4095);
-        const float val = lut[static_cast<std::size_t>(li)];
+        const float val = lutData[li];
         const std::size_t ni = pi * 3 + static_cast<std::size_t>(k);
         // Two tables read at random offsets (a new combination every frame) plus a fixed pattern.
-        const float noise = sigmaOf[static_cast<int>(val)] * (m_noise[(ni + o1) & mask] + m_noise2[(ni + o2) & mask]) +
-                            0.6f * m_fixedPattern[ni];
+        const float noise = sigmaOf[static_cast<int>(val)] * (noise1[(ni + o1) & mask] + noise2[(ni + o2) & mask]) +
+                            0.6f * fixedPattern[ni];
         const float q = val + noise + 0.5f;
         out[3 * x + k] = static_cast<unsigned char>(q <= 0.f ? 0 : q >= 255.f ? 255 : static_cast<int>(q));
       }
