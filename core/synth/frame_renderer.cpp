@@ -150,8 +150,10 @@ void FrameRenderer::renderSky(const VehicleFrame& f) {
         const float cc[3] = {1.05f - 0.25f * cl, 1.05f - 0.25f * cl, 1.08f - 0.25f * cl};
         mix(c, cc, cloud * 0.9f);
       }
+      double tops[SynthWorld::kFarLayers];
+      m_world.farLayerElevations(worldAz, tops);
       for (int l = 0; l < SynthWorld::kFarLayers; ++l) {
-        const double top = m_world.farLayerElevation(l, worldAz);
+        const double top = tops[l];
         if (e < top) {
           const float* col = mountain ? farCol[l] : cityCol[l];
           float shadeV = 1;

@@ -97,14 +97,17 @@ double SynthWorld::shade(double s) const {
   return std::clamp((f - 0.62) / 0.2, 0.0, 1.0);
 }
 
-double SynthWorld::farLayerElevation(int layer, double azimuth) const {
+void SynthWorld::farLayerElevations(double azimuth, double (&out)[3]) const {
+  static_assert(kFarLayers == 3);
   double x = azimuth / (2 * M_PI);
   x -= std::floor(x);
   const double f = x * kFarSteps;
   const int i = static_cast<int>(f) % kFarSteps, j = (i + 1) % kFarSteps;
   const double t = f - std::floor(f);
-  const auto& v = m_far[layer];
-  return v[static_cast<std::size_t>(i)] * (1 - t) + v[static_cast<std::size_t>(j)] * t;
+  for (int l = 0; l < kFarLayers; ++l) {
+    const auto& v = m_far[l];
+    out[l] = v[static_cast<std::size_t>(i)] * (1 - t) + v[static_cast<std::size_t>(j)] * t;
+  }
 }
 
 void SynthWorld::addPanel(const Panel& p) {

@@ -55,8 +55,9 @@ class SynthWorld {
   double forest(double s) const;
   /// Shade over the road at s: 0 open sky … 1 tunnel of trees.
   double shade(double s) const;
-  /// Elevation (radians) of far-landscape layer `layer` at world azimuth `az`.
-  double farLayerElevation(int layer, double azimuth) const;
+  /// Elevation (radians) of each far-landscape layer at world azimuth `azimuth`
+  /// (all at once: the sky asks for every layer at each pixel).
+  void farLayerElevations(double azimuth, double (&out)[3]) const;
   static constexpr int kFarLayers = 3;
 
   /// Indices of panels whose centre lies within `radius` of (x, y).
