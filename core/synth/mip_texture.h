@@ -32,10 +32,13 @@ class MipTexture {
     const int n = m_size >> level;
     const double scale = 1.0 / (1 << level);
     const double x = u * scale - 0.5, y = v * scale - 0.5;
-    const double fx = std::floor(x), fy = std::floor(y);
-    const float tx = static_cast<float>(x - fx), ty = static_cast<float>(y - fy);
+    // floor() by truncation and a correction: the same integer for any |x| < 2^63.
+    long long ix = static_cast<long long>(x), iy = static_cast<long long>(y);
+    ix -= static_cast<double>(ix) > x;
+    iy -= static_cast<double>(iy) > y;
+    const float tx = static_cast<float>(x - static_cast<double>(ix)), ty = static_cast<float>(y - static_cast<double>(iy));
     const int mask = n - 1;
-    const int x0 = static_cast<int>(static_cast<long long>(fx) & mask), y0 = static_cast<int>(static_cast<long long>(fy) & mask);
+    const int x0 = static_cast<int>(ix & mask), y0 = static_cast<int>(iy & mask);
     const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
     const float* base = m_levels[static_cast<std::size_t>(level)].data();
     const float* a = base + (static_cast<std::size_t>(y0) * n + x0) * m_channels;

@@ -53,6 +53,10 @@ TEST(MipTexture, SampleIsBilinearAndWraps) {
   EXPECT_FLOAT_EQ(v, 1.5f);  // the mean of all four
   t.sample(2.5, 0.5, 0, &v);
   EXPECT_FLOAT_EQ(v, 0.f);   // wrapped around to texel (0, 0)
+  t.sample(-0.75, 0.5, 0, &v);
+  EXPECT_FLOAT_EQ(v, 0.75f);  // negative coordinates floor down: between texels 0 and 1 of the tile to the left
+  t.sample(-1.5, -0.5, 0, &v);
+  EXPECT_FLOAT_EQ(v, 2.f);   // exactly on texel (0, 1) of the tile up and to the left
   t.sample(0.5, 0.5, 1, &v);
   EXPECT_FLOAT_EQ(v, 1.5f);  // level 1 is the box-filtered mean
 }
