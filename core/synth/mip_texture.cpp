@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -15,9 +16,10 @@ MipTexture::MipTexture(int size, int channels, std::vector<float> data, double t
   const auto range = std::minmax_element(data.begin(), data.end());
   m_min = *range.first;
   m_max = *range.second;
-  m_levels.push_back(std::move(data));
+  std::vector<std::vector<float>> levels;
+  levels.push_back(std::move(data));
   for (int n = size / 2; n >= 1; n /= 2) {
-    const std::vector<float>& src = m_levels.back();
+    const std::vector<float>& src = levels.back();
     std::vector<float> dst(static_cast<std::size_t>(n) * n * channels);
     const int m = n * 2;
     for (int y = 0; y < n; ++y)
@@ -27,13 +29,20 @@ MipTexture::MipTexture(int size, int channels, std::vector<float> data, double t
           dst[(static_cast<std::size_t>(y) * n + x) * channels + k] =
               0.25f * (at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) + at(2 * y + 1, 2 * x + 1));
         }
-    m_levels.push_back(std::move(dst));
+    levels.push_back(std::move(dst));
+  }
+  m_levelCount = static_cast<int>(levels.size());
+  if (m_levelCount > kMaxLevels) throw std::invalid_argument("MipTexture: too large");
+  for (std::size_t level = 0; level < levels.size(); ++level) {
+    m_offset[level] = m_data.size();
+    m_scale[level] = std::ldexp(1.0, -static_cast<int>(level));
+    m_data.insert(m_data.end(), levels[level].begin(), levels[level].end());
   }
   // Positive doubles order like their bit patterns, so each step is found by
   // bisection over the integers: the exact first value levelByFormula() maps
   // to that level (or above).
-  m_levelStart.assign(m_levels.size(), 0.0);
-  for (std::size_t level = 1; level < m_levels.size(); ++level) {
+  m_levelStart.assign(levels.size(), 0.0);
+  for (std::size_t level = 1; level < levels.size(); ++level) {
     std::uint64_t lo = 0, hi = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::infinity());
     while (hi - lo > 1) {
       const std::uint64_t mid = lo + (hi - lo) / 2;

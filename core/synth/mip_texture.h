@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -18,7 +19,7 @@ class MipTexture {
 
   int size() const { return m_size; }
   int channels() const { return m_channels; }
-  int levels() const { return static_cast<int>(m_levels.size()); }
+  int levels() const { return m_levelCount; }
   /// Metres (or radians, for sky textures) per level-0 texel.
   double texel() const { return m_texel; }
   /// Smallest and largest value of level 0, over all channels: every lookup
@@ -30,7 +31,7 @@ class MipTexture {
   void sample(double u, double v, int level, float* out) const {
     level = std::clamp(level, 0, levels() - 1);
     const int n = m_size >> level;
-    const double scale = 1.0 / (1 << level);
+    const double scale = m_scale[static_cast<std::size_t>(level)];  // 2^-level, exactly
     const double x = u * scale - 0.5, y = v * scale - 0.5;
     // floor() by truncation and a correction: the same integer for any |x| < 2^63.
     long long ix = static_cast<long long>(x), iy = static_cast<long long>(y);
@@ -40,7 +41,7 @@ class MipTexture {
     const int mask = n - 1;
     const int x0 = static_cast<int>(ix & mask), y0 = static_cast<int>(iy & mask);
     const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
-    const float* base = m_levels[static_cast<std::size_t>(level)].data();
+    const float* base = m_data.data() + m_offset[static_cast<std::size_t>(level)];
     const float* a = base + (static_cast<std::size_t>(y0) * n + x0) * m_channels;
     const float* b = base + (static_cast<std::size_t>(y0) * n + x1) * m_channels;
     const float* c = base + (static_cast<std::size_t>(y1) * n + x0) * m_channels;
@@ -69,7 +70,13 @@ class MipTexture {
   int m_size = 0, m_channels = 0;
   double m_texel = 1;
   float m_min = 0, m_max = 0;
-  std::vector<std::vector<float>> m_levels;
+  // All levels in one buffer, level 0 first; per level its start and 2^-level.
+  // (Fixed tables, not a vector per level: a lookup is on every pixel's path.)
+  static constexpr int kMaxLevels = 32;
+  int m_levelCount = 0;
+  std::vector<float> m_data;
+  std::array<std::size_t, kMaxLevels> m_offset{};
+  std::array<double, kMaxLevels> m_scale{};
   std::vector<double> m_levelStart;  // smallest footprint of each level by levelByFormula()
 };
 
