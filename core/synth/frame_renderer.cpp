@@ -1,6 +1,7 @@
 #include "synth/frame_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -626,6 +627,9 @@ void FrameRenderer::finish(const VehicleFrame& f, std::uint64_t noiseSeed, cv::M
   }
   float sigmaOf[256];
   for (int i = 0; i < 256; ++i) sigmaOf[i] = static_cast<float>(std::sqrt(1.0 + 0.045 * i) * noiseScale * 0.7071);
+  // Sigma straight from the radiance index, beside the tone curve rather than after it.
+  std::array<float, 4096> sigmaByIndex;
+  for (std::size_t i = 0; i < sigmaByIndex.size(); ++i) sigmaByIndex[i] = sigmaOf[static_cast<int>(lut[i])];
   bgr.create(H, W, CV_8UC3);
   const float g = static_cast<float>(gain);
   // Plain pointers: the byte stores below may alias anything, which would make
@@ -655,10 +659,10 @@ void FrameRenderer::finish(const VehicleFrame& f, std::uint64_t noiseSeed, cv::M
         const float val = lutData[li];
         const std::size_t ni = pi * 3 + static_cast<std::size_t>(k);
         // Two tables read at random offsets (a new combination every frame) plus a fixed pattern.
-        const float noise = sigmaOf[static_cast<int>(val)] * (noise1[(ni + o1) & mask] + noise2[(ni + o2) & mask]) +
+        const float noise = sigmaByIndex[static_cast<std::size_t>(li)] * (noise1[(ni + o1) & mask] + noise2[(ni + o2) & mask]) +
                             0.6f * fixedPattern[ni];
         const float q = val + noise + 0.5f;
-        out[3 * x + k] = static_cast<unsigned char>(q <= 0.f ? 0 : q >= 255.f ? 255 : static_cast<int>(q));
+        out[3 * x + k] = static_cast<unsigned char>(static_cast<int>(std::min(std::max(q, 0.f), 255.f)));
       }
     }
   }
