@@ -27,6 +27,7 @@ inline float coverage(double halfWidth, double dist, double footprint) {
   if (inside > f) return 1.f;
   return static_cast<float>(std::clamp(inside / f + 0.5, 0.0, 1.0));
 }
+
 // The pixels [xs, xe] of a panel's row that can be drawn. `monotone`: a, b
 // and the ray parameter are monotone along it (the denominator keeps its
 // sign), so block-wise depth bounds are valid too.
