@@ -15,3 +15,12 @@ target_sources(digihead_core PRIVATE
   truth_movement.cpp
   vehicle_trajectory.cpp
 )
+
+# The renderer's per-pixel sqrt and friends never need errno; without this
+# flag GCC keeps a check and a library call beside each one (+1–5 %). It
+# changes no computed value. (Source properties live in the directory that
+# defines the target, hence TARGET_DIRECTORY.)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(frame_renderer.cpp scene_panel.cpp mip_texture.cpp synth_world.cpp
+    TARGET_DIRECTORY digihead_core PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+endif()
