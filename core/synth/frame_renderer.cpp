@@ -36,10 +36,10 @@ struct RowRange { int xs, xe; bool monotone; };
 // A row of a panel's screen box runs x = x0 … x1 with a = na/den, b = nb/den,
 // each of na, nb, den growing by dA, dB, dDen a pixel. Where den keeps its
 // sign, a and b are monotone, so the row's a-range where the outline can be
-// solid (panelCoverableSpan over its b-range) is one x-interval, found in
+// solid (PanelOutline::coverableSpan over its b-range) is one x-interval, found in
 // closed form and widened by two pixels. False: nothing in the row is drawn.
-bool drawableRowRange(const Panel& p, double wdt, double hgt, double den, double na, double nb, double dDen, double dA,
-                      double dB, int x0, int x1, RowRange& r) {
+bool drawableRowRange(const PanelOutline& outline, double den, double na, double nb, double dDen, double dA, double dB,
+                      int x0, int x1, RowRange& r) {
   r = {x0, x1, false};
   const int steps = x1 - x0;
   const double den1 = den + steps * dDen;
@@ -49,7 +49,7 @@ bool drawableRowRange(const Panel& p, double wdt, double hgt, double den, double
   if (!std::isfinite(aMin) || !std::isfinite(aMax) || !std::isfinite(bMin) || !std::isfinite(bMax)) return true;
   if (bMax < -1e-7 || bMin > 1 + 1e-7) return false;
   double aLo, aHi;
-  if (!panelCoverableSpan(p, std::max(0.0, bMin - 1e-7), std::min(1.0, bMax + 1e-7), wdt, hgt, aLo, aHi)) return false;
+  if (!outline.coverableSpan(std::max(0.0, bMin - 1e-7), std::min(1.0, bMax + 1e-7), aLo, aHi)) return false;
   if (aMax < aLo - 1e-7 || aMin > aHi + 1e-7) return false;
   if (aMax - aMin > 1e-6) {
     // a enters [aLo, aHi] at one crossing and leaves at the other.
@@ -452,7 +452,7 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
       // hidden behind nearer panels. Both tests are conservative, so exactly
       // the same pixels are drawn as by testing each.
       RowRange range{it.x0, it.x1, false};
-      if (!m_testEveryPanelPixel && !drawableRowRange(p, wdt, hgt, den, na, nb, dDen, dA, dB, it.x0, it.x1, range)) continue;
+      if (!m_testEveryPanelPixel && !drawableRowRange(outline, den, na, nb, dDen, dA, dB, it.x0, it.x1, range)) continue;
       const int xs = range.xs, xe = range.xe;
       const bool blocks = range.monotone;
       // Skipped pixels still advance the incremental sums one step at a time,

@@ -15,31 +15,28 @@ bool panelCovers(const Panel& p, const TextureBank& t, double a, double b, doubl
   return PanelOutline(p, t, w, h).covers(a, b);
 }
 
-bool panelCoverableSpan(const Panel& p, double bMin, double bMax, double w, double h, double& aLo, double& aHi) {
+bool PanelOutline::coverableSpan(double bMin, double bMax, double& aLo, double& aHi) const {
   aLo = 0;
   aHi = 1;
   if (bMax < bMin) return false;
-  const bool tree = p.material == PanelMaterial::Tree, conifer = p.material == PanelMaterial::Conifer;
-  if ((!tree && !conifer) || w <= 0 || h <= 0) return true;
-  const double trunkTop = p.param * h;
-  if (!(h - trunkTop > 0)) return true;  // degenerate crown: no bound
+  const bool tree = m_p.material == PanelMaterial::Tree, conifer = m_p.material == PanelMaterial::Conifer;
+  if ((!tree && !conifer) || m_w <= 0 || m_h <= 0) return true;
+  if (!(m_h - m_trunkTop > 0)) return true;  // degenerate crown: no bound
   // Heights widened by far more than rounding, so the bound stays conservative.
-  const double y0 = bMin * h - 1e-6 * h, y1 = bMax * h + 1e-6 * h;
+  const double y0 = bMin * m_h - 1e-6 * m_h, y1 = bMax * m_h + 1e-6 * m_h;
   double half = -1;  // half-width of the coverable a-range around 0.5
-  const double trunkHalf = (0.015 * w + 0.1) / w;
-  if (y0 < trunkTop + (tree ? 0.3 : 0.2) * (h - trunkTop)) half = trunkHalf;
-  if (tree && y1 >= 0.8 * trunkTop) {
-    // Crown ellipse: ((x − w/2)/(w/2))² + ((y − cy)/ry)² ≤ 1.3 where anything is drawn.
-    const double cy = 0.5 * (h + trunkTop), ry = 0.5 * (h - trunkTop) * 1.05;
-    const double lo = std::max(y0, 0.8 * trunkTop);
-    const double dy = (cy >= lo && cy <= y1) ? 0.0 : std::min(std::abs(lo - cy), std::abs(y1 - cy)) / ry;
-    if (dy * dy <= 1.3) half = std::max(half, 0.5 * std::sqrt(1.3 - dy * dy));
+  if (y0 < m_trunkSolidTop) half = m_trunkHalf / m_w;
+  if (tree && y1 >= m_crownBottom) {
+    // Crown ellipse: (2(a − ½))² + ((y − cy)/ry)² ≤ kCrownReach where anything is drawn.
+    const double lo = std::max(y0, m_crownBottom);
+    const double dy = (m_cy >= lo && m_cy <= y1) ? 0.0 : std::min(std::abs(lo - m_cy), std::abs(y1 - m_cy)) / m_ry;
+    if (dy * dy <= kCrownReach) half = std::max(half, 0.5 * std::sqrt(kCrownReach - dy * dy));
   }
-  if (conifer && y1 >= trunkTop) {
-    // Cone: |x − w/2| ≤ 1.25 · half(y), widest at the lowest height of the band.
-    const double lo = std::max(y0, trunkTop);
-    const double coneHalf = 0.5 * w * (1 - (lo - trunkTop) / (h - trunkTop));
-    if (coneHalf >= 0) half = std::max(half, 1.25 * coneHalf / w);
+  if (conifer && y1 >= m_trunkTop) {
+    // Cone: |x − w/2| ≤ kConeReach · half(y), widest at the lowest height of the band.
+    const double lo = std::max(y0, m_trunkTop);
+    const double coneHalf = 0.5 * m_w * (1 - (lo - m_trunkTop) / (m_h - m_trunkTop));
+    if (coneHalf >= 0) half = std::max(half, kConeReach * coneHalf / m_w);
   }
   if (half < 0) return false;
   half = half * (1 + 1e-9) + 1e-9;

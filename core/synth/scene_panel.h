@@ -36,6 +36,11 @@ class PanelOutline {
   PanelOutline(const Panel& p, const TextureBank& textures, double width, double height);
   /// Whether local point (a, b) ∈ [0,1]² (a along u, b along v) is solid.
   bool covers(double a, double b) const;
+  /// A conservative bound on covers() over a band of heights: for every b in
+  /// [bMin, bMax] ⊆ [0, 1], covers(a, b) is false for every a outside
+  /// [aLo, aHi]. False when nothing in the band is solid. The renderer uses it
+  /// to skip the empty parts of a tree's rectangle; it never changes what is drawn.
+  bool coverableSpan(double bMin, double bMax, double& aLo, double& aHi) const;
 
  private:
   const Panel& m_p;
@@ -43,6 +48,8 @@ class PanelOutline {
   double m_w, m_h, m_off;
   double m_trunkHalf, m_trunkTop, m_trunkSolidTop, m_crownBottom, m_cy, m_ry, m_rx;
   double m_alphaSureInside, m_alphaSureOutside;  // thresholds beyond which the alpha lookup cannot matter
+  static constexpr double kCrownReach = 1.3;  // a crown's ellipse measure beyond which nothing is drawn
+  static constexpr double kConeReach = 1.25;  // a cone's reach beyond its nominal half-width
 };
 
 /// Whether local point (a, b) ∈ [0,1]² of the panel (a along u, b along v)
@@ -50,13 +57,6 @@ class PanelOutline {
 bool panelCovers(const Panel& p, const TextureBank& textures, double a, double b);
 /// Same, with the panel's width |u| and height |v| (metres) already known.
 bool panelCovers(const Panel& p, const TextureBank& textures, double a, double b, double width, double height);
-
-/// A conservative bound on panelCovers() over a band of heights: for every
-/// b in [bMin, bMax] ⊆ [0, 1], panelCovers(p, …, a, b, …) is false for every
-/// a outside [aLo, aHi]. Returns false when no a is covered in the band. The
-/// renderer uses it to skip the empty parts of a tree's rectangle without
-/// testing each pixel; it never changes what is drawn.
-bool panelCoverableSpan(const Panel& p, double bMin, double bMax, double width, double height, double& aLo, double& aHi);
 
 inline PanelOutline::PanelOutline(const Panel& p, const TextureBank& t, double w, double h)
     : m_p(p),
@@ -87,7 +87,7 @@ inline bool PanelOutline::covers(double a, double b) const {
       if (std::abs(x - 0.5 * w) < m_trunkHalf && y < m_trunkSolidTop) return true;
       if (y < m_crownBottom) return false;
       const double e = ((x - 0.5 * w) / m_rx) * ((x - 0.5 * w) / m_rx) + ((y - m_cy) / m_ry) * ((y - m_cy) / m_ry);
-      if (e > 1.3) return false;
+      if (e > kCrownReach) return false;
       // Deep inside or far out the leaf density cannot change the answer: skip the lookup.
       if (e < m_alphaSureInside) return true;
       if (e >= m_alphaSureOutside) return false;
@@ -99,7 +99,7 @@ inline bool PanelOutline::covers(double a, double b) const {
       if (y < m_trunkTop) return false;
       const double half = 0.5 * w * (1 - (y - m_trunkTop) / (h - m_trunkTop));
       const double dx = std::abs(x - 0.5 * w);
-      if (dx > 1.25 * half) return false;
+      if (dx > kConeReach * half) return false;
       if (dx < half * m_alphaSureInside) return true;
       if (dx >= half * m_alphaSureOutside) return false;
       m_alpha.sample(x / m_alpha.texel() + m_off, y / m_alpha.texel() + m_off, 0, s);

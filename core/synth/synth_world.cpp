@@ -97,8 +97,7 @@ double SynthWorld::shade(double s) const {
   return std::clamp((f - 0.62) / 0.2, 0.0, 1.0);
 }
 
-void SynthWorld::farLayerElevations(double azimuth, double (&out)[3]) const {
-  static_assert(kFarLayers == 3);
+void SynthWorld::farLayerElevations(double azimuth, double (&out)[kFarLayers]) const {
   double x = azimuth / (2 * M_PI);
   x -= std::floor(x);
   const double f = x * kFarSteps;

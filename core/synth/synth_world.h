@@ -57,8 +57,8 @@ class SynthWorld {
   double shade(double s) const;
   /// Elevation (radians) of each far-landscape layer at world azimuth `azimuth`
   /// (all at once: the sky asks for every layer at each pixel).
-  void farLayerElevations(double azimuth, double (&out)[3]) const;
   static constexpr int kFarLayers = 3;
+  void farLayerElevations(double azimuth, double (&out)[kFarLayers]) const;
 
   /// Indices of panels whose centre lies within `radius` of (x, y).
   void panelsNear(double x, double y, double radius, std::vector<std::uint32_t>& out) const;
