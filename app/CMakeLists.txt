@@ -4,6 +4,7 @@ add_executable(digihead-cli
   cli/appearance_forest_options.cpp
   cli/command_info.cpp
   cli/command_train_accel.cpp
+  cli/command_calibrate_movement.cpp
   cli/command_build_grids.cpp
   cli/command_annotate.cpp
   cli/command_sweep.cpp

@@ -16,6 +16,7 @@
 #include "drive/unreadable_frames.h"
 #include "interrupt_guard.h"
 #include "drive/number_format.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
 #include "movement/movement_classifier.h"
@@ -97,16 +98,19 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
 
 void addDetectCommand(CLI::App& app) {
   struct Options {
-    std::string drive, method = "klt", out, range, model;
+    std::string drive, method = "klt", out, range, model, calibration;
     int lag = 0, workers = 0;
     bool json = false, bench = false, strict = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("detect", "Detect the movement of every frame visually (thesis 4.6)");
   cmd->add_option("DRIVE", opt->drive, "Drive folder")->required();
-  cmd->add_option("--method", opt->method, "Detector: thesis, klt, accel-lsq, accel-tree or fused")
-      ->check(CLI::IsMember({"thesis", "klt", "accel-lsq", "accel-tree", "fused"}));
+  cmd->add_option("--method", opt->method, "Detector: thesis, klt, klt-cal, thesis-cal, accel-lsq, accel-tree or fused")
+      ->check(CLI::IsMember({"thesis", "klt", "klt-cal", "thesis-cal", "accel-lsq", "accel-tree", "fused"}));
   cmd->add_option("--model", opt->model, "Accelerometer model (train-accel) for accel-lsq, accel-tree and fused");
+  cmd->add_option("--calibration", opt->calibration,
+                  "Movement calibration (calibrate-movement) for klt-cal/thesis-cal; without it they are calibrated "
+                  "on the drive's own hand movement dots (docs/movement.md)");
   cmd->add_option("--out", opt->out, "Write the detection CSV here (docs/formats.md) instead of to stdout");
   cmd->add_option("--range", opt->range, "Frames A:B (inclusive; A: or :B leave an end open)");
   cmd->add_option("--lag", opt->lag, "Frames between the pair (default: the drive's movement_lag)");
@@ -138,6 +142,8 @@ void addDetectCommand(CLI::App& app) {
     o.workers = opt->workers;
     o.unreadable = &unreadable;
     if (opt->bench) {
+      if (isCalibratedMethod(opt->method) || isAccelMethod(opt->method))
+        throw std::invalid_argument("--bench measures the visual detectors (thesis, klt), not " + opt->method);
       runBenchmark(drive, opt->method, o, parseRange(opt->range), opt->json);
       return;
     }
@@ -145,9 +151,13 @@ void addDetectCommand(CLI::App& app) {
     job.stop = interrupt.token();
     AccelMethodOptions accel = accelMethodOptions(opt->model);
     accel.visual = o;
-    const auto estimates = isAccelMethod(opt->method)
-                               ? accelMethodEstimates(drive, opt->method, parseRange(opt->range), accel, job)
-                               : detectDriveMovement(drive, opt->method, o, parseRange(opt->range), job);
+    CalibratedMethodOptions calibrated;
+    if (!opt->calibration.empty()) calibrated.calibration = MovementCalibration::load(opt->calibration);
+    calibrated.detection = o;
+    const FrameRange range = parseRange(opt->range);
+    const auto estimates = isAccelMethod(opt->method)        ? accelMethodEstimates(drive, opt->method, range, accel, job)
+                           : isCalibratedMethod(opt->method) ? calibratedMethodEstimates(drive, opt->method, range, calibrated, job)
+                                                             : detectDriveMovement(drive, opt->method, o, range, job);
     if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
     const int width = drive.openFrames()->frameSize().width;
     const MovementClassifier classifier;

@@ -9,6 +9,7 @@
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
 #include "eval/movement_evaluation.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 #include "movement/movement_detector.h"
 
@@ -19,12 +20,13 @@ namespace {
 // The estimates of `method` on the gold frames of `drive`. The one place a
 // method name becomes estimates: accelerometer and fused methods join here.
 std::vector<MovementEstimate> estimatesFor(const Drive& drive, const std::string& method, const std::vector<int>& frames,
-                                           const AccelMethodOptions& accel) {
+                                           const AccelMethodOptions& accel, const CalibratedMethodOptions& calibrated) {
   if (isAccelMethod(method)) return accelMethodEstimates(drive, method, frames, accel, JobControl{});
+  if (isCalibratedMethod(method)) return calibratedMethodEstimates(drive, method, frames, calibrated, JobControl{});
   const auto visual = movementDetectorNames();
   if (std::find(visual.begin(), visual.end(), method) != visual.end())
     return detectDriveMovement(drive, method, DriveDetectionOptions{}, frames, JobControl{});
-  throw std::invalid_argument("unknown movement method '" + method + "' (known: thesis, klt, accel-lsq, accel-tree, accel-lsq-train, accel-tree-train, fused)");
+  throw std::invalid_argument("unknown movement method '" + method + "' (known: thesis, klt, thesis-cal, klt-cal, accel-lsq, accel-tree, accel-lsq-train, accel-tree-train, fused)");
 }
 
 }  // namespace
@@ -34,7 +36,7 @@ void addEvaluateMovementCommand(CLI::App& app) {
     std::vector<std::string> drives;
     std::vector<std::string> methods{"thesis", "klt"};
     std::string gold = "auto";
-    std::string model;
+    std::string model, calibration;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -48,9 +50,14 @@ void addEvaluateMovementCommand(CLI::App& app) {
   cmd->add_option("--model", opt->model,
                   "Accelerometer model (train-accel) for accel-lsq/accel-tree/fused; without it they are cross-validated "
                   "per drive (docs/accelerometer.md)");
+  cmd->add_option("--calibration", opt->calibration,
+                  "Movement calibration (calibrate-movement) for klt-cal/thesis-cal; without it they are calibrated on "
+                  "each drive's hand movement dots, cross-validated (docs/movement.md)");
   cmd->callback([opt] {
     std::vector<DriveMethodEstimates> drives;
     const AccelMethodOptions accel = accelMethodOptions(opt->model, opt->gold);
+    CalibratedMethodOptions calibrated;
+    if (!opt->calibration.empty()) calibrated.calibration = MovementCalibration::load(opt->calibration);
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
       const cv::Size size = drive.openFrames()->frameSize();
@@ -65,7 +72,7 @@ void addEvaluateMovementCommand(CLI::App& app) {
       d.gold = goldFromDots(store.readMovement(size), size);
       std::vector<int> frames;
       for (const auto& g : d.gold) frames.push_back(g.frame);
-      for (const auto& m : opt->methods) d.byMethod[m] = estimatesFor(drive, m, frames, accel);
+      for (const auto& m : opt->methods) d.byMethod[m] = estimatesFor(drive, m, frames, accel, calibrated);
       drives.push_back(std::move(d));
     }
     const MovementEvaluation ev = evaluateMovement(drives, opt->methods);

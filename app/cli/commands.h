@@ -18,6 +18,7 @@ void addSynthCommand(CLI::App& app);
 void addDetectCommand(CLI::App& app);
 void addEvaluateMovementCommand(CLI::App& app);
 void addTrainAccelCommand(CLI::App& app);
+void addCalibrateMovementCommand(CLI::App& app);
 void addEvaluateFusionCommand(CLI::App& app);
 void addRecordCommand(CLI::App& app);
 void addImportCommand(CLI::App& app);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   digihead::cli::addDetectCommand(app);
   digihead::cli::addEvaluateMovementCommand(app);
   digihead::cli::addTrainAccelCommand(app);
+  digihead::cli::addCalibrateMovementCommand(app);
   digihead::cli::addEvaluateFusionCommand(app);
   digihead::cli::addRecordCommand(app);
   digihead::cli::addImportCommand(app);

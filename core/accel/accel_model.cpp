@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "drive/json_file.h"
 #include "drive/atomic_file.h"
 
 namespace digihead {
@@ -152,12 +153,7 @@ nlohmann::json AccelModel::toJson() const {
 
 AccelModel AccelModel::fromJson(const nlohmann::json& j, const std::string& name) {
   const auto fail = [&](const std::string& key, const std::string& what) { return InputError(name, "key '" + key + "'", what); };
-  if (!j.is_object() || j.value("format", "") != std::string(kFormatName))
-    throw fail("format", std::string("not an accelerometer model (expected \"") + kFormatName + "\")");
-  if (!j.contains("version") || !j["version"].is_number_integer()) throw fail("version", "missing or not an integer");
-  if (j["version"].get<int>() > kFormatVersion || j["version"].get<int>() < 1)
-    throw fail("version", "version " + std::to_string(j["version"].get<int>()) + " is not supported (this build reads 1 … " +
-                              std::to_string(kFormatVersion) + ")");
+  requireFormatAndVersion(j, name, kFormatName, kFormatVersion, "an accelerometer model");
   AccelModel m;
   try {
     m.m_o.learner = accelLearnerFromName(j.at("learner").get<std::string>());
@@ -202,18 +198,7 @@ AccelModel AccelModel::fromJson(const nlohmann::json& j, const std::string& name
 void AccelModel::save(const std::filesystem::path& path) const { writeFileAtomically(path, toJson().dump(1) + "\n"); }
 
 AccelModel AccelModel::load(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "", "cannot open the accelerometer model");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string(), "byte " + std::to_string(e.byte), std::string("not valid JSON: ") + e.what());
-  } catch (const nlohmann::json::exception& e) {
-    // The parser also throws out_of_range, e.g. for a number like 1e999.
-    throw InputError(path.string(), "", std::string("not valid JSON: ") + e.what());
-  }
-  return fromJson(j, path.string());
+  return fromJson(readJsonFile(path, "accelerometer model"), path.string());
 }
 
 std::vector<int> assignFolds(std::size_t rows, const CrossValidationOptions& o) {

@@ -4,6 +4,7 @@ target_sources(digihead_core PRIVATE
   atomic_file.cpp
   csv_table.cpp
   drive.cpp
+  json_file.cpp
   drive_lock.cpp
   drive_summary.cpp
   frame_cache.cpp

@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "drive/atomic_file.h"
+#include "drive/json_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -27,19 +28,7 @@ Drive Drive::open(const fs::path& dir) {
   }
   std::stringstream ss;
   ss << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
-    // e.byte is the offset where parsing stopped; turn it into a line for humans.
-    const std::string text = ss.str();
-    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
-    throw InputError(file, "line " + std::to_string(line), std::string("not valid JSON: ") + e.what());
-  } catch (const json::exception& e) {
-    // The parser also throws out_of_range, e.g. for a number like 1e999.
-    throw InputError(file, "", std::string("not valid JSON: ") + e.what());
-  }
+  json j = parseJsonText(ss.str(), file);
   if (!j.is_object()) throw InputError(file, "", "top level must be a JSON object");
 
   auto requireKey = [&](const char* key) -> const json& {

@@ -7,6 +7,8 @@ target_sources(digihead_core PRIVATE
   ground_plane_depth.cpp
   klt_detector.cpp
   detection_file.cpp
+  movement_calibration.cpp
+  calibrated_drive_movement.cpp
   drive_movement_detection.cpp
   annotation_schedule.cpp
 )

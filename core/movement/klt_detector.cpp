@@ -223,11 +223,18 @@ void fitPoseLocally(const std::vector<cv::Vec3d>& x1, const std::vector<cv::Vec3
   pose(p, rotation, translation);
 }
 
-// Steps 5 and 6 of the class comment: the centre's shift (work px, x and y)
-// from the relative pose of the two frames and the tracks' depths near the
-// centre, or nothing when the pose is not trustworthy. `consensus` is step
-// 4's horizontal estimate; f the focal length and c the centre, work px.
-std::optional<cv::Point2d> poseCentreShift(const std::vector<Track>& tracks, double f, cv::Point2d c, double consensus) {
+// What steps 5 and 6 give: the centre's shift (work px, x and y) and the
+// horizontal part of it the rotation alone explains.
+struct PoseShift {
+  cv::Point2d shift;
+  double rotationX = 0;
+};
+
+// Steps 5 and 6 of the class comment: the centre's shift from the relative
+// pose of the two frames and the tracks' depths near the centre, or nothing
+// when the pose is not trustworthy. `consensus` is step 4's horizontal
+// estimate; f the focal length and c the centre, work px.
+std::optional<PoseShift> poseCentreShift(const std::vector<Track>& tracks, double f, cv::Point2d c, double consensus) {
   if (static_cast<int>(tracks.size()) < KltDetector::kMinPoseInliers) return std::nullopt;
   // Normalised coordinates (pinhole: (p − c)/f, 1).
   std::vector<cv::Vec3d> x1(tracks.size()), x2(tracks.size());
@@ -277,8 +284,9 @@ std::optional<cv::Point2d> poseCentreShift(const std::vector<Track>& tracks, dou
   if (const auto ground = groundPlaneInverseDepth(samples)) rho = *ground;
   const cv::Vec3d p = axis + rho * t;
   // A parallax beyond kMaxParallaxPx comes from a poorly fixed t, not from the scene.
-  if (p[2] <= 1e-6 || std::abs(f * p[0] / p[2] - rotationOnly.x) > KltDetector::kMaxParallaxPx) return rotationOnly;
-  return cv::Point2d(f * p[0] / p[2], f * p[1] / p[2]);
+  if (p[2] <= 1e-6 || std::abs(f * p[0] / p[2] - rotationOnly.x) > KltDetector::kMaxParallaxPx)
+    return PoseShift{rotationOnly, rotationOnly.x};
+  return PoseShift{{f * p[0] / p[2], f * p[1] / p[2]}, rotationOnly.x};
 }
 
 }  // namespace
@@ -442,8 +450,9 @@ MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, cons
   if (inCount < kMinInliers) e.flags |= kTooFewPoints;
   if (f > 0)
     if (const auto pose = poseCentreShift(tracks, f, {cx, (work.height - 1) / 2.0}, s)) {
-      s = pose->x;
-      dy = pose->y;
+      s = pose->shift.x;
+      dy = pose->shift.y;
+      e.rotationShiftX = pose->rotationX * scale;
     }
   e.shiftX = s * scale;
   e.shiftY = dy * scale;

@@ -30,6 +30,11 @@ struct MovementEstimate {
   int inliers = 0;         ///< vectors kept by outlier rejection
   double confidence = 0;   ///< 0 (none) … 1 (certain)
   unsigned flags = kMovementOk;
+  /// The part of shiftX the camera's rotation alone explains (the rest is the
+  /// parallax of the centre's own scene point), where the detector separates
+  /// them (`klt` with a fitted pose); NaN otherwise. MovementCalibration
+  /// scales the two parts separately.
+  double rotationShiftX = std::numeric_limits<double>::quiet_NaN();
 
   bool valid() const { return shiftX == shiftX && !(flags & kNoEstimate); }
 };

@@ -9,4 +9,5 @@ target_sources(digihead_core_tests PRIVATE
   annotation_schedule_test.cpp
   movement_evaluation_test.cpp
   cli_movement_test.cpp
+  movement_calibration_test.cpp
 )

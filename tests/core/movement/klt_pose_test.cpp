@@ -159,3 +159,21 @@ TEST(KltPose, CentreOnTheRoadWhoseNearPartIsUntracked) {
     EXPECT_NEAR(e.shiftX, b.truth, 0.5) << "yaw " << yaw << ", rotation alone " << b.rotationOnly;
   }
 }
+
+// The estimate says how much of its shift is the rotation's (what
+// MovementCalibration scales apart from the parallax); without a pose there
+// is no such part.
+TEST(KltPose, ReportsTheRotationPartOfItsShift) {
+  const BendScene s;
+  const Bend b = bend(s, 3.0, 1.5);
+  const cv::Mat earlier = test::texturedCanvas(s.size, 7);
+  const cv::Mat later = s.later(earlier, b.ground, b.infinity, s.horizonRow());
+  const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
+  ASSERT_TRUE(e.valid());
+  ASSERT_GT(std::abs(b.truth - b.rotationOnly), 2.0);
+  EXPECT_NEAR(e.rotationShiftX, b.rotationOnly, 0.5);
+  EXPECT_NEAR(e.shiftX - e.rotationShiftX, b.truth - b.rotationOnly, 1.0);
+  const MovementEstimate noPose = createMovementDetector("klt", MovementDetectorOptions{})->estimate(earlier, later);
+  ASSERT_TRUE(noPose.valid());
+  EXPECT_TRUE(std::isnan(noPose.rotationShiftX));
+}

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "accel/accel_model.h"
+#include "common/progress.h"
+#include "drive/drive.h"
+#include "movement/drive_movement_detection.h"
+#include "movement/movement_calibration.h"
+
+namespace digihead {
+
+/// The calibrated visual methods: "<detector>-cal" (klt-cal, thesis-cal), the
+/// detector's estimates through a MovementCalibration.
+bool isCalibratedMethod(const std::string& method);
+std::vector<std::string> calibratedMethodNames();
+/// "klt-cal" → "klt". @throws std::invalid_argument if `method` is not one
+std::string baseDetectorOf(const std::string& method);
+
+struct CalibratedMethodOptions {
+  /// A calibration to apply (MovementCalibration::load); without one it is
+  /// fitted on the drive's own hand movement dots (annotations/), see below.
+  std::optional<MovementCalibration> calibration;
+  MovementCalibration::Options fit;
+  CrossValidationOptions cv;       ///< folds over the dots when fitting on the drive itself
+  DriveDetectionOptions detection; ///< how the base detector runs
+};
+
+/// Estimates of a calibrated method for `frames` of `drive`, following `frames`.
+/// With a calibration: the base detector's estimates, calibrated. Without:
+/// the gains are fitted on the drive's hand movement dots; a frame that is one
+/// of those dots gets the gains fitted on the other folds (10-fold
+/// cross-validation, so no frame is scored with gains fitted on itself), any
+/// other frame the gains fitted on all dots.
+/// @throws std::invalid_argument for an unknown method; InputError when there
+///         is no calibration and the drive has no annotations/movement.csv
+std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, const std::string& method,
+                                                        const std::vector<int>& frames, const CalibratedMethodOptions& o,
+                                                        const JobControl& job);
+
+/// Same for the present frames of `range` (the `detect` command's frames).
+std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, const std::string& method,
+                                                        const FrameRange& range, const CalibratedMethodOptions& o,
+                                                        const JobControl& job);
+
+/// Fits one calibration of `detector` on the hand dots of all `drives`
+/// together (what `calibrate-movement` writes).
+/// @throws InputError for a drive without annotations/movement.csv
+MovementCalibration fitMovementCalibration(const std::vector<Drive>& drives, const std::string& detector,
+                                           const CalibratedMethodOptions& o, const JobControl& job);
+
+}  // namespace digihead
