@@ -154,6 +154,7 @@ void addDetectCommand(CLI::App& app) {
     CalibratedMethodOptions calibrated;
     if (!opt->calibration.empty()) calibrated.calibration = MovementCalibration::load(opt->calibration);
     calibrated.detection = o;
+    accel.visualCalibration = calibrated.calibration;
     const FrameRange range = parseRange(opt->range);
     const auto estimates = isAccelMethod(opt->method)        ? accelMethodEstimates(drive, opt->method, range, accel, job)
                            : isCalibratedMethod(opt->method) ? calibratedMethodEstimates(drive, opt->method, range, calibrated, job)

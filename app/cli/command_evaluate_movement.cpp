@@ -55,9 +55,10 @@ void addEvaluateMovementCommand(CLI::App& app) {
                   "each drive's hand movement dots, cross-validated (docs/movement.md)");
   cmd->callback([opt] {
     std::vector<DriveMethodEstimates> drives;
-    const AccelMethodOptions accel = accelMethodOptions(opt->model, opt->gold);
+    AccelMethodOptions accel = accelMethodOptions(opt->model, opt->gold);
     CalibratedMethodOptions calibrated;
     if (!opt->calibration.empty()) calibrated.calibration = MovementCalibration::load(opt->calibration);
+    accel.visualCalibration = calibrated.calibration;  // fused starts from klt-cal
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
       const cv::Size size = drive.openFrames()->frameSize();

@@ -143,8 +143,8 @@ void addEvaluateFusionCommand(CLI::App& app) {
       "evaluate-fusion", "Fuse the accelerometer into a visual detector where vision flags a frame; score those frames");
   cmd->add_option("DRIVE", opt->drives, "Drive folders")->required();
   cmd->add_option("--model", opt->model, "Accelerometer model (train-accel); default: a tree cross-validated on each drive");
-  cmd->add_option("--visual", opt->visual, "Visual detector: thesis or klt")
-      ->check(CLI::IsMember({"thesis", "klt"}))
+  cmd->add_option("--visual", opt->visual, "Visual method: thesis, klt, thesis-cal or klt-cal (calibrated on each drive's hand dots)")
+      ->check(CLI::IsMember({"thesis", "klt", "thesis-cal", "klt-cal"}))
       ->capture_default_str();
   cmd->add_option("--gold", opt->gold, "Gold standard: annotations, truth, or auto")
       ->check(CLI::IsMember({"annotations", "truth", "auto"}));

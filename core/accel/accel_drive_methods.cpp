@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "eval/movement_evaluation.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 
 namespace digihead {
@@ -50,7 +51,14 @@ std::vector<MovementEstimate> accelEstimates(const Drive& drive, AccelLearner le
 
 DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const AccelMethodOptions& o, const JobControl& job) {
   DriveFusion d;
-  d.visual = detectDriveMovement(drive, o.visualMethod, o.visual, frames, job);
+  if (isCalibratedMethod(o.visualMethod)) {
+    CalibratedMethodOptions c;
+    c.calibration = o.visualCalibration;
+    c.detection = o.visual;
+    d.visual = calibratedMethodEstimates(drive, o.visualMethod, frames, c, job);
+  } else {
+    d.visual = detectDriveMovement(drive, o.visualMethod, o.visual, frames, job);
+  }
   std::vector<int> sorted;
   for (const auto& e : d.visual) sorted.push_back(e.frame);
   if (o.model) {

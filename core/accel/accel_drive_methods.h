@@ -10,6 +10,7 @@
 #include "common/progress.h"
 #include "drive/drive.h"
 #include "movement/drive_movement_detection.h"
+#include "movement/movement_calibration.h"
 #include "movement/movement_estimate.h"
 
 namespace digihead {
@@ -22,8 +23,12 @@ struct AccelMethodOptions {
   std::string gold = "auto";                   ///< "annotations", "truth" or "auto" (loadGoldMovement)
   AccelFeatureOptions features{false, 10};      ///< features when training without a model (thesis: smoothed by 10)
   CrossValidationOptions cv;                   ///< folds when training without a model
-  std::string visualMethod = "klt";            ///< the visual detector "fused" starts from
+  /// The visual method "fused" starts from: a detector, or a calibrated one
+  /// ("klt-cal", the default since it is the better of the two; its
+  /// calibration is `visualCalibration`, else the drive's own hand dots).
+  std::string visualMethod = "klt-cal";
   DriveDetectionOptions visual;                ///< how that detector runs
+  std::optional<MovementCalibration> visualCalibration;
   /// The accelerometer replaces exactly the frames vision flags (no
   /// estimate, too few points, uniform texture, glare). A confidence floor
   /// helped while klt was weaker (0.3, then 0.05 after the pose steps); with

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "accel/accel_samples.h"
+#include "drive/annotation_store.h"
 
 namespace digihead {
 
@@ -16,6 +17,12 @@ constexpr const char* kSuffix = "-cal";
 // generator's truth (which a real drive does not have).
 std::vector<GoldMovement> handDots(const Drive& drive) {
   return loadGoldMovement(drive, "annotations", drive.openFrames()->frameSize());
+}
+
+// The same, or none when the drive has no annotations/movement.csv.
+std::vector<GoldMovement> handDotsIfAny(const Drive& drive) {
+  if (!AnnotationStore(drive.annotationsDir()).hasMovement()) return {};
+  return handDots(drive);
 }
 
 }  // namespace
@@ -41,7 +48,7 @@ std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, cons
                                                         const JobControl& job) {
   const std::string detector = baseDetectorOf(method);
   std::vector<GoldMovement> dots;
-  if (!o.calibration) dots = handDots(drive);
+  if (!o.calibration) dots = handDotsIfAny(drive);
   // One detection run over the requested frames and the dots together.
   std::vector<int> all = frames;
   for (const auto& g : dots) all.push_back(g.frame);

@@ -33,9 +33,10 @@ struct CalibratedMethodOptions {
 /// the gains are fitted on the drive's hand movement dots; a frame that is one
 /// of those dots gets the gains fitted on the other folds (10-fold
 /// cross-validation, so no frame is scored with gains fitted on itself), any
-/// other frame the gains fitted on all dots.
-/// @throws std::invalid_argument for an unknown method; InputError when there
-///         is no calibration and the drive has no annotations/movement.csv
+/// other frame the gains fitted on all dots. A drive without hand dots gives
+/// no evidence, so the gains stay at the prior's 1: the detector's own answer.
+/// @throws std::invalid_argument for an unknown method; InputError for a bad
+///         annotations/movement.csv
 std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, const std::string& method,
                                                         const std::vector<int>& frames, const CalibratedMethodOptions& o,
                                                         const JobControl& job);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "drive/annotation_store.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 #include "movement/movement_detector.h"
 
@@ -19,6 +20,18 @@ FrameShifts loadShifts(const Drive& drive, const std::string& source, const std:
     opt.unreadable = unreadable;
     const std::vector<MovementEstimate> est =
         frames.empty() ? detectDriveMovement(drive, source, opt, FrameRange{}, job) : detectDriveMovement(drive, source, opt, frames, job);
+    FrameShifts out;
+    for (const MovementEstimate& e : est)
+      if (e.valid()) out[e.frame] = e.shiftX;
+    return out;
+  }
+  if (isCalibratedMethod(source)) {
+    // Calibrated on the drive's own hand dots: the ones its grids come from.
+    CalibratedMethodOptions opt;
+    opt.detection.unreadable = unreadable;
+    const std::vector<MovementEstimate> est = frames.empty()
+                                                  ? calibratedMethodEstimates(drive, source, FrameRange{}, opt, job)
+                                                  : calibratedMethodEstimates(drive, source, frames, opt, job);
     FrameShifts out;
     for (const MovementEstimate& e : est)
       if (e.valid()) out[e.frame] = e.shiftX;

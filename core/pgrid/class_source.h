@@ -16,6 +16,8 @@ namespace digihead {
 ///  - a detector name ("thesis", "klt"): the detector is run on `frames`
 ///    (all present frames if `frames` is empty); estimates flagged
 ///    kNoEstimate are left out;
+///  - a calibrated detector ("klt-cal"): the same, calibrated on the drive's
+///    own hand dots (calibratedMethodEstimates());
 ///  - anything else: a detection CSV file (readDetectionShifts()).
 /// @throws InputError for a bad file, JobCancelled when stopped
 /// `unreadable`: where frames that cannot be decoded go (see

@@ -138,14 +138,13 @@ TEST(CalibratedMovement, DotFramesAreScoredWithGainsFittedWithoutThem) {
   EXPECT_NEAR(cal[2].shiftX, gainFrom3 * r5, 1e-9);   // frame 5: fitted on dot 3 alone
   EXPECT_GT(cal[2].shiftX, r5 + 2);                   // dot 3 says the detector is short
 
-  // A drive without hand dots cannot be calibrated from itself.
+  // A drive without hand dots gives no evidence: the gains stay 1.
   writeDrive(tmp / "bare", "city");
-  try {
-    (void)calibratedMethodEstimates(Drive::open(tmp / "bare"), "klt-cal", frames, CalibratedMethodOptions{}, JobControl{});
-    FAIL() << "no InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("movement.csv"), std::string::npos) << e.what();
-  }
+  const Drive bare = Drive::open(tmp / "bare");
+  const auto plain = detectDriveMovement(bare, "klt", DriveDetectionOptions{}, frames, JobControl{});
+  const auto same = calibratedMethodEstimates(bare, "klt-cal", frames, CalibratedMethodOptions{}, JobControl{});
+  ASSERT_EQ(same.size(), plain.size());
+  for (std::size_t i = 0; i < same.size(); ++i) EXPECT_EQ(same[i].shiftX, plain[i].shiftX);
 }
 
 // calibrate-movement writes a calibration; detect and evaluate-movement apply
