@@ -36,6 +36,7 @@
 
 #include "eval/movement_evaluation.h"
 #include "frame_view.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 #include "job_runner.h"
 #include "label_overlay.h"
@@ -125,10 +126,10 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   };
   const SweepSources defaults;
   m_trainMasks = sourceBox({"annotations", "truth"}, QString::fromStdString(defaults.trainMasks), "evalTrainMasks");
-  m_trainClasses = sourceBox({"klt", "thesis", "truth", "annotations"}, QString::fromStdString(defaults.trainClasses), "evalTrainClasses");
+  m_trainClasses = sourceBox({"klt", "klt-cal", "thesis", "truth", "annotations"}, QString::fromStdString(defaults.trainClasses), "evalTrainClasses");
   m_gold = sourceBox({"annotations", "truth"}, QString::fromStdString(defaults.gold), "evalGold");
   m_testFrames = sourceBox({"annotated", "all"}, QString::fromStdString(defaults.testFrames), "evalTestFrames");
-  m_testClasses = sourceBox({"klt", "thesis", "annotations", "truth"}, QString::fromStdString(defaults.testClasses), "evalTestClasses");
+  m_testClasses = sourceBox({"klt", "klt-cal", "thesis", "annotations", "truth"}, QString::fromStdString(defaults.testClasses), "evalTestClasses");
   m_trainMasks->setToolTip(tr("Masks that build the grids: hand annotations, or the truth of every frame (synthetic drives)"));
   m_trainClasses->setToolTip(tr("Class of a training frame without a hand dot: a detector, or the truth"));
   m_gold->setToolTip(tr("Gold masks the automatic annotation is scored against"));
@@ -486,7 +487,7 @@ int EvaluatePane::scoreMovement() {
   std::vector<std::string> dirs{trainDrive().toStdString()};
   if (testDrive() != trainDrive()) dirs.push_back(testDrive().toStdString());
   const bool truth = m_gold->currentText() == "truth";
-  const std::vector<std::string> methods{"thesis", "klt"};
+  const std::vector<std::string> methods{"thesis", "klt", "klt-cal"};
   const int workers = m_jobs->maxWorkers();
   auto out = std::make_shared<MovementEvaluation>();
   m_movementJob = m_jobs->start(
@@ -505,7 +506,11 @@ int EvaluatePane::scoreMovement() {
           for (const GoldMovement& g : e.gold) frames.push_back(g.frame);
           DriveDetectionOptions options;
           options.workers = workers;
-          for (const std::string& m : methods) e.byMethod[m] = detectDriveMovement(d, m, options, frames, job);
+          CalibratedMethodOptions calibrated;  // on the drive's own hand dots, dot frames cross-validated
+          calibrated.detection = options;
+          for (const std::string& m : methods)
+            e.byMethod[m] = isCalibratedMethod(m) ? calibratedMethodEstimates(d, m, frames, calibrated, job)
+                                                  : detectDriveMovement(d, m, options, frames, job);
           drives.push_back(std::move(e));
         }
         *out = evaluateMovement(drives, methods);

@@ -15,6 +15,7 @@
 #include "eval/sweep.h"
 #include "eval/movement_evaluation.h"
 #include "eval/sweep_drives.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 #include "evaluate_pane.h"
 #include "frame_view.h"
@@ -370,10 +371,16 @@ TEST(EvaluatePane, ScoresTheMovementDetectorsAgainstTheGoldDots) {
   DriveDetectionOptions options;
   options.workers = 1;
   const MovementScore klt = scoreMovement(gold, detectDriveMovement(d, "klt", options, frames, {}), kW);
+  CalibratedMethodOptions calibrated;
+  calibrated.detection = options;
+  const MovementScore kltCal = scoreMovement(gold, calibratedMethodEstimates(d, "klt-cal", frames, calibrated, {}), kW);
   QTableWidget* t = pane.movementTable();
-  ASSERT_EQ(t->rowCount(), 2);
+  ASSERT_EQ(t->rowCount(), 3);
   EXPECT_EQ(t->item(1, 1)->text(), "klt");
   EXPECT_EQ(t->item(1, 2)->text(), "20");
   EXPECT_EQ(t->item(1, 3)->text(), QStringLiteral("%1%").arg(100 * klt.errorAdjacent, 0, 'f', 2));
   EXPECT_EQ(t->item(1, 4)->text(), QStringLiteral("%1%").arg(100 * klt.errorExact, 0, 'f', 2));
+  EXPECT_EQ(t->item(2, 1)->text(), "klt-cal");
+  EXPECT_EQ(t->item(2, 4)->text(), QStringLiteral("%1%").arg(100 * kltCal.errorExact, 0, 'f', 2));
+  EXPECT_EQ(t->item(2, 5)->text(), QStringLiteral("%1").arg(kltCal.maePx, 0, 'f', 2));
 }
