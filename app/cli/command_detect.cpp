@@ -54,7 +54,8 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
                   bool json) {
   using Clock = std::chrono::steady_clock;
   const auto source = drive.openFrames();
-  const FrameMode mode = createMovementDetector(method, defaultMovementDetectorOptions(method))->preferredFrameMode();
+  const std::string detector = isCalibratedMethod(method) ? baseDetectorOf(method) : method;
+  const FrameMode mode = createMovementDetector(detector, defaultMovementDetectorOptions(detector))->preferredFrameMode();
   std::vector<int> frames;
   for (int f = std::max(range.first.value_or(source->firstFrame()), source->firstFrame());
        f <= std::min(range.last.value_or(source->lastFrame()), source->lastFrame()); ++f)
@@ -74,7 +75,11 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
   }
   const double decodeSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   t0 = Clock::now();
-  const auto estimates = detectDriveMovement(drive, method, o, std::move(frames), JobControl{});
+  // A calibrated method calibrates itself on the drive's hand dots (among these frames when the range is whole).
+  CalibratedMethodOptions calibrated;
+  calibrated.detection = o;
+  const auto estimates = isCalibratedMethod(method) ? calibratedMethodEstimates(drive, method, frames, calibrated, JobControl{})
+                                                    : detectDriveMovement(drive, method, o, std::move(frames), JobControl{});
   const double detectSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const int lag = o.lag > 0 ? o.lag : drive.movementLag();
   std::size_t pairs = 0;  // frames that had a partner t−lag, i.e. were detected
@@ -142,8 +147,8 @@ void addDetectCommand(CLI::App& app) {
     o.workers = opt->workers;
     o.unreadable = &unreadable;
     if (opt->bench) {
-      if (isCalibratedMethod(opt->method) || isAccelMethod(opt->method))
-        throw std::invalid_argument("--bench measures the visual detectors (thesis, klt), not " + opt->method);
+      if (isAccelMethod(opt->method))
+        throw std::invalid_argument("--bench measures the visual methods (thesis, klt, thesis-cal, klt-cal), not " + opt->method);
       runBenchmark(drive, opt->method, o, parseRange(opt->range), opt->json);
       return;
     }

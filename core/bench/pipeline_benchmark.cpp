@@ -19,6 +19,7 @@
 #include "drive/annotation_store.h"
 #include "eval/sweep.h"
 #include "eval/sweep_drives.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 #include "pgrid/drive_annotation.h"
 #include "pgrid/frame_classes.h"
@@ -97,6 +98,16 @@ std::vector<double> defaultThresholds() {
   return t;
 }
 
+// A detector's estimates over the whole drive; a calibrated one ("klt-cal")
+// calibrates itself on the drive's hand dots, which are among the frames.
+std::vector<MovementEstimate> detectAll(const Drive& drive, const std::string& method, const DriveDetectionOptions& dopt,
+                                        const JobControl& job) {
+  if (!isCalibratedMethod(method)) return detectDriveMovement(drive, method, dopt, FrameRange{}, job);
+  CalibratedMethodOptions c;
+  c.detection = dopt;
+  return calibratedMethodEstimates(drive, method, FrameRange{}, c, job);
+}
+
 }  // namespace
 
 PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineBenchmarkOptions& options,
@@ -126,7 +137,7 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
   for (const std::string& method : options.methods) {
     std::vector<MovementEstimate> est;
     BenchmarkPhase p = measure("detect_" + method + "_fps", "movement detection, " + method + " (frame pairs)", [&] {
-      est = detectDriveMovement(drive, method, dopt, FrameRange{}, job);
+      est = detectAll(drive, method, dopt, job);
       // Pairs estimated: every frame but the first `lag` (which have no partner).
       const std::size_t lag = static_cast<std::size_t>(std::max(0, drive.movementLag()));
       return est.size() > lag ? est.size() - lag : 0;
@@ -140,7 +151,7 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
     return result;
   }
   if (options.scratch.empty()) throw std::invalid_argument("the benchmark needs a scratch folder for annotate's masks");
-  if (annotateEstimates.empty()) annotateEstimates = detectDriveMovement(drive, options.annotateMethod, dopt, FrameRange{}, job);
+  if (annotateEstimates.empty()) annotateEstimates = detectAll(drive, options.annotateMethod, dopt, job);
   const FrameShifts detected = shiftsOf(annotateEstimates);
   const FrameShifts dots = shiftsFromDots(hand.readMovement(), source->frameSize());
 
@@ -161,7 +172,7 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
   clearScratch();
   result.phases.push_back(measure("annotate_fps", "annotate end to end (decode, " + options.annotateMethod +
                                                       ", apply, threshold, write)", [&] {
-    const FrameShifts shifts = shiftsOf(detectDriveMovement(drive, options.annotateMethod, dopt, FrameRange{}, job));
+    const FrameShifts shifts = shiftsOf(detectAll(drive, options.annotateMethod, dopt, job));
     return annotateDrive(drive, set, shifts, options.scratch, ao, job).frames;
   }));
   clearScratch();
@@ -203,7 +214,7 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
       clearScratch();
       result.phases.push_back(measure("annotate_classifier_fps", "annotate --annotator classifier end to end (" +
                                                                      options.annotateMethod + " classes first)", [&] {
-        const FrameShifts shifts = shiftsOf(detectDriveMovement(drive, options.annotateMethod, dopt, FrameRange{}, job));
+        const FrameShifts shifts = shiftsOf(detectAll(drive, options.annotateMethod, dopt, job));
         return annotateDriveWithAppearance(drive, *model, shifts, options.scratch, co, job).frames;
       }));
       clearScratch();

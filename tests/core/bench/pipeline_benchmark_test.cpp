@@ -60,6 +60,22 @@ TEST(PipelineBenchmark, MeasuresEveryPhaseOverTheWholeDrive) {
   EXPECT_NE(r.toText().find("vs decode"), std::string::npos);
 }
 
+// The calibrated detector is timed the same way: klt over the drive plus the
+// gains fitted on the hand dots, which are among its frames.
+TEST(PipelineBenchmark, TimesACalibratedDetectorLikeADetector) {
+  test::TempDir dir;
+  makeDrive(dir / "d", 30);
+  PipelineBenchmarkOptions o;
+  o.methods = {"klt-cal"};
+  o.workers = 2;
+  o.scratch = dir / "scratch";
+  const PipelineBenchmarkResult r = runPipelineBenchmark(Drive::open(dir / "d"), o);
+  ASSERT_NE(r.phase("detect_klt-cal_fps"), nullptr);
+  EXPECT_EQ(r.phase("detect_klt-cal_fps")->items, 20u);
+  EXPECT_TRUE(r.toJson().contains("detect_klt-cal_vs_decode"));
+  EXPECT_NE(r.phase("annotate_fps"), nullptr);  // and annotate classes its frames with it
+}
+
 TEST(PipelineBenchmark, WithoutHandAnnotationsOnlyDecodeAndDetect) {
   test::TempDir dir;
   test::writeImageDrive(dir / "d", 0, 15, {64, 48});

@@ -173,6 +173,10 @@ TEST(CliMovement, CalibrateMovementWritesGainsThatOtherDrivesUse) {
   const double plain = nlohmann::json::parse(raw.out)["frames"][0]["shift_x"].get<double>();
   EXPECT_NEAR(calibrated, c.rotationGain() * plain, 1e-9);
 
+  const auto bench = runCommand(cli() + " detect " + (tmp / "a").string() + " --method klt-cal --bench --json");
+  ASSERT_EQ(bench.exitCode, 0) << bench.err;
+  EXPECT_EQ(nlohmann::json::parse(bench.out)["pairs"], 6);  // frames 2..7 (lag 2)
+
   const auto ev = runCommand(cli() + " evaluate-movement " + (tmp / "b").string() + " --method klt klt-cal --calibration " +
                              (tmp / "cal.json").string() + " --gold truth --json");
   ASSERT_EQ(ev.exitCode, 0) << ev.err;
