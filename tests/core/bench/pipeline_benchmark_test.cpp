@@ -25,14 +25,19 @@ void makeDrive(const std::filesystem::path& dir, int frames) {
   store.writeMovement(dots);
 }
 
-TEST(PipelineBenchmark, MeasuresEveryPhaseOverTheWholeDrive) {
-  test::TempDir dir;
+// The benchmark of `methods` on a 30-frame drive with 2 hand-annotated frames.
+PipelineBenchmarkResult benchmarkSmallDrive(const test::TempDir& dir, std::vector<std::string> methods) {
   makeDrive(dir / "d", 30);
   PipelineBenchmarkOptions o;
-  o.methods = {"klt"};
+  o.methods = std::move(methods);
   o.workers = 2;
   o.scratch = dir / "scratch";
-  const PipelineBenchmarkResult r = runPipelineBenchmark(Drive::open(dir / "d"), o);
+  return runPipelineBenchmark(Drive::open(dir / "d"), o);
+}
+
+TEST(PipelineBenchmark, MeasuresEveryPhaseOverTheWholeDrive) {
+  test::TempDir dir;
+  const PipelineBenchmarkResult r = benchmarkSmallDrive(dir, {"klt"});
   EXPECT_EQ(r.frames, 30u);
   EXPECT_EQ(r.annotatedFrames, 2u);
   for (const char* key : {"decode_color_fps", "decode_fps", "detect_klt_fps", "apply_fps", "annotate_fps", "sweep_load_ms",
@@ -64,12 +69,7 @@ TEST(PipelineBenchmark, MeasuresEveryPhaseOverTheWholeDrive) {
 // gains fitted on the hand dots, which are among its frames.
 TEST(PipelineBenchmark, TimesACalibratedDetectorLikeADetector) {
   test::TempDir dir;
-  makeDrive(dir / "d", 30);
-  PipelineBenchmarkOptions o;
-  o.methods = {"klt-cal"};
-  o.workers = 2;
-  o.scratch = dir / "scratch";
-  const PipelineBenchmarkResult r = runPipelineBenchmark(Drive::open(dir / "d"), o);
+  const PipelineBenchmarkResult r = benchmarkSmallDrive(dir, {"klt-cal"});
   ASSERT_NE(r.phase("detect_klt-cal_fps"), nullptr);
   EXPECT_EQ(r.phase("detect_klt-cal_fps")->items, 20u);
   EXPECT_TRUE(r.toJson().contains("detect_klt-cal_vs_decode"));
