@@ -36,9 +36,9 @@ class MovementCalibration {
   static constexpr const char* kFormatName = "digihead-movement-calibration";
 
   struct Options {
-    double dotSigmaPx = 2.0;      ///< a hand dot's error (the annotation simulator's, docs/synthetic_drives.md)
+    double dotSigmaPx = 2.0;      ///< a hand dot's error: "about ±2 px" (issue 3; docs/synthetic_drives.md)
     double gainPriorSigma = 0.1;  ///< how far from 1 a gain is expected before seeing dots
-    double robustScalePx = 3.0;   ///< Cauchy scale of the reweighting
+    double robustScalePx = 3.0;   ///< Cauchy scale of the reweighting (blunders, wrong detections)
     int rounds = 10;              ///< reweighting rounds
   };
 
