@@ -136,6 +136,7 @@ void addEvaluateFusionCommand(CLI::App& app) {
     std::vector<std::string> drives;
     std::string model, gold = "auto", visual = AccelMethodOptions{}.visualMethod;
     double minConfidence = AccelMethodOptions{}.fusion.minConfidence;
+    double gateSigmas = AccelMethodOptions{}.fusion.gateSigmas;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -151,6 +152,10 @@ void addEvaluateFusionCommand(CLI::App& app) {
   cmd->add_option("--min-confidence", opt->minConfidence, "Also flag visual estimates below this confidence (0: flags only)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  cmd->add_option("--gate-sigmas", opt->gateSigmas,
+                  "Keep a flagged visual estimate within this many accelerometer σ of the accelerometer's (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--json", opt->json, "Machine-readable output on stdout");
   cmd->callback([opt] {
     AccelMethodOptions o;
@@ -158,6 +163,7 @@ void addEvaluateFusionCommand(CLI::App& app) {
     o.gold = opt->gold;
     o.visualMethod = opt->visual;
     o.fusion.minConfidence = opt->minConfidence;
+    o.fusion.gateSigmas = opt->gateSigmas;
     const MovementClassifier classifier;
     nlohmann::json rows = nlohmann::json::array();
     std::ostringstream text;
@@ -178,6 +184,8 @@ void addEvaluateFusionCommand(CLI::App& app) {
                       {"gold_frames", gold.size()},
                       {"flagged", d.fusion.flaggedFrames.size()},
                       {"from_accelerometer", d.fusion.fromAccelerometer},
+                      {"kept_by_gate", d.fusion.keptByGate},
+                      {"accel_sigma_px", d.accelSigmaPx},
                       {"flagged_visual", scoreJson(flagged.visual)},
                       {"flagged_fused", scoreJson(flagged.fused)},
                       {"all_visual", scoreJson(allVisual)},

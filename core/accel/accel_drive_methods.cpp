@@ -47,6 +47,26 @@ std::vector<MovementEstimate> accelEstimates(const Drive& drive, AccelLearner le
   return out;
 }
 
+// √(π/2)·MAE: the standard deviation of a Gaussian error with that mean
+// absolute value, from a figure every model and validation already has.
+constexpr double kSigmaPerMae = 1.2533141373155003;
+
+// The cross-validated error of a saved model's learner, from its file's
+// training record (rows-weighted over its drives); 0 if it has none.
+double modelErrorSigma(const AccelModel& m) {
+  const nlohmann::json& p = m.provenance();
+  if (!p.contains("per_drive") || !p["per_drive"].is_array()) return 0;
+  double sum = 0, rows = 0;
+  for (const auto& d : p["per_drive"]) {
+    const auto cv = d.find("cross_validated");
+    if (cv == d.end() || !cv->contains("mae_px") || !(*cv)["mae_px"].is_number() || !d.contains("rows")) continue;
+    const double n = d["rows"].get<double>();
+    sum += n * (*cv)["mae_px"].get<double>();
+    rows += n;
+  }
+  return rows > 0 ? kSigmaPerMae * sum / rows : 0;
+}
+
 }  // namespace
 
 DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const AccelMethodOptions& o, const JobControl& job) {
@@ -61,9 +81,11 @@ DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const 
   }
   std::vector<int> sorted;
   for (const auto& e : d.visual) sorted.push_back(e.frame);
+  FusionOptions fusion = o.fusion;
   if (o.model) {
     d.learner = o.model->options().learner;
     d.accel = accelEstimates(drive, d.learner, false, sorted, o);
+    fusion.accelSigmaPx = modelErrorSigma(*o.model);
   } else {
     // Training on the drive's own gold frames: which learner suits depends on
     // how many there are (least squares with a hundred hand dots, the tree
@@ -73,12 +95,14 @@ DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const 
     const std::vector<GoldMovement> gold = loadGoldMovement(drive, o.gold, size);
     std::vector<MovementEstimate> lsq = accelEstimates(drive, AccelLearner::LeastSquares, false, sorted, o);
     std::vector<MovementEstimate> tree = accelEstimates(drive, AccelLearner::DecisionTree, false, sorted, o);
-    const double lsqError = scoreMovement(gold, lsq, size.width).errorAdjacent;
-    const double treeError = scoreMovement(gold, tree, size.width).errorAdjacent;
-    d.learner = lsqError < treeError ? AccelLearner::LeastSquares : AccelLearner::DecisionTree;
+    const MovementScore lsqScore = scoreMovement(gold, lsq, size.width), treeScore = scoreMovement(gold, tree, size.width);
+    d.learner = lsqScore.errorAdjacent < treeScore.errorAdjacent ? AccelLearner::LeastSquares : AccelLearner::DecisionTree;
     d.accel = d.learner == AccelLearner::LeastSquares ? std::move(lsq) : std::move(tree);
+    // The gold frames' estimates are cross-validated, so their error is an honest σ.
+    fusion.accelSigmaPx = kSigmaPerMae * (d.learner == AccelLearner::LeastSquares ? lsqScore.maePx : treeScore.maePx);
   }
-  d.fusion = fuseMovement(d.visual, d.accel, o.fusion);
+  d.accelSigmaPx = fusion.accelSigmaPx;
+  d.fusion = fuseMovement(d.visual, d.accel, fusion);
   return d;
 }
 

@@ -29,8 +29,9 @@ struct AccelMethodOptions {
   std::string visualMethod = "klt-cal";
   DriveDetectionOptions visual;                ///< how that detector runs
   std::optional<MovementCalibration> visualCalibration;
-  /// The accelerometer replaces exactly the frames vision flags (no
-  /// estimate, too few points, uniform texture, glare). A confidence floor
+  /// The accelerometer replaces the frames vision flags (no estimate, too
+  /// few points, uniform texture, glare) unless it agrees with vision there
+  /// within the gate (FusionOptions::gateSigmas of its own σ). A confidence floor
   /// helped while klt was weaker (0.3, then 0.05 after the pose steps); with
   /// the centre corners every floor from 0 to 0.03 gives the same result on
   /// the sample drives and 0.05 already loses a row (docs/accelerometer.md),
@@ -73,6 +74,7 @@ struct DriveFusion {
   std::vector<MovementEstimate> visual, accel;
   FusionResult fusion;
   AccelLearner learner = AccelLearner::DecisionTree;  ///< the accelerometer learner fused
+  double accelSigmaPx = 0;  ///< its error σ for the gate (cross-validated; from the model file's record with a model)
 };
 DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const AccelMethodOptions& o, const JobControl& job);
 

@@ -1,6 +1,7 @@
 #include "accel/movement_fusion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 
 namespace digihead {
@@ -21,7 +22,11 @@ FusionResult fuseMovement(const std::vector<MovementEstimate>& visual, const std
     if (visionFlagged(v, o)) {
       r.flaggedFrames.push_back(v.frame);
       const auto it = byFrame.find(v.frame);
-      if (it != byFrame.end() && it->second->valid()) {
+      const bool agrees = it != byFrame.end() && it->second->valid() && v.valid() && o.gateSigmas > 0 &&
+                          o.accelSigmaPx > 0 && std::abs(v.shiftX - it->second->shiftX) <= o.gateSigmas * o.accelSigmaPx;
+      if (agrees) {
+        ++r.keptByGate;
+      } else if (it != byFrame.end() && it->second->valid()) {
         f.shiftX = it->second->shiftX;
         f.shiftY = v.valid() ? v.shiftY : it->second->shiftY;
         f.confidence = it->second->confidence;

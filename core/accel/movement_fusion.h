@@ -16,6 +16,12 @@ struct FusionOptions {
   unsigned flagMask = kTooFewPoints | kUniformTexture | kGlare | kNoEstimate;
   /// A valid visual estimate below this confidence is flagged too (0 = off).
   double minConfidence = 0;
+  /// Innovation gate (0 = off): a flagged frame whose visual estimate lies
+  /// within gateSigmas · accelSigmaPx of the accelerometer's keeps the visual
+  /// one, which is the more precise where the two agree; only a visual
+  /// estimate the accelerometer contradicts is replaced.
+  double gateSigmas = 3;
+  double accelSigmaPx = 0;  ///< the accelerometer estimate's error (cross-validated RMS); ≤ 0: no gate
 };
 
 struct FusionResult {
@@ -26,6 +32,7 @@ struct FusionResult {
   std::vector<MovementEstimate> fused;
   std::vector<int> flaggedFrames;    ///< frames whose visual estimate was flagged, ascending
   std::size_t fromAccelerometer = 0; ///< flagged frames that took the accelerometer's estimate
+  std::size_t keptByGate = 0;        ///< flagged frames whose visual estimate the accelerometer agreed with
 };
 
 /// Whether fusion treats `visual` as unreliable.

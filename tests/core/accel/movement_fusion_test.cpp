@@ -42,6 +42,33 @@ TEST(MovementFusion, TakesTheAccelerometerExactlyWhereVisionIsFlagged) {
   EXPECT_EQ(low.fused[4].shiftX, 70);
 }
 
+// The innovation gate: a flagged visual estimate within gateSigmas·σ of the
+// accelerometer's is kept (the two agree, and vision is the more precise);
+// one the accelerometer contradicts is replaced. Exactly 3σ away is kept.
+TEST(MovementFusion, KeepsAFlaggedVisualEstimateTheAccelerometerAgreesWith) {
+  const std::vector<MovementEstimate> visual = {est(1, 58, kTooFewPoints), est(2, -71, kTooFewPoints),
+                                                est(3, 45, kTooFewPoints), est(4, 0, kTooFewPoints | kNoEstimate)};
+  const std::vector<MovementEstimate> accel = {est(1, 40), est(2, 32), est(3, 30), est(4, 12)};
+  FusionOptions o;
+  o.gateSigmas = 3;
+  o.accelSigmaPx = 5;  // gate: 15 px
+  const FusionResult r = fuseMovement(visual, accel, o);
+  EXPECT_EQ(r.flaggedFrames, (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(r.keptByGate, 1u);
+  EXPECT_EQ(r.fromAccelerometer, 3u);
+  EXPECT_EQ(r.fused[0].shiftX, 40);   // 18 px apart: replaced
+  EXPECT_EQ(r.fused[1].shiftX, 32);   // contradicted: replaced
+  EXPECT_EQ(r.fused[2].shiftX, 45);   // 15 px apart: kept
+  EXPECT_EQ(r.fused[2].flags, kTooFewPoints);
+  EXPECT_EQ(r.fused[3].shiftX, 12);   // no visual estimate: nothing to keep
+  // Without a known σ (or with the gate off) every flagged frame is replaced.
+  o.accelSigmaPx = 0;
+  EXPECT_EQ(fuseMovement(visual, accel, o).fromAccelerometer, 4u);
+  o.accelSigmaPx = 5;
+  o.gateSigmas = 0;
+  EXPECT_EQ(fuseMovement(visual, accel, o).fromAccelerometer, 4u);
+}
+
 TEST(MovementFusion, ScoresTheFlaggedFramesBeforeAndAfter) {
   const std::vector<MovementEstimate> visual = {est(10, 5), est(20, 0, kNoEstimate), est(30, -3, kGlare)};
   const std::vector<MovementEstimate> accel = {est(20, 31), est(30, -25)};
