@@ -37,7 +37,6 @@
 #include "eval/movement_evaluation.h"
 #include "frame_view.h"
 #include "movement/calibrated_drive_movement.h"
-#include "movement/drive_movement_detection.h"
 #include "job_runner.h"
 #include "label_overlay.h"
 
@@ -504,13 +503,9 @@ int EvaluatePane::scoreMovement() {
           e.gold = goldFromDots(store.readMovement(size), size);
           std::vector<int> frames;
           for (const GoldMovement& g : e.gold) frames.push_back(g.frame);
-          DriveDetectionOptions options;
-          options.workers = workers;
-          CalibratedMethodOptions calibrated;  // on the drive's own hand dots, dot frames cross-validated
-          calibrated.detection = options;
-          for (const std::string& m : methods)
-            e.byMethod[m] = isCalibratedMethod(m) ? calibratedMethodEstimates(d, m, frames, calibrated, job)
-                                                  : detectDriveMovement(d, m, options, frames, job);
+          CalibratedMethodOptions calibrated;  // klt-cal: on the drive's own hand dots, dot frames cross-validated
+          calibrated.detection.workers = workers;
+          for (const std::string& m : methods) e.byMethod[m] = visualMethodEstimates(d, m, frames, calibrated, job);
           drives.push_back(std::move(e));
         }
         *out = evaluateMovement(drives, methods);

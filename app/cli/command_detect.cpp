@@ -56,10 +56,7 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
   const auto source = drive.openFrames();
   const std::string detector = isCalibratedMethod(method) ? baseDetectorOf(method) : method;
   const FrameMode mode = createMovementDetector(detector, defaultMovementDetectorOptions(detector))->preferredFrameMode();
-  std::vector<int> frames;
-  for (int f = std::max(range.first.value_or(source->firstFrame()), source->firstFrame());
-       f <= std::min(range.last.value_or(source->lastFrame()), source->lastFrame()); ++f)
-    if (source->has(f)) frames.push_back(f);
+  std::vector<int> frames = presentFramesIn(*source, range);
   const int workers = o.workers > 0 ? o.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto t0 = Clock::now();
   {
@@ -78,8 +75,7 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
   // A calibrated method calibrates itself on the drive's hand dots (among these frames when the range is whole).
   CalibratedMethodOptions calibrated;
   calibrated.detection = o;
-  const auto estimates = isCalibratedMethod(method) ? calibratedMethodEstimates(drive, method, frames, calibrated, JobControl{})
-                                                    : detectDriveMovement(drive, method, o, std::move(frames), JobControl{});
+  const auto estimates = visualMethodEstimates(drive, method, frames, calibrated, JobControl{});
   const double detectSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const int lag = o.lag > 0 ? o.lag : drive.movementLag();
   std::size_t pairs = 0;  // frames that had a partner t−lag, i.e. were detected
@@ -161,9 +157,8 @@ void addDetectCommand(CLI::App& app) {
     calibrated.detection = o;
     accel.visualCalibration = calibrated.calibration;
     const FrameRange range = parseRange(opt->range);
-    const auto estimates = isAccelMethod(opt->method)        ? accelMethodEstimates(drive, opt->method, range, accel, job)
-                           : isCalibratedMethod(opt->method) ? calibratedMethodEstimates(drive, opt->method, range, calibrated, job)
-                                                             : detectDriveMovement(drive, opt->method, o, range, job);
+    const auto estimates = isAccelMethod(opt->method) ? accelMethodEstimates(drive, opt->method, range, accel, job)
+                                                      : visualMethodEstimates(drive, opt->method, range, calibrated, job);
     if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
     const int width = drive.openFrames()->frameSize().width;
     const MovementClassifier classifier;

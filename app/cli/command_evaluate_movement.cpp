@@ -10,7 +10,6 @@
 #include "drive/drive.h"
 #include "eval/movement_evaluation.h"
 #include "movement/calibrated_drive_movement.h"
-#include "movement/drive_movement_detection.h"
 #include "movement/movement_detector.h"
 
 namespace digihead::cli {
@@ -22,10 +21,9 @@ namespace {
 std::vector<MovementEstimate> estimatesFor(const Drive& drive, const std::string& method, const std::vector<int>& frames,
                                            const AccelMethodOptions& accel, const CalibratedMethodOptions& calibrated) {
   if (isAccelMethod(method)) return accelMethodEstimates(drive, method, frames, accel, JobControl{});
-  if (isCalibratedMethod(method)) return calibratedMethodEstimates(drive, method, frames, calibrated, JobControl{});
   const auto visual = movementDetectorNames();
-  if (std::find(visual.begin(), visual.end(), method) != visual.end())
-    return detectDriveMovement(drive, method, DriveDetectionOptions{}, frames, JobControl{});
+  if (isCalibratedMethod(method) || std::find(visual.begin(), visual.end(), method) != visual.end())
+    return visualMethodEstimates(drive, method, frames, calibrated, JobControl{});
   throw std::invalid_argument("unknown movement method '" + method + "' (known: thesis, klt, thesis-cal, klt-cal, accel-lsq, accel-tree, accel-lsq-train, accel-tree-train, fused)");
 }
 

@@ -71,14 +71,10 @@ double modelErrorSigma(const AccelModel& m) {
 
 DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const AccelMethodOptions& o, const JobControl& job) {
   DriveFusion d;
-  if (isCalibratedMethod(o.visualMethod)) {
-    CalibratedMethodOptions c;
-    c.calibration = o.visualCalibration;
-    c.detection = o.visual;
-    d.visual = calibratedMethodEstimates(drive, o.visualMethod, frames, c, job);
-  } else {
-    d.visual = detectDriveMovement(drive, o.visualMethod, o.visual, frames, job);
-  }
+  CalibratedMethodOptions visual;
+  visual.calibration = o.visualCalibration;
+  visual.detection = o.visual;
+  d.visual = visualMethodEstimates(drive, o.visualMethod, frames, visual, job);
   std::vector<int> sorted;
   for (const auto& e : d.visual) sorted.push_back(e.frame);
   FusionOptions fusion = o.fusion;
@@ -119,10 +115,7 @@ std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std
 
 std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std::string& method, const FrameRange& range,
                                                    const AccelMethodOptions& o, const JobControl& job) {
-  std::vector<int> frames;
-  for (int f : drive.openFrames()->presentFrames())
-    if ((!range.first || f >= *range.first) && (!range.last || f <= *range.last)) frames.push_back(f);
-  return accelMethodEstimates(drive, method, frames, o, job);
+  return accelMethodEstimates(drive, method, presentFramesIn(*drive.openFrames(), range), o, job);
 }
 
 AccelMethodOptions accelMethodOptions(const std::string& modelPath, const std::string& gold) {

@@ -98,14 +98,13 @@ std::vector<double> defaultThresholds() {
   return t;
 }
 
-// A detector's estimates over the whole drive; a calibrated one ("klt-cal")
-// calibrates itself on the drive's hand dots, which are among the frames.
+// A visual method's estimates over the whole drive; a calibrated one
+// ("klt-cal") calibrates itself on the drive's hand dots, among its frames.
 std::vector<MovementEstimate> detectAll(const Drive& drive, const std::string& method, const DriveDetectionOptions& dopt,
                                         const JobControl& job) {
-  if (!isCalibratedMethod(method)) return detectDriveMovement(drive, method, dopt, FrameRange{}, job);
-  CalibratedMethodOptions c;
-  c.detection = dopt;
-  return calibratedMethodEstimates(drive, method, FrameRange{}, c, job);
+  CalibratedMethodOptions o;
+  o.detection = dopt;
+  return visualMethodEstimates(drive, method, FrameRange{}, o, job);
 }
 
 }  // namespace

@@ -55,13 +55,8 @@ std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, cons
   const std::vector<MovementEstimate> detected = detectDriveMovement(drive, detector, o.detection, all, job);
   std::unordered_map<int, const MovementEstimate*> byFrame;
   for (const auto& e : detected) byFrame[e.frame] = &e;
-  auto estimateOf = [&](int f) {
-    const auto it = byFrame.find(f);
-    MovementEstimate e;
-    e.frame = f;
-    e.flags = kNoEstimate;
-    return it == byFrame.end() ? e : *it->second;
-  };
+  // detectDriveMovement answers every frame asked (kNoEstimate where it cannot).
+  auto estimateOf = [&](int f) { return *byFrame.at(f); };
 
   std::vector<MovementEstimate> out;
   out.reserve(frames.size());
@@ -93,13 +88,16 @@ std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, cons
   return out;
 }
 
-std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, const std::string& method,
-                                                        const FrameRange& range, const CalibratedMethodOptions& o,
-                                                        const JobControl& job) {
-  std::vector<int> frames;
-  for (int f : drive.openFrames()->presentFrames())
-    if ((!range.first || f >= *range.first) && (!range.last || f <= *range.last)) frames.push_back(f);
-  return calibratedMethodEstimates(drive, method, frames, o, job);
+std::vector<MovementEstimate> visualMethodEstimates(const Drive& drive, const std::string& method,
+                                                    const std::vector<int>& frames, const CalibratedMethodOptions& o,
+                                                    const JobControl& job) {
+  if (isCalibratedMethod(method)) return calibratedMethodEstimates(drive, method, frames, o, job);
+  return detectDriveMovement(drive, method, o.detection, frames, job);
+}
+
+std::vector<MovementEstimate> visualMethodEstimates(const Drive& drive, const std::string& method, const FrameRange& range,
+                                                    const CalibratedMethodOptions& o, const JobControl& job) {
+  return visualMethodEstimates(drive, method, presentFramesIn(*drive.openFrames(), range), o, job);
 }
 
 MovementCalibration fitMovementCalibration(const std::vector<Drive>& drives, const std::string& detector,

@@ -41,10 +41,17 @@ std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, cons
                                                         const std::vector<int>& frames, const CalibratedMethodOptions& o,
                                                         const JobControl& job);
 
+/// Estimates of any visual method for `frames`, following them: a detector
+/// ("klt", "thesis": detectDriveMovement with o.detection) or a calibrated
+/// one ("klt-cal": calibratedMethodEstimates). The one place a visual method
+/// name becomes estimates.
+/// @throws std::invalid_argument for an unknown method
+std::vector<MovementEstimate> visualMethodEstimates(const Drive& drive, const std::string& method,
+                                                    const std::vector<int>& frames, const CalibratedMethodOptions& o,
+                                                    const JobControl& job);
 /// Same for the present frames of `range` (the `detect` command's frames).
-std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, const std::string& method,
-                                                        const FrameRange& range, const CalibratedMethodOptions& o,
-                                                        const JobControl& job);
+std::vector<MovementEstimate> visualMethodEstimates(const Drive& drive, const std::string& method, const FrameRange& range,
+                                                    const CalibratedMethodOptions& o, const JobControl& job);
 
 /// Fits one calibration of `detector` on the hand dots of all `drives`
 /// together (what `calibrate-movement` writes).

@@ -117,16 +117,19 @@ MovementDetection detectFrameMovement(const Drive& drive, FrameSource& frames, c
   return out;
 }
 
+std::vector<int> presentFramesIn(const FrameSource& source, const FrameRange& range) {
+  const int first = std::max(range.first.value_or(source.firstFrame()), source.firstFrame());
+  const int last = std::min(range.last.value_or(source.lastFrame()), source.lastFrame());
+  std::vector<int> frames;
+  for (int f = first; f <= last; ++f)
+    if (source.has(f)) frames.push_back(f);
+  return frames;
+}
+
 std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
                                                   const DriveDetectionOptions& options, const FrameRange& range,
                                                   const JobControl& job) {
-  const std::unique_ptr<FrameSource> source = drive.openFrames();
-  const int first = std::max(range.first.value_or(source->firstFrame()), source->firstFrame());
-  const int last = std::min(range.last.value_or(source->lastFrame()), source->lastFrame());
-  std::vector<int> frames;
-  for (int f = first; f <= last; ++f)
-    if (source->has(f)) frames.push_back(f);
-  return detectDriveMovement(drive, method, options, std::move(frames), job);
+  return detectDriveMovement(drive, method, options, presentFramesIn(*drive.openFrames(), range), job);
 }
 
 }  // namespace digihead

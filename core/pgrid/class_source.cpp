@@ -4,7 +4,6 @@
 
 #include "drive/annotation_store.h"
 #include "movement/calibrated_drive_movement.h"
-#include "movement/drive_movement_detection.h"
 #include "movement/movement_detector.h"
 
 namespace digihead {
@@ -15,23 +14,12 @@ FrameShifts loadShifts(const Drive& drive, const std::string& source, const std:
   if (source == "annotations") return shiftsFromDots(AnnotationStore(drive.annotationsDir()).readMovement(size), size);
   if (source == "truth") return shiftsFromDots(AnnotationStore(drive.truthDir()).readMovement(size), size);
   const auto names = movementDetectorNames();
-  if (std::find(names.begin(), names.end(), source) != names.end()) {
-    DriveDetectionOptions opt;
-    opt.unreadable = unreadable;
-    const std::vector<MovementEstimate> est =
-        frames.empty() ? detectDriveMovement(drive, source, opt, FrameRange{}, job) : detectDriveMovement(drive, source, opt, frames, job);
-    FrameShifts out;
-    for (const MovementEstimate& e : est)
-      if (e.valid()) out[e.frame] = e.shiftX;
-    return out;
-  }
-  if (isCalibratedMethod(source)) {
-    // Calibrated on the drive's own hand dots: the ones its grids come from.
+  if (std::find(names.begin(), names.end(), source) != names.end() || isCalibratedMethod(source)) {
+    // A calibrated detector calibrates on the drive's own hand dots: the ones its grids come from.
     CalibratedMethodOptions opt;
     opt.detection.unreadable = unreadable;
-    const std::vector<MovementEstimate> est = frames.empty()
-                                                  ? calibratedMethodEstimates(drive, source, FrameRange{}, opt, job)
-                                                  : calibratedMethodEstimates(drive, source, frames, opt, job);
+    const std::vector<MovementEstimate> est = frames.empty() ? visualMethodEstimates(drive, source, FrameRange{}, opt, job)
+                                                             : visualMethodEstimates(drive, source, frames, opt, job);
     FrameShifts out;
     for (const MovementEstimate& e : est)
       if (e.valid()) out[e.frame] = e.shiftX;

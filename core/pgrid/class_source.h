@@ -17,7 +17,7 @@ namespace digihead {
 ///    (all present frames if `frames` is empty); estimates flagged
 ///    kNoEstimate are left out;
 ///  - a calibrated detector ("klt-cal"): the same, calibrated on the drive's
-///    own hand dots (calibratedMethodEstimates());
+///    own hand dots (visualMethodEstimates());
 ///  - anything else: a detection CSV file (readDetectionShifts()).
 /// @throws InputError for a bad file, JobCancelled when stopped
 /// `unreadable`: where frames that cannot be decoded go (see
