@@ -10,6 +10,7 @@ preset="${1:-dev}"
 packages=(
   build-essential cmake ninja-build pkg-config
   qt6-base-dev qt6-base-dev-tools qt6-qpa-plugins qt6-charts-dev qt6-svg-dev libgl-dev fonts-dejavu-core
+  libqt6opengl6-dev  # Qt6Charts needs Qt6OpenGL's CMake files, only a Recommends of qt6-base-dev
   libopencv-dev libeigen3-dev libtbb-dev
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
