@@ -12,13 +12,15 @@ namespace digihead {
 
 namespace {
 
-constexpr const char* kHeader = "frame,shift_x,shift_y,class,points,inliers,confidence,flags";
+constexpr const char* kHeader = "frame,shift_x,shift_y,class,points,inliers,confidence,flags,rotation_shift_x";
 
 std::vector<DetectionRow> fromTable(const CsvTable& t) {
   const int cFrame = t.requireColumn("frame"), cX = t.requireColumn("shift_x"), cY = t.requireColumn("shift_y"),
             cClass = t.requireColumn("class"), cPoints = t.requireColumn("points"),
             cInliers = t.requireColumn("inliers"), cConf = t.requireColumn("confidence"),
             cFlags = t.requireColumn("flags");
+  // Appended later: files written before it have no such column.
+  const int cRotation = t.column("rotation_shift_x");
   std::vector<DetectionRow> rows;
   rows.reserve(t.rowCount());
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -41,6 +43,7 @@ std::vector<DetectionRow> fromTable(const CsvTable& t) {
     if (flags < 0) throw InputError(t.name(), where + ", column 'flags'", "flags must not be negative");
     e.flags = static_cast<unsigned>(flags);
     if (!hasX) e.flags |= kNoEstimate;
+    if (cRotation >= 0 && !t.cell(r, cRotation).empty()) e.rotationShiftX = t.number(r, cRotation);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -60,7 +63,8 @@ std::string formatDetections(const std::vector<MovementEstimate>& estimates, int
       out += ",,,";
     }
     out += std::to_string(e.points) + ',' + std::to_string(e.inliers) + ',' + formatNumber(e.confidence) + ',' +
-           std::to_string(e.valid() ? e.flags : (e.flags | kNoEstimate)) + '\n';
+           std::to_string(e.valid() ? e.flags : (e.flags | kNoEstimate)) + ',' +
+           (e.valid() && !std::isnan(e.rotationShiftX) ? formatNumber(e.rotationShiftX) : std::string()) + '\n';
   }
   return out;
 }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -140,20 +141,28 @@ TEST(DetectionFile, RoundTripsAndRejectsBadRows) {
   a.inliers = 31;
   a.confidence = 0.75;
   a.flags = kGlare;
+  a.rotationShiftX = -16.5;
   MovementEstimate b;
   b.frame = 11;
   b.flags = kUniformTexture | kNoEstimate;
   const std::string text = formatDetections({a, b}, 640);
   EXPECT_EQ(text,
-            "frame,shift_x,shift_y,class,points,inliers,confidence,flags\n"
-            "10,-19.25,0.5,-1,40,31,0.75,4\n"
-            "11,,,,0,0,0,10\n");
+            "frame,shift_x,shift_y,class,points,inliers,confidence,flags,rotation_shift_x\n"
+            "10,-19.25,0.5,-1,40,31,0.75,4,-16.5\n"
+            "11,,,,0,0,0,10,\n");
   const auto rows = parseDetections(text, "d.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].estimate.shiftX, -19.25);
   EXPECT_EQ(rows[0].movementClass, -1);
   EXPECT_EQ(rows[0].estimate.flags, static_cast<unsigned>(kGlare));
+  EXPECT_EQ(rows[0].estimate.rotationShiftX, -16.5);
   EXPECT_FALSE(rows[1].estimate.valid());
+  EXPECT_TRUE(std::isnan(rows[1].estimate.rotationShiftX));
+  // A file from before the rotation column was appended still reads.
+  const auto old = parseDetections("frame,shift_x,shift_y,class,points,inliers,confidence,flags\n5,1,2,0,1,1,1,0\n", "v1.csv");
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_EQ(old[0].estimate.shiftX, 1.0);
+  EXPECT_TRUE(std::isnan(old[0].estimate.rotationShiftX));
   EXPECT_FALSE(rows[1].movementClass.has_value());
 
   TempDir tmp;
