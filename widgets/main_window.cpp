@@ -31,6 +31,7 @@
 #include "crayon_pane.h"
 #include "evaluate_pane.h"
 #include "grids_pane.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 #include "frame_loader.h"
 #include "frame_view.h"
@@ -406,7 +407,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   m_cache = std::move(cache);
   if (!sameDrive) m_lock = std::move(lock);  // releases the previous drive's lock
   m_loader->setSource(m_cache->source());
-  m_suggester->setDrive(*m_drive, m_cache->source(), m_detectMethod);
+  m_suggester->setDrive(*m_drive, m_cache->source(), detectorOf(m_detectMethod));
   m_vectorFrame.reset();
   m_assistant->setDrive(*m_drive, [this](int f) {
     const int width = m_cache ? m_cache->source().frameSize().width : 640;
@@ -585,32 +586,39 @@ void MainWindow::applySuggestion(int frame, const MovementSuggestion& s) {
   if (shown.estimate.valid()) m_movement->setSuggestion(frame, shown);
 }
 
+std::string MainWindow::detectorOf(const std::string& method) {
+  return isCalibratedMethod(method) ? baseDetectorOf(method) : method;
+}
+
 int MainWindow::detectMovement(const std::string& method) {
   if (!m_drive) return 0;
   if (method != m_detectMethod) {
     m_detectMethod = method;
-    m_suggester->setDrive(*m_drive, m_cache->source(), method);
+    m_suggester->setDrive(*m_drive, m_cache->source(), detectorOf(method));
     m_vectorFrame.reset();
   }
   if (m_detectJob) m_jobs->cancel(m_detectJob);
   const Drive drive = *m_drive;
-  DriveDetectionOptions options;
-  options.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
+  CalibratedMethodOptions options;
+  options.detection.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
   auto out = std::make_shared<std::vector<MovementEstimate>>();
   const std::filesystem::path dir = m_drive->dir();
+  // A calibrated method fits its gains on the dots saved so far (each edit is
+  // saved at once); dots added later count from the next detection.
   m_detectJob = m_jobs->start(
       tr("Detecting movement"),
       [drive, method, options, out](const JobControl& job) {
-        *out = detectDriveMovement(drive, method, options, FrameRange{}, job);
+        *out = visualMethodEstimates(drive, method, FrameRange{}, options, job);
         return QVariant(static_cast<qulonglong>(out->size()));
       },
-      [this, out, dir](const JobResult& r) {
+      [this, out, dir, method](const JobResult& r) {
         m_detectJob = 0;
         if (!m_drive || m_drive->dir() != dir) return;  // another drive was opened meanwhile
         if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
         if (r.outcome != JobResult::Outcome::Finished) return;
         setDetectedMovement(*out);
-        statusBar()->showMessage(tr("Movement detected on %1 frames.").arg(out->size()), 5000);
+        statusBar()->showMessage(
+            tr("Movement detected on %1 frames (%2).").arg(out->size()).arg(QString::fromStdString(method)), 5000);
       });
   return m_detectJob;
 }

@@ -101,7 +101,11 @@ class MainWindow : public QMainWindow {
   /// Runs the movement detector over the whole drive in a background job:
   /// fills the timeline's class strip, the movement pane's suggestions and the
   /// "turning" part of the annotation schedule. Returns the job id (0: no drive).
-  int detectMovement(const std::string& method = "klt");
+  /// `method` is any visual method: "klt-cal" (the default) is klt
+  /// recalibrated from the drive's saved hand dots (the same as klt until
+  /// there are some), "klt", "thesis", "thesis-cal". The shown frame's point
+  /// vectors always come from the base detector.
+  int detectMovement(const std::string& method = "klt-cal");
   /// Detected movement per frame (after detectMovement()).
   const std::map<int, MovementEstimate>& detectedMovement() const { return m_detected; }
   /// Uses these estimates as the detection (tests; a detection loaded elsewhere).
@@ -187,8 +191,10 @@ class MainWindow : public QMainWindow {
   SuggestionLoader* m_suggester = nullptr;
   AppearanceAssistant* m_assistant = nullptr;  // the interactive appearance classifier (Classifier Assist)  // the shown frame's detection with its point vectors
   std::optional<int> m_vectorFrame;         // the one frame whose suggestion holds vectors
-  std::string m_detectMethod = "klt";
+  std::string m_detectMethod = "klt-cal";
   void requestSuggestion();
+  /// The detector behind a visual method ("klt-cal" → "klt"): what draws the point vectors.
+  static std::string detectorOf(const std::string& method);
   void applySuggestion(int frame, const MovementSuggestion& s);
 };
 

@@ -19,7 +19,8 @@ namespace digihead {
 /// (inliers and rejected outliers, thesis Figures 9, 25, 27). A drive-wide
 /// detection keeps only estimates (vectors for 100,000 frames would be
 /// gigabytes), so the vectors of the frame on screen are computed here, with
-/// the drive run's decoding and options — the estimate is the drive run's.
+/// the drive run's decoding and options — the estimate is the base detector's
+/// drive run's (a calibrated run, klt-cal, rescales it; MainWindow shows that).
 ///
 /// One worker thread with its own clone of the drive's frames; the latest
 /// request replaces any queued one (stepping quickly never builds a backlog).

@@ -14,6 +14,7 @@
 
 #include "../core/movement/movement_test_images.h"
 #include "main_window.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 #include "movement_pane.h"
 #include "suggestion_loader.h"
@@ -267,4 +268,43 @@ TEST(WorkbenchGuidance, TheShownFrameGetsTheDetectorsPointVectorsInTheBackground
   EXPECT_EQ(vectorsOf(4), -1);
   pane->setShowSuggestion(true);
   QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(4) > 0, 5000);
+}
+
+TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDots) {
+  Fixture f;
+  writePanDrive(f.drive, 24);
+  const Drive drive = Drive::open(f.drive);
+  const auto klt = detectDriveMovement(drive, "klt", DriveDetectionOptions{}, FrameRange{}, {});
+  // Dots where the content really went, 1.5 × what klt measures: a detector short by a third, as a calibration corrects.
+  MovementDots dots;
+  const double cx = (320 - 1) / 2.0, cy = (240 - 1) / 2.0;
+  for (const MovementEstimate& e : klt)
+    if (e.valid()) dots.set({e.frame, cx + 1.5 * e.shiftX, cy, {}});
+  ASSERT_GE(dots.size(), 20u);
+  AnnotationStore(f.drive / "annotations").writeMovement(dots);
+  const auto calibrated = visualMethodEstimates(drive, "klt-cal", FrameRange{}, CalibratedMethodOptions{}, {});
+
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_GT(w.detectMovement(), 0);  // the default: klt-cal
+  w.jobs()->waitForAll();
+  ASSERT_EQ(w.detectedMovement().size(), calibrated.size()) << w.lastError().toStdString();
+  int moved = 0;
+  for (const MovementEstimate& e : calibrated) {
+    ASSERT_TRUE(w.detectedMovement().count(e.frame));
+    const MovementEstimate& shown = w.detectedMovement().at(e.frame);
+    EXPECT_EQ(shown.valid(), e.valid()) << e.frame;
+    if (e.valid()) {
+      EXPECT_EQ(shown.shiftX, e.shiftX) << e.frame;  // core's klt-cal, bit for bit
+    }
+  }
+  for (std::size_t i = 0; i < klt.size(); ++i)
+    if (klt[i].valid() && calibrated[i].shiftX > klt[i].shiftX + 0.5) ++moved;
+  EXPECT_GT(moved, 15);  // and not klt's own answer: pulled towards the dots
+  // The shown frame's point vectors still come from the detector itself.
+  EXPECT_EQ(w.suggestionLoader()->method(), "klt");
+  // Asking for plain klt gives klt.
+  ASSERT_GT(w.detectMovement("klt"), 0);
+  w.jobs()->waitForAll();
+  EXPECT_EQ(w.detectedMovement().at(klt[10].frame).shiftX, klt[10].shiftX);
 }
