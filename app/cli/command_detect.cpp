@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -177,6 +178,8 @@ void addDetectCommand(CLI::App& app) {
         } else {
           r["shift_x"] = r["shift_y"] = r["class"] = r["class_name"] = nullptr;
         }
+        if (e.valid() && std::isfinite(e.rotationShiftX)) r["rotation_shift_x"] = e.rotationShiftX;
+        else r["rotation_shift_x"] = nullptr;
         rows.push_back(r);
       }
       nlohmann::json skipped = nlohmann::json::array();

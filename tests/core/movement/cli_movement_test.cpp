@@ -66,6 +66,8 @@ TEST(CliMovement, DetectWritesTheDetectionCsv) {
   ASSERT_EQ(json["frames"].size(), 8u);
   EXPECT_TRUE(json["frames"][0]["shift_x"].is_null());
   EXPECT_EQ(json["frames"][4]["class_name"], "Right2");
+  ASSERT_TRUE(json["frames"][4].contains("rotation_shift_x"));
+  EXPECT_TRUE(json["frames"][4]["rotation_shift_x"].is_null());  // the thesis tracker has no rotation part
 
   const auto bad = runCommand(cli() + " detect " + (tmp / "nowhere").string());
   EXPECT_EQ(bad.exitCode, 1);
