@@ -10,10 +10,11 @@ namespace digihead {
 
 /// When a visual estimate is replaced by the accelerometer's (beyond the
 /// thesis: section 4.7.3 names glare, close uniform walls and too few points
-/// as where vision fails, and those are exactly what the detectors flag).
+/// as where vision fails, and those are exactly what the detectors flag; klt
+/// also flags a pair whose relative pose it could not fix).
 struct FusionOptions {
   /// A visual estimate with any of these flags is "flagged".
-  unsigned flagMask = kTooFewPoints | kUniformTexture | kGlare | kNoEstimate;
+  unsigned flagMask = kTooFewPoints | kUniformTexture | kGlare | kNoEstimate | kNoPose;
   /// A valid visual estimate below this confidence is flagged too (0 = off).
   double minConfidence = 0;
   /// Innovation gate (0 = off): a flagged frame whose visual estimate lies

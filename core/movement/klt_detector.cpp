@@ -448,12 +448,15 @@ MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, cons
   // Few agreeing tracks still beat no answer (the thesis's tracker always
   // answers); the flag and the confidence say how weak it is.
   if (inCount < kMinInliers) e.flags |= kTooFewPoints;
-  if (f > 0)
+  if (f > 0) {
     if (const auto pose = poseCentreShift(tracks, f, {cx, (work.height - 1) / 2.0}, s)) {
       s = pose->shift.x;
       dy = pose->shift.y;
       e.rotationShiftX = pose->rotationX * scale;
+    } else {
+      e.flags |= kNoPose;
     }
+  }
   e.shiftX = s * scale;
   e.shiftY = dy * scale;
   e.confidence = inWeight / totalWeight * std::min(1.0, inCount / 15.0);

@@ -58,7 +58,9 @@ namespace digihead {
 /// Flags: kUniformTexture (no corner above an absolute strength),
 /// kTooFewPoints (fewer than kMinTracks tracks: no estimate; fewer than
 /// kMinInliers agreeing: an estimate, flagged, with low confidence),
-/// kGlare (over a quarter of frame t saturated).
+/// kGlare (over a quarter of frame t saturated), kNoPose (a focal length was
+/// given but steps 5–6 found no trustworthy pose: the answer is step 4's
+/// consensus, whose error on mountain bends is ten times the pose's).
 class KltDetector final : public MovementDetector {
  public:
   static constexpr int kWorkWidth = 400;   ///< halve while wider than this …

@@ -11,7 +11,11 @@ enum MovementFlag : unsigned {
   kUniformTexture = 1u << 1,   ///< the frame has too little texture (sky, fog, grass walls)
   kGlare = 1u << 2,            ///< large saturated area (sun glare)
   kNoEstimate = 1u << 3,       ///< nothing could be estimated; shiftX is NaN
-  kFromAccelerometer = 1u << 4 ///< the value came from the accelerometer (fusion)
+  kFromAccelerometer = 1u << 4, ///< the value came from the accelerometer (fusion)
+  /// No trustworthy relative pose although one was sought (klt with a focal
+  /// length): the shift is the tracks' plain consensus, which misses the
+  /// centre's parallax and is often far off in bends
+  kNoPose = 1u << 5
 };
 
 /// The movement of frame t: where the content at the centre of frame t−lag is

@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "accel/movement_fusion.h"
 #include "movement/klt_detector.h"
 #include "movement/movement_detector.h"
 #include "movement_test_images.h"
@@ -176,4 +177,32 @@ TEST(KltPose, ReportsTheRotationPartOfItsShift) {
   const MovementEstimate noPose = createMovementDetector("klt", MovementDetectorOptions{})->estimate(earlier, later);
   ASSERT_TRUE(noPose.valid());
   EXPECT_TRUE(std::isnan(noPose.rotationShiftX));
+}
+
+// kNoPose says the pose was sought and not found, so fusion can take the
+// accelerometer there: the same bend posed (no flag), a view of the far
+// background only (no translation to fix a pose: flagged), and no focal length
+// (no pose sought: not flagged).
+TEST(KltPose, FlagsAPairWhosePoseItCouldNotFix) {
+  const BendScene s;
+  const Bend b = bend(s, 3.0, 1.5);
+  const cv::Mat earlier = test::texturedCanvas(s.size, 7);
+  const auto klt = createMovementDetector("klt", kltOptions(s));
+  const MovementEstimate posed = klt->estimate(earlier, s.later(earlier, b.ground, b.infinity, s.horizonRow()));
+  ASSERT_TRUE(posed.valid());
+  EXPECT_FALSE(std::isnan(posed.rotationShiftX));
+  EXPECT_EQ(posed.flags & kNoPose, 0u);
+
+  // Everything at infinity: a pure rotation, whose translation nothing fixes.
+  const cv::Mat farOnly = s.later(earlier, b.infinity, b.infinity, s.size.height);
+  const MovementEstimate unposed = klt->estimate(earlier, farOnly);
+  ASSERT_TRUE(unposed.valid());
+  EXPECT_TRUE(std::isnan(unposed.rotationShiftX));
+  EXPECT_NE(unposed.flags & kNoPose, 0u);
+  EXPECT_NEAR(unposed.shiftX, b.rotationOnly, 1.0);  // the consensus is still the rotation here
+  EXPECT_TRUE(visionFlagged(unposed));
+
+  const MovementEstimate noFocal = createMovementDetector("klt", MovementDetectorOptions{})->estimate(earlier, farOnly);
+  ASSERT_TRUE(noFocal.valid());
+  EXPECT_EQ(noFocal.flags & kNoPose, 0u);
 }
