@@ -407,7 +407,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   m_cache = std::move(cache);
   if (!sameDrive) m_lock = std::move(lock);  // releases the previous drive's lock
   m_loader->setSource(m_cache->source());
-  m_suggester->setDrive(*m_drive, m_cache->source(), detectorOf(m_detectMethod));
+  m_suggester->setDrive(*m_drive, m_cache->source(), detectorOfVisualMethod(m_detectMethod));
   m_vectorFrame.reset();
   m_assistant->setDrive(*m_drive, [this](int f) {
     const int width = m_cache ? m_cache->source().frameSize().width : 640;
@@ -586,15 +586,11 @@ void MainWindow::applySuggestion(int frame, const MovementSuggestion& s) {
   if (shown.estimate.valid()) m_movement->setSuggestion(frame, shown);
 }
 
-std::string MainWindow::detectorOf(const std::string& method) {
-  return isCalibratedMethod(method) ? baseDetectorOf(method) : method;
-}
-
 int MainWindow::detectMovement(const std::string& method) {
   if (!m_drive) return 0;
   if (method != m_detectMethod) {
     m_detectMethod = method;
-    m_suggester->setDrive(*m_drive, m_cache->source(), detectorOf(method));
+    m_suggester->setDrive(*m_drive, m_cache->source(), detectorOfVisualMethod(method));
     m_vectorFrame.reset();
   }
   if (m_detectJob) m_jobs->cancel(m_detectJob);

@@ -193,8 +193,6 @@ class MainWindow : public QMainWindow {
   std::optional<int> m_vectorFrame;         // the one frame whose suggestion holds vectors
   std::string m_detectMethod = "klt-cal";
   void requestSuggestion();
-  /// The detector behind a visual method ("klt-cal" → "klt"): what draws the point vectors.
-  static std::string detectorOf(const std::string& method);
   void applySuggestion(int frame, const MovementSuggestion& s);
 };
 

@@ -55,7 +55,7 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
                   bool json) {
   using Clock = std::chrono::steady_clock;
   const auto source = drive.openFrames();
-  const std::string detector = isCalibratedMethod(method) ? baseDetectorOf(method) : method;
+  const std::string detector = detectorOfVisualMethod(method);
   const FrameMode mode = createMovementDetector(detector, defaultMovementDetectorOptions(detector))->preferredFrameMode();
   std::vector<int> frames = presentFramesIn(*source, range);
   const int workers = o.workers > 0 ? o.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -30,7 +30,7 @@ struct AccelMethodOptions {
   DriveDetectionOptions visual;                ///< how that detector runs
   std::optional<MovementCalibration> visualCalibration;
   /// The accelerometer replaces the frames vision flags (no estimate, too
-  /// few points, uniform texture, glare) unless it agrees with vision there
+  /// few points, uniform texture, glare, no pose) unless it agrees with vision there
   /// within the gate (FusionOptions::gateSigmas of its own σ). A confidence floor
   /// helped while klt was weaker (0.3, then 0.05 after the pose steps); with
   /// the centre corners every floor from 0 to 0.03 gives the same result on

@@ -43,6 +43,10 @@ std::string baseDetectorOf(const std::string& method) {
   return method.substr(0, method.size() - std::string(kSuffix).size());
 }
 
+std::string detectorOfVisualMethod(const std::string& method) {
+  return isCalibratedMethod(method) ? baseDetectorOf(method) : method;
+}
+
 std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, const std::string& method,
                                                         const std::vector<int>& frames, const CalibratedMethodOptions& o,
                                                         const JobControl& job) {

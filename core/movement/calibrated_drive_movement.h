@@ -18,6 +18,9 @@ bool isCalibratedMethod(const std::string& method);
 std::vector<std::string> calibratedMethodNames();
 /// "klt-cal" → "klt". @throws std::invalid_argument if `method` is not one
 std::string baseDetectorOf(const std::string& method);
+/// The detector behind any visual method: "klt-cal" → "klt", "klt" → "klt"
+/// (what draws point vectors, or picks the frame mode, for either).
+std::string detectorOfVisualMethod(const std::string& method);
 
 struct CalibratedMethodOptions {
   /// A calibration to apply (MovementCalibration::load); without one it is
