@@ -77,6 +77,11 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
 
   m_assistant = new AppearanceAssistant(m_jobs, this);
   m_suggester = new SuggestionLoader(this);
+  // Dots come in bursts (accept, step, accept): refit once they pause.
+  m_recalibrateTimer = new QTimer(this);
+  m_recalibrateTimer->setSingleShot(true);
+  m_recalibrateTimer->setInterval(400);
+  connect(m_recalibrateTimer, &QTimer::timeout, this, &MainWindow::recalibrateDetection);
   connect(m_suggester, &SuggestionLoader::suggestionReady, this, &MainWindow::applySuggestion);
 
   auto* central = new QWidget(this);
@@ -276,6 +281,7 @@ void MainWindow::wireActions() {
     updateMarkers();
     updateStatus();
     updateGuidance();
+    if (!m_detectedBase.empty()) m_recalibrateTimer->start();
   });
   connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
   connect(m_movement, &MovementPane::showSuggestionChanged, this, [this] { requestSuggestion(); });
@@ -415,8 +421,13 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   });
   m_settings->addRecentDrive(dir);
   m_detected.clear();
+  m_detectedBase.clear();
+  m_detectionCalibration.reset();
+  m_recalibrateTimer->stop();
   if (m_detectJob) m_jobs->cancel(m_detectJob);
   m_detectJob = 0;
+  if (m_recalibrateJob) m_jobs->cancel(m_recalibrateJob);
+  m_recalibrateJob = 0;
   m_movement->clearSuggestions();
   m_timeline->setDetectedClasses({}, m_classifier.bandsPerSide());
   m_grids->setDrive(QString::fromStdString(m_drive->dir().string()));
@@ -599,24 +610,69 @@ int MainWindow::detectMovement(const std::string& method) {
   options.detection.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
   auto out = std::make_shared<std::vector<MovementEstimate>>();
   const std::filesystem::path dir = m_drive->dir();
-  // A calibrated method fits its gains on the dots saved so far (each edit is
-  // saved at once); dots added later count from the next detection.
+  // A calibrated method runs its base detector; the gains are fitted
+  // afterwards, and again whenever the dots change (recalibrateDetection).
+  const bool calibrated = isCalibratedMethod(method);
+  const std::string detector = detectorOfVisualMethod(method);
   m_detectJob = m_jobs->start(
       tr("Detecting movement"),
-      [drive, method, options, out](const JobControl& job) {
-        *out = visualMethodEstimates(drive, method, FrameRange{}, options, job);
+      [drive, detector, options, out](const JobControl& job) {
+        *out = visualMethodEstimates(drive, detector, FrameRange{}, options, job);
         return QVariant(static_cast<qulonglong>(out->size()));
       },
-      [this, out, dir, method](const JobResult& r) {
+      [this, out, dir, method, calibrated](const JobResult& r) {
         m_detectJob = 0;
         if (!m_drive || m_drive->dir() != dir) return;  // another drive was opened meanwhile
         if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
         if (r.outcome != JobResult::Outcome::Finished) return;
+        m_detectionCalibration.reset();
+        m_detectedBase.clear();
+        if (calibrated) {
+          m_detectedBase = std::move(*out);
+          recalibrateDetection();
+          return;
+        }
         setDetectedMovement(*out);
         statusBar()->showMessage(
             tr("Movement detected on %1 frames (%2).").arg(out->size()).arg(QString::fromStdString(method)), 5000);
       });
   return m_detectJob;
+}
+
+void MainWindow::recalibrateDetection() {
+  if (!m_drive || !m_cache || m_detectedBase.empty()) return;
+  if (m_recalibrateJob) m_jobs->cancel(m_recalibrateJob);
+  // Copies: the job must not see the pane's dots or the base change under it.
+  const std::vector<GoldMovement> gold = goldFromDots(m_movement->dots(), m_cache->source().frameSize());
+  const auto base = std::make_shared<const std::vector<MovementEstimate>>(m_detectedBase);
+  auto result = std::make_shared<std::pair<MovementCalibration, std::vector<MovementEstimate>>>();
+  const std::filesystem::path dir = m_drive->dir();
+  // Fitted on all dots (no folds: these are suggestions, not scores), so on
+  // every frame without a dot it is exactly core's klt-cal.
+  m_recalibrateJob = m_jobs->start(
+      tr("Recalibrating movement"),
+      [gold, base, result](const JobControl&) {  // milliseconds even on an hour-long drive
+        result->first = MovementCalibration::fit(gold, *base);
+        result->second = result->first.apply(*base);
+        return QVariant(static_cast<qulonglong>(result->second.size()));
+      },
+      [this, result, dir](const JobResult& r) {
+        m_recalibrateJob = 0;
+        if (!m_drive || m_drive->dir() != dir || m_detectedBase.empty()) return;
+        if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
+        if (r.outcome != JobResult::Outcome::Finished) return;
+        m_detectionCalibration = result->first;
+        ++m_recalibrations;
+        setDetectedMovement(result->second);
+        const MovementCalibration& c = result->first;
+        statusBar()->showMessage(tr("Movement on %1 frames (%2: gains %3 / %4 from %5 dots).")
+                                     .arg(result->second.size())
+                                     .arg(QString::fromStdString(m_detectMethod))
+                                     .arg(c.rotationGain(), 0, 'f', 3)
+                                     .arg(c.parallaxGain(), 0, 'f', 3)
+                                     .arg(c.dots()),
+                                 5000);
+      });
 }
 
 std::vector<int> MainWindow::framesDue(bool regions) const {

@@ -14,6 +14,7 @@
 #include "drive/drive_lock.h"
 #include "drive/frame_cache.h"
 #include "movement/annotation_schedule.h"
+#include "movement/movement_calibration.h"
 #include "movement/movement_classifier.h"
 #include "movement/movement_estimate.h"
 
@@ -23,6 +24,7 @@ class QDockWidget;
 class QUndoGroup;
 class QMenu;
 class QMimeData;
+class QTimer;
 
 namespace digihead {
 
@@ -102,12 +104,19 @@ class MainWindow : public QMainWindow {
   /// fills the timeline's class strip, the movement pane's suggestions and the
   /// "turning" part of the annotation schedule. Returns the job id (0: no drive).
   /// `method` is any visual method: "klt-cal" (the default) is klt
-  /// recalibrated from the drive's saved hand dots (the same as klt until
-  /// there are some), "klt", "thesis", "thesis-cal". The shown frame's point
-  /// vectors always come from the base detector.
+  /// recalibrated from the drive's hand dots (the same as klt until there are
+  /// some), "klt", "thesis", "thesis-cal". A calibrated method keeps the base
+  /// detector's estimates and refits its gains whenever the dots change, so
+  /// each dot placed sharpens the suggestions without detecting again. The
+  /// shown frame's point vectors always come from the base detector.
   int detectMovement(const std::string& method = "klt-cal");
   /// Detected movement per frame (after detectMovement()).
   const std::map<int, MovementEstimate>& detectedMovement() const { return m_detected; }
+  /// The gains behind the detection of a calibrated method (fitted on all the
+  /// dots at the time); none for a plain detector or before a detection.
+  const std::optional<MovementCalibration>& detectionCalibration() const { return m_detectionCalibration; }
+  /// How many times the calibrated detection has been refitted (tests).
+  int recalibrations() const { return m_recalibrations; }
   /// Uses these estimates as the detection (tests; a detection loaded elsewhere).
   void setDetectedMovement(const std::vector<MovementEstimate>& estimates);
   /// The frame's shift (dot_x − centre_x): the hand dot, else the detection, else none.
@@ -192,6 +201,14 @@ class MainWindow : public QMainWindow {
   AppearanceAssistant* m_assistant = nullptr;  // the interactive appearance classifier (Classifier Assist)  // the shown frame's detection with its point vectors
   std::optional<int> m_vectorFrame;         // the one frame whose suggestion holds vectors
   std::string m_detectMethod = "klt-cal";
+  // A calibrated detection: the base detector's estimates, refitted on the
+  // dots (debounced, in a job) each time they change.
+  std::vector<MovementEstimate> m_detectedBase;
+  std::optional<MovementCalibration> m_detectionCalibration;
+  QTimer* m_recalibrateTimer = nullptr;
+  int m_recalibrateJob = 0;
+  int m_recalibrations = 0;
+  void recalibrateDetection();
   void requestSuggestion();
   void applySuggestion(int frame, const MovementSuggestion& s);
 };

@@ -123,7 +123,7 @@ TEST(AppearanceAssist, PaintedStrokesRetrainTheClassifierAndItsPredictionCanBeAc
     last = now;
   });
   beat.start();
-  QTRY_VERIFY_WITH_TIMEOUT(!canvas->prediction().empty(), 20000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !canvas->prediction().empty(); }, 20000));
   beat.stop();
   const double untilShownMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
   EXPECT_EQ(assist->trainCount(), 1);
@@ -161,15 +161,15 @@ TEST(AppearanceAssist, PaintedStrokesRetrainTheClassifierAndItsPredictionCanBeAc
 
   // A correction stroke retrains.
   stroke(kSafe, {80, 30}, {130, 110});
-  QTRY_COMPARE_WITH_TIMEOUT(assist->trainCount(), 2, 20000);
-  QTRY_VERIFY_WITH_TIMEOUT(!assist->busy(), 20000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return assist->trainCount() == 2; }, 20000)) << assist->trainCount();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !assist->busy(); }, 20000));
 
   // The next frame is predicted by the model trained so far, without retraining;
   // the frame just left was saved and is a training frame from now on.
   w.showFrame(1);
   ASSERT_TRUE(w.waitForFrame());
   EXPECT_TRUE(canvas->prediction().empty());  // a frame's proposal never shows on another frame
-  QTRY_VERIFY_WITH_TIMEOUT(!canvas->prediction().empty(), 20000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !canvas->prediction().empty(); }, 20000));
   EXPECT_EQ(assist->trainCount(), 2);
   const cv::Mat none = cv::Mat::zeros(kH, kW, CV_8UC1);
   EXPECT_GT(shareOf(canvas->prediction(), none, true, kSafe), 0.7);
@@ -203,8 +203,8 @@ TEST(AppearanceAssist, OneLabelAloneTrainsNothingAndSaysWhy) {
   QTest::mousePress(canvas, Qt::LeftButton, {}, a);
   QTest::mouseMove(canvas, b);
   QTest::mouseRelease(canvas, Qt::LeftButton, {}, b);
-  QTRY_VERIFY_WITH_TIMEOUT(status.contains("both safe and unsafe"), 20000);
-  QTRY_VERIFY_WITH_TIMEOUT(!assist->busy(), 20000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return status.contains("both safe and unsafe"); }, 20000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !assist->busy(); }, 20000));
   EXPECT_FALSE(assist->hasModel());
   EXPECT_TRUE(canvas->prediction().empty());
 }

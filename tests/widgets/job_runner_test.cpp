@@ -92,7 +92,7 @@ TEST(JobRunner, CancelButtonStopsAJobWhileTheUiStaysResponsive) {
               static_cast<long long>(longestGapMs));
 
   QTest::mouseClick(status.cancelButton(), Qt::LeftButton);
-  QTRY_VERIFY_WITH_TIMEOUT(result.has_value(), 2000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return result.has_value(); }, 2000));
   EXPECT_EQ(result->outcome, JobResult::Outcome::Cancelled);
   EXPECT_EQ(runner.runningCount(), 0);
   EXPECT_FALSE(status.isVisible());

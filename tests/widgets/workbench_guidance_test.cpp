@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <QAction>
 #include <QFileInfo>
 #include <QLabel>
@@ -230,7 +232,7 @@ TEST(WorkbenchGuidance, TheShownFrameGetsTheDetectorsPointVectorsInTheBackground
   // No drive-wide detection yet: the shown frame still gets a suggestion, with its vectors.
   w.showFrame(6);
   ASSERT_TRUE(w.waitForFrame());
-  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(6) > 0, 5000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return vectorsOf(6) > 0; }, 5000));
   const MovementSuggestion& s6 = *pane->suggestion(6);
   EXPECT_EQ(s6.estimate.shiftX, reference[0].shiftX);  // exactly the drive run's estimate
   EXPECT_EQ(vectorsOf(6), reference[0].points);
@@ -244,7 +246,7 @@ TEST(WorkbenchGuidance, TheShownFrameGetsTheDetectorsPointVectorsInTheBackground
   // Vectors are kept for the shown frame only.
   w.showFrame(8);
   ASSERT_TRUE(w.waitForFrame());
-  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(8) > 0, 5000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return vectorsOf(8) > 0; }, 5000));
   EXPECT_EQ(vectorsOf(6), -1);
   EXPECT_EQ(pane->suggestion(8)->estimate.shiftX, reference[1].shiftX);
 
@@ -256,7 +258,7 @@ TEST(WorkbenchGuidance, TheShownFrameGetsTheDetectorsPointVectorsInTheBackground
   EXPECT_TRUE(w.suggestionLoader()->idle());
   EXPECT_EQ(vectorsOf(10), -1);
   w.showPane(MainWindow::kMovementPane);
-  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(10) > 0, 5000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return vectorsOf(10) > 0; }, 5000));
   EXPECT_EQ(pane->suggestion(10)->estimate.shiftX, reference[2].shiftX);
 
   // With the overlay off nothing is detected.
@@ -267,7 +269,7 @@ TEST(WorkbenchGuidance, TheShownFrameGetsTheDetectorsPointVectorsInTheBackground
   EXPECT_TRUE(w.suggestionLoader()->idle());
   EXPECT_EQ(vectorsOf(4), -1);
   pane->setShowSuggestion(true);
-  QTRY_VERIFY_WITH_TIMEOUT(vectorsOf(4) > 0, 5000);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return vectorsOf(4) > 0; }, 5000));
 }
 
 TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDots) {
@@ -275,36 +277,81 @@ TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDot
   writePanDrive(f.drive, 24);
   const Drive drive = Drive::open(f.drive);
   const auto klt = detectDriveMovement(drive, "klt", DriveDetectionOptions{}, FrameRange{}, {});
-  // Dots where the content really went, 1.5 × what klt measures: a detector short by a third, as a calibration corrects.
+  // Dots where the content really went, 1.5 × what klt measures (a detector
+  // short by a third, as a calibration corrects), on every other frame.
   MovementDots dots;
   const double cx = (320 - 1) / 2.0, cy = (240 - 1) / 2.0;
-  for (const MovementEstimate& e : klt)
-    if (e.valid()) dots.set({e.frame, cx + 1.5 * e.shiftX, cy, {}});
-  ASSERT_GE(dots.size(), 20u);
+  std::set<int> dotFrames;
+  for (std::size_t i = 0; i < klt.size(); i += 2)
+    if (klt[i].valid()) {
+      dots.set({klt[i].frame, cx + 1.5 * klt[i].shiftX, cy, {}});
+      dotFrames.insert(klt[i].frame);
+    }
+  ASSERT_GE(dots.size(), 10u);
   AnnotationStore(f.drive / "annotations").writeMovement(dots);
-  const auto calibrated = visualMethodEstimates(drive, "klt-cal", FrameRange{}, CalibratedMethodOptions{}, {});
+  const auto core = visualMethodEstimates(drive, "klt-cal", FrameRange{}, CalibratedMethodOptions{}, {});
+  const MovementCalibration onAll = MovementCalibration::fit(goldFromDots(dots, {320, 240}), klt);
 
   MainWindow w(&f.settings);
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   ASSERT_GT(w.detectMovement(), 0);  // the default: klt-cal
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.recalibrations() == 1; }, 10000)) << w.recalibrations();
   w.jobs()->waitForAll();
-  ASSERT_EQ(w.detectedMovement().size(), calibrated.size()) << w.lastError().toStdString();
-  int moved = 0;
-  for (const MovementEstimate& e : calibrated) {
-    ASSERT_TRUE(w.detectedMovement().count(e.frame));
-    const MovementEstimate& shown = w.detectedMovement().at(e.frame);
-    EXPECT_EQ(shown.valid(), e.valid()) << e.frame;
-    if (e.valid()) {
-      EXPECT_EQ(shown.shiftX, e.shiftX) << e.frame;  // core's klt-cal, bit for bit
+  ASSERT_TRUE(w.detectionCalibration().has_value()) << w.lastError().toStdString();
+  EXPECT_EQ(w.detectionCalibration()->rotationGain(), onAll.rotationGain());
+  EXPECT_EQ(w.detectionCalibration()->dots(), dots.size());
+  ASSERT_EQ(w.detectedMovement().size(), core.size());
+  int moved = 0, withoutDot = 0;
+  for (std::size_t i = 0; i < klt.size(); ++i) {
+    const MovementEstimate& shown = w.detectedMovement().at(klt[i].frame);
+    ASSERT_EQ(shown.valid(), klt[i].valid()) << klt[i].frame;
+    if (!klt[i].valid()) continue;
+    EXPECT_EQ(shown.shiftX, onAll.apply(klt[i]).shiftX) << klt[i].frame;  // klt through the gains of all dots
+    if (!dotFrames.count(klt[i].frame)) {
+      EXPECT_EQ(shown.shiftX, core[i].shiftX) << klt[i].frame;  // core's klt-cal, bit for bit, off the dots
+      ++withoutDot;
     }
+    if (shown.shiftX < klt[i].shiftX - 0.5 || shown.shiftX > klt[i].shiftX + 0.5) ++moved;
   }
-  for (std::size_t i = 0; i < klt.size(); ++i)
-    if (klt[i].valid() && calibrated[i].shiftX > klt[i].shiftX + 0.5) ++moved;
+  EXPECT_GE(withoutDot, 5);
   EXPECT_GT(moved, 15);  // and not klt's own answer: pulled towards the dots
   // The shown frame's point vectors still come from the detector itself.
   EXPECT_EQ(w.suggestionLoader()->method(), "klt");
-  // Asking for plain klt gives klt.
+
+  // Dots placed afterwards refit the gains with no new detection: three more
+  // frames whose content went 2.5 × klt's shift pull the gain up.
+  const double before = w.detectionCalibration()->rotationGain();
+  int placed = 0;
+  for (std::size_t i = 1; i < klt.size() && placed < 3; i += 2) {
+    if (!klt[i].valid()) continue;
+    w.showFrame(klt[i].frame);
+    ASSERT_TRUE(w.waitForFrame());
+    w.movementPane()->placeDot({cx + 2.5 * klt[i].shiftX, cy});
+    ++placed;
+  }
+  ASSERT_EQ(placed, 3);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectionCalibration()->dots() == dots.size() + 3; }, 10000)) << w.detectionCalibration()->dots();
+  w.jobs()->waitForAll();
+  EXPECT_GE(w.recalibrations(), 2);
+  const MovementCalibration refit = MovementCalibration::fit(goldFromDots(w.movementPane()->dots(), {320, 240}), klt);
+  EXPECT_EQ(w.detectionCalibration()->rotationGain(), refit.rotationGain());
+  EXPECT_GT(refit.rotationGain(), before + 0.01);
+  for (const MovementEstimate& e : klt) {
+    if (!e.valid()) continue;
+    EXPECT_EQ(w.detectedMovement().at(e.frame).shiftX, refit.apply(e).shiftX) << e.frame;
+  }
+  const int refits = w.recalibrations();
+
+  // Asking for plain klt gives klt, and dots no longer refit anything.
   ASSERT_GT(w.detectMovement("klt"), 0);
   w.jobs()->waitForAll();
   EXPECT_EQ(w.detectedMovement().at(klt[10].frame).shiftX, klt[10].shiftX);
+  EXPECT_FALSE(w.detectionCalibration().has_value());
+  w.showFrame(klt[5].frame);
+  ASSERT_TRUE(w.waitForFrame());
+  w.movementPane()->placeDot({cx + 3 * klt[5].shiftX, cy});
+  QTest::qWait(600);  // longer than the refit's pause
+  w.jobs()->waitForAll();
+  EXPECT_EQ(w.recalibrations(), refits);
+  EXPECT_EQ(w.detectedMovement().at(klt[5].frame).shiftX, klt[5].shiftX);
 }
