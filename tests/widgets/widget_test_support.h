@@ -8,6 +8,9 @@
 
 #include <opencv2/core.hpp>
 
+// Waiting in a test: ASSERT_TRUE(QTest::qWaitFor(predicate, ms)). Qt's
+// QTRY_*, QVERIFY and QCOMPARE do not fail a GoogleTest test: they return from
+// it, so a timeout would silently skip the rest of the test.
 namespace digihead::test {
 
 inline QString qpath(const std::filesystem::path& p) { return QString::fromStdString(p.string()); }
