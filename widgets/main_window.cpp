@@ -281,7 +281,7 @@ void MainWindow::wireActions() {
     updateMarkers();
     updateStatus();
     updateGuidance();
-    if (!m_detectedBase.empty()) m_recalibrateTimer->start();
+    if (m_detectedBase) m_recalibrateTimer->start();
   });
   connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
   connect(m_movement, &MovementPane::showSuggestionChanged, this, [this] { requestSuggestion(); });
@@ -421,7 +421,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   });
   m_settings->addRecentDrive(dir);
   m_detected.clear();
-  m_detectedBase.clear();
+  m_detectedBase.reset();
   m_detectionCalibration.reset();
   m_recalibrateTimer->stop();
   if (m_detectJob) m_jobs->cancel(m_detectJob);
@@ -626,9 +626,9 @@ int MainWindow::detectMovement(const std::string& method) {
         if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
         if (r.outcome != JobResult::Outcome::Finished) return;
         m_detectionCalibration.reset();
-        m_detectedBase.clear();
+        m_detectedBase.reset();
         if (calibrated) {
-          m_detectedBase = std::move(*out);
+          m_detectedBase = std::move(out);
           recalibrateDetection();
           return;
         }
@@ -640,11 +640,12 @@ int MainWindow::detectMovement(const std::string& method) {
 }
 
 void MainWindow::recalibrateDetection() {
-  if (!m_drive || !m_cache || m_detectedBase.empty()) return;
+  if (!m_drive || !m_cache || !m_detectedBase) return;
   if (m_recalibrateJob) m_jobs->cancel(m_recalibrateJob);
-  // Copies: the job must not see the pane's dots or the base change under it.
+  // The dots as they are now (the pane may change them while the job runs);
+  // the base is shared, never changed.
   const std::vector<GoldMovement> gold = goldFromDots(m_movement->dots(), m_cache->source().frameSize());
-  const auto base = std::make_shared<const std::vector<MovementEstimate>>(m_detectedBase);
+  const auto base = m_detectedBase;
   auto result = std::make_shared<std::pair<MovementCalibration, std::vector<MovementEstimate>>>();
   const std::filesystem::path dir = m_drive->dir();
   // Fitted on all dots (no folds: these are suggestions, not scores), so on
@@ -658,7 +659,7 @@ void MainWindow::recalibrateDetection() {
       },
       [this, result, dir](const JobResult& r) {
         m_recalibrateJob = 0;
-        if (!m_drive || m_drive->dir() != dir || m_detectedBase.empty()) return;
+        if (!m_drive || m_drive->dir() != dir || !m_detectedBase) return;
         if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
         if (r.outcome != JobResult::Outcome::Finished) return;
         m_detectionCalibration = result->first;

@@ -202,8 +202,9 @@ class MainWindow : public QMainWindow {
   std::optional<int> m_vectorFrame;         // the one frame whose suggestion holds vectors
   std::string m_detectMethod = "klt-cal";
   // A calibrated detection: the base detector's estimates, refitted on the
-  // dots (debounced, in a job) each time they change.
-  std::vector<MovementEstimate> m_detectedBase;
+  // dots (debounced, in a job) each time they change. Immutable once
+  // detected, so each refit's job shares it instead of copying it.
+  std::shared_ptr<const std::vector<MovementEstimate>> m_detectedBase;
   std::optional<MovementCalibration> m_detectionCalibration;
   QTimer* m_recalibrateTimer = nullptr;
   int m_recalibrateJob = 0;
