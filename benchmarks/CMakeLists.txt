@@ -6,3 +6,8 @@ target_link_libraries(digihead_accel_benchmark PRIVATE digihead_core benchmark::
 
 add_executable(digihead_kernels_benchmark kernels_benchmark.cpp)
 target_link_libraries(digihead_kernels_benchmark PRIVATE digihead_core benchmark::benchmark digihead_warnings)
+
+# Not Google Benchmark: the movement detectors beside two plain OpenCV
+# pipelines on the same frames, scored by the same code (docs/movement.md).
+add_executable(digihead_movement_baselines movement_baselines.cpp)
+target_link_libraries(digihead_movement_baselines PRIVATE digihead_core CLI11::CLI11 digihead_warnings)

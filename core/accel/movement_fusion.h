@@ -14,7 +14,7 @@ namespace digihead {
 /// also flags a pair whose relative pose it could not fix).
 struct FusionOptions {
   /// A visual estimate with any of these flags is "flagged".
-  unsigned flagMask = kTooFewPoints | kUniformTexture | kGlare | kNoEstimate | kNoPose;
+  unsigned flagMask = kTooFewPoints | kUniformTexture | kGlare | kNoEstimate | kNoPose | kFromSteps;
   /// A valid visual estimate below this confidence is flagged too (0 = off).
   double minConfidence = 0;
   /// Innovation gate (0 = off): a flagged frame whose visual estimate lies

@@ -26,6 +26,7 @@ MovementScore scoreMovement(const std::vector<GoldMovement>& gold, const std::ve
   for (const auto& e : estimates) byFrame[e.frame] = &e;
   double absSum = 0;
   int absCount = 0;
+  std::vector<ConfidenceSample> ranked;
   for (const auto& g : gold) {
     ++s.frames;
     const MovementClass gc = classifier.classify(g.shiftX, frameWidth);
@@ -44,13 +45,68 @@ MovementScore scoreMovement(const std::vector<GoldMovement>& gold, const std::ve
     if (gc != ec) ++s.missesExact;
     absSum += std::abs(it->second->shiftX - g.shiftX);
     ++absCount;
+    ranked.push_back({g.frame, it->second->confidence, std::abs(it->second->shiftX - g.shiftX),
+                      !MovementClassifier::adjacent(gc, ec), gc != ec});
   }
+  s.confidence = rankByConfidence(std::move(ranked));
   if (s.frames > 0) {
     s.errorAdjacent = static_cast<double>(s.missesAdjacent) / s.frames;
     s.errorExact = static_cast<double>(s.missesExact) / s.frames;
   }
   s.maePx = absCount > 0 ? absSum / absCount : std::nan("");
   return s;
+}
+
+namespace {
+
+// Mann–Whitney over samples sorted by confidence, ascending: the chance that a
+// sample with `positive` set is less confident than one without (ties half).
+double aucOfLowConfidence(const std::vector<ConfidenceSample>& byConfidence, bool ConfidenceSample::*positive) {
+  double rankSumPositive = 0;  // 1-based ranks, ties given their mean rank
+  std::size_t nPositive = 0;
+  for (std::size_t i = 0; i < byConfidence.size();) {
+    std::size_t j = i;
+    while (j < byConfidence.size() && byConfidence[j].confidence == byConfidence[i].confidence) ++j;
+    const double midRank = static_cast<double>(i + j + 1) / 2.0;
+    for (std::size_t k = i; k < j; ++k)
+      if (byConfidence[k].*positive) {
+        rankSumPositive += midRank;
+        ++nPositive;
+      }
+    i = j;
+  }
+  const std::size_t nNegative = byConfidence.size() - nPositive;
+  if (nPositive == 0 || nNegative == 0) return std::nan("");
+  const double np = static_cast<double>(nPositive), nn = static_cast<double>(nNegative);
+  // U counts the (positive, negative) pairs where the positive is the more
+  // confident; the AUC of low confidence is its complement.
+  const double u = rankSumPositive - np * (np + 1) / 2;
+  return 1.0 - u / (np * nn);
+}
+
+nlohmann::json orNull(double x) { return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x); }
+
+}  // namespace
+
+MovementScore::ConfidenceRanking rankByConfidence(std::vector<ConfidenceSample> samples) {
+  std::sort(samples.begin(), samples.end(), [](const ConfidenceSample& a, const ConfidenceSample& b) {
+    return a.confidence != b.confidence ? a.confidence < b.confidence : a.frame < b.frame;
+  });
+  double total = 0;
+  for (const auto& x : samples) total += x.absErrorPx;
+  auto shareOfLeast = [&](double fraction) {
+    if (samples.empty() || !(total > 0)) return std::nan("");
+    const auto n = static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(samples.size())));
+    double part = 0;
+    for (std::size_t i = 0; i < n; ++i) part += samples[i].absErrorPx;
+    return part / total;
+  };
+  MovementScore::ConfidenceRanking r;
+  r.errorShareLeast5 = shareOfLeast(0.05);
+  r.errorShareLeast10 = shareOfLeast(0.10);
+  r.aucAdjacent = aucOfLowConfidence(samples, &ConfidenceSample::adjacentMiss);
+  r.aucExact = aucOfLowConfidence(samples, &ConfidenceSample::exactMiss);
+  return r;
 }
 
 nlohmann::json MovementScore::toJson(const MovementClassifier& classifier) const {
@@ -63,10 +119,15 @@ nlohmann::json MovementScore::toJson(const MovementClassifier& classifier) const
           {"frames", frames},
           {"error_adjacent", errorAdjacent},
           {"error_exact", errorExact},
-          {"mae_px", std::isnan(maePx) ? nlohmann::json(nullptr) : nlohmann::json(maePx)},
+          {"mae_px", orNull(maePx)},
           {"misses_adjacent", missesAdjacent},
           {"misses_exact", missesExact},
           {"no_estimate", noEstimate},
+          {"confidence",
+           {{"error_share_least_5pct", orNull(confidence.errorShareLeast5)},
+            {"error_share_least_10pct", orNull(confidence.errorShareLeast10)},
+            {"auc_adjacent", orNull(confidence.aucAdjacent)},
+            {"auc_exact", orNull(confidence.aucExact)}}},
           {"confusion", {{"rows_gold_columns_estimated", labels}, {"counts", confusion}}}};
 }
 

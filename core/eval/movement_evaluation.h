@@ -42,9 +42,30 @@ struct MovementScore {
   /// confusion[g][e]: gold class index g, estimated class index e
   /// (MovementClassifier::index); the last column counts no-estimate frames.
   std::vector<std::vector<int>> confusion;
+  /// How well the estimates' confidence ranks them by their error (frames
+  /// with an estimate; NaN where undefined, e.g. no error to rank).
+  struct ConfidenceRanking {
+    /// Share of the absolute pixel error in the least confident 5 % and 10 %
+    /// of the frames (⌈n·p⌉ frames, ties broken by frame number).
+    double errorShareLeast5 = 0, errorShareLeast10 = 0;
+    /// ROC AUC of (1 − confidence) as a detector of adjacency / exact-class
+    /// errors: the chance that an erring frame is less confident than a right
+    /// one (ties count half).
+    double aucAdjacent = 0, aucExact = 0;
+  } confidence;
 
   nlohmann::json toJson(const MovementClassifier& classifier) const;
 };
+
+/// One scored frame, for rankByConfidence().
+struct ConfidenceSample {
+  int frame = 0;
+  double confidence = 0;
+  double absErrorPx = 0;
+  bool adjacentMiss = false, exactMiss = false;
+};
+/// The figures of MovementScore::confidence from the scored frames.
+MovementScore::ConfidenceRanking rankByConfidence(std::vector<ConfidenceSample> samples);
 
 /// Scores `estimates` (any order; matched to gold by frame) against `gold`.
 /// @param frameWidth full-resolution frame width, for the class bands

@@ -8,6 +8,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "common/error.h"
+
 namespace digihead {
 
 MovementDetectorOptions driveDetectorOptions(const Drive& drive, const FrameSource& frames, FrameMode mode,
@@ -35,6 +37,8 @@ std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std:
                         : createMovementDetector(method, defaultMovementDetectorOptions(method))->preferredFrameMode();
   const auto detector = createMovementDetector(method, driveDetectorOptions(drive, *source, mode, options.detector));
   const int lag = options.lag > 0 ? options.lag : drive.movementLag();
+  // A detector that tracks through the frames between t−lag and t gets them all.
+  const bool chained = detector->tracksThroughFrames();
 
   std::vector<MovementEstimate> out(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -69,21 +73,31 @@ std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std:
     auto get = [&](int f) -> const PreparedFrame* {
       auto it = window.find(f);
       if (it == window.end()) {
-        const cv::Mat m = options.unreadable ? options.unreadable->read(*reader, f, mode) : reader->read(f, mode);
-        const unsigned roles = (isT(f) ? kAsLater : 0u) | (isT(f + lag) ? kAsEarlier : 0u);
-        it = window.emplace(f, m.empty() ? nullptr : detector->prepare(m, roles)).first;
+        std::unique_ptr<const PreparedFrame> prepared;
+        if (source->has(f)) {
+          const cv::Mat m = options.unreadable ? options.unreadable->read(*reader, f, mode) : reader->read(f, mode);
+          if (!m.empty() && chained) {
+            const auto before = window.find(f - 1);
+            prepared = detector->prepareAfter(m, before == window.end() ? nullptr : before->second.get());
+          } else if (!m.empty()) {
+            prepared = detector->prepare(m, (isT(f) ? kAsLater : 0u) | (isT(f + lag) ? kAsEarlier : 0u));
+          }
+        }
+        it = window.emplace(f, std::move(prepared)).first;
       }
-      return it->second.get();  // null if the frame was unreadable and skipped
+      return it->second.get();  // null if the frame is missing, or unreadable and skipped
     };
+    std::vector<const PreparedFrame*> chain;
     for (std::size_t k = begin; k < end; ++k) {
       if (job.stopRequested()) throw JobCancelled{};
       const std::size_t i = work[k];
       const int t = frames[i];
       // Decode in ascending order so a video reader never seeks backwards.
-      const PreparedFrame* earlier = get(t - lag);
-      const PreparedFrame* later = get(t);
-      if (earlier && later) {
-        MovementEstimate e = detector->estimatePrepared(*earlier, *later);
+      chain.clear();
+      for (int f = t - lag; f <= t; ++f)
+        if (chained || f == t - lag || f == t) chain.push_back(get(f));
+      if (chain.front() && chain.back()) {
+        MovementEstimate e = detector->detectPreparedChain(chain).estimate;
         e.frame = t;
         out[i] = e;
       }
@@ -110,9 +124,29 @@ MovementDetection detectFrameMovement(const Drive& drive, FrameSource& frames, c
   out.estimate.frame = frame;
   out.estimate.flags = kNoEstimate;
   if (!frames.has(frame) || !frames.has(frame - lag)) return out;
-  const cv::Mat earlier = frames.read(frame - lag, mode);
-  const cv::Mat later = frames.read(frame, mode);
-  out = detector->detect(earlier, later);
+  if (!detector->tracksThroughFrames()) {
+    out = detector->detect(frames.read(frame - lag, mode), frames.read(frame, mode));
+  } else {
+    // As a drive run prepares them: each frame after the one before it; a
+    // missing or unreadable frame between the ends breaks the chain.
+    std::vector<std::unique_ptr<const PreparedFrame>> prepared;
+    for (int f = frame - lag; f <= frame; ++f) {
+      cv::Mat m;
+      if (f == frame - lag || f == frame) {
+        m = frames.read(f, mode);
+      } else if (frames.has(f)) {
+        try {
+          m = frames.read(f, mode);
+        } catch (const InputError&) {
+        }
+      }
+      const PreparedFrame* before = prepared.empty() ? nullptr : prepared.back().get();
+      prepared.push_back(m.empty() ? nullptr : detector->prepareAfter(m, before));
+    }
+    std::vector<const PreparedFrame*> chain;
+    for (const auto& p : prepared) chain.push_back(p.get());
+    out = detector->detectPreparedChain(chain);
+  }
   out.estimate.frame = frame;
   return out;
 }

@@ -6,11 +6,13 @@
 #include <optional>
 #include <stdexcept>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 #include "movement/corner_response.h"
 #include "movement/ground_plane_depth.h"
+#include "movement/movement_classifier.h"
 
 namespace digihead {
 
@@ -121,6 +123,8 @@ cv::Point2f coarseShift(const cv::Mat& a, const cv::Mat& b, double fx, double fy
   return {static_cast<float>(best.x - mx), static_cast<float>(best.y - my)};
 }
 
+}  // namespace
+
 // What prepare() keeps of one frame (work pixels unless said otherwise).
 struct KltPreparedFrame final : PreparedFrame {
   cv::Size inputSize;
@@ -134,7 +138,12 @@ struct KltPreparedFrame final : PreparedFrame {
   cv::Mat coarse;                     // the level about kCoarseWidth wide …
   double coarseFactor = 1;            // … and work pixels per pixel of it
   std::vector<cv::Mat> pyramid;       // buildOpticalFlowPyramid (with derivatives)
+  // How the view moved from the previous frame to this one (prepareAfter()):
+  // a similarity taking positions in the previous frame to this one.
+  std::optional<cv::Matx23d> step;
 };
+
+namespace {
 
 const KltPreparedFrame& kltPrepared(const PreparedFrame& p) {
   const auto* k = dynamic_cast<const KltPreparedFrame*>(&p);
@@ -289,10 +298,297 @@ std::optional<PoseShift> poseCentreShift(const std::vector<Track>& tracks, doubl
   return PoseShift{{f * p[0] / p[2], f * p[1] / p[2]}, rotationOnly.x};
 }
 
+
+// One track that survived the forward–backward check: `from` in the earlier frame, `to` in the later.
+struct TrackedPair {
+  cv::Point2f from, to;
+};
+
+// Pyramidal LK from `from` (started at `seeds`) into the later frame, then
+// back; a point whose return misses its start by more than
+// kForwardBackwardPx is dropped.
+std::vector<TrackedPair> trackBothWays(const std::vector<cv::Mat>& earlier, const std::vector<cv::Mat>& later,
+                                       const std::vector<cv::Point2f>& from, std::vector<cv::Point2f> seeds) {
+  const cv::Size win(KltDetector::kLkWindow, KltDetector::kLkWindow);
+  std::vector<unsigned char> okF;
+  std::vector<float> err;
+  const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
+  cv::calcOpticalFlowPyrLK(earlier, later, from, seeds, okF, err, win, KltDetector::kLkLevels, term,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  // Back only from the points that were tracked forward: LK treats each point
+  // on its own, so this is exactly the full backward pass for those.
+  std::vector<std::size_t> tracked;
+  std::vector<cv::Point2f> fromB, toB;
+  for (std::size_t i = 0; i < from.size(); ++i)
+    if (okF[i]) {
+      tracked.push_back(i);
+      fromB.push_back(seeds[i]);
+      toB.push_back(from[i]);
+    }
+  std::vector<TrackedPair> pairs;
+  if (tracked.empty()) return pairs;
+  std::vector<unsigned char> okB;
+  cv::calcOpticalFlowPyrLK(later, earlier, fromB, toB, okB, err, win, KltDetector::kLkLevels, term,
+                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  for (std::size_t k = 0; k < tracked.size(); ++k) {
+    const std::size_t i = tracked[k];
+    if (!okB[k]) continue;
+    const cv::Point2f fb = toB[k] - from[i];
+    if (fb.x * fb.x + fb.y * fb.y > KltDetector::kForwardBackwardPx * KltDetector::kForwardBackwardPx) continue;
+    pairs.push_back({from[i], seeds[i]});
+  }
+  return pairs;
+}
+
+// Step 4: the weighted one-point consensus of the tracks.
+struct Consensus {
+  double shift = 0, dy = 0;          // work px
+  double agreeingWeight = 0, totalWeight = 0;
+  int inliers = 0;
+  std::vector<bool> agrees;          // per track
+};
+
+Consensus trackConsensus(const std::vector<Track>& tracks) {
+  auto agrees = [](const Track& t, double s, double dy) {
+    return std::abs(t.centreShift - s) <= KltDetector::kInlierPx && std::abs(t.dy - dy) <= KltDetector::kInlierYPx;
+  };
+  Consensus c;
+  double bestScore = -1;
+  for (const Track& h : tracks) {
+    double score = 0;
+    for (const Track& t : tracks)
+      if (agrees(t, h.centreShift, h.dy)) score += t.weight;
+    if (score > bestScore) {
+      bestScore = score;
+      c.shift = h.centreShift;
+      c.dy = h.dy;
+    }
+  }
+  // Refine on the agreeing tracks (twice, so the set settles around the mean).
+  c.agrees.assign(tracks.size(), false);
+  for (int iter = 0; iter < 3; ++iter) {
+    double ws = 0, wy = 0, w = 0;
+    c.inliers = 0;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      c.agrees[i] = agrees(tracks[i], c.shift, c.dy);
+      if (!c.agrees[i]) continue;
+      ws += tracks[i].weight * tracks[i].centreShift;
+      wy += tracks[i].weight * tracks[i].dy;
+      w += tracks[i].weight;
+      ++c.inliers;
+    }
+    if (w <= 0) break;
+    c.shift = ws / w;
+    c.dy = wy / w;
+    c.agreeingWeight = w;
+  }
+  for (const Track& t : tracks) c.totalWeight += t.weight;
+  return c;
+}
+
+// How the view moved from `before` to `next` (consecutive frames): the
+// corners of `before` tracked into `next` from the coarse guess, and a
+// similarity (rotation, scale, translation) fitted to them by RANSAC. None
+// where too few tracks hold.
+std::optional<cv::Matx23d> oneFrameStep(const KltPreparedFrame& before, const KltPreparedFrame& next,
+                                        const MovementDetectorOptions& options) {
+  if (before.uniform || static_cast<int>(before.corners.size()) < KltDetector::kMinTracks) return std::nullopt;
+  const cv::Point2f guess =
+      coarseShift(before.coarse, next.coarse, options.maxShiftFraction, options.maxShiftYFraction) * before.coarseFactor;
+  // A similarity needs far fewer tracks than the pair's pose: every k-th
+  // corner (they are listed cell by cell, so the subset still spans the frame).
+  const std::size_t stride = std::max<std::size_t>(1, before.corners.size() / KltDetector::kStepCorners);
+  std::vector<cv::Point2f> from, seeds;
+  for (std::size_t i = 0; i < before.corners.size(); i += stride) {
+    from.push_back(before.corners[i]);
+    seeds.push_back(before.corners[i] + guess);
+  }
+  const std::vector<TrackedPair> pairs = trackBothWays(before.pyramid, next.pyramid, from, seeds);
+  if (static_cast<int>(pairs.size()) < KltDetector::kMinTracks) return std::nullopt;
+  std::vector<cv::Point2f> to;
+  from.clear();
+  for (const TrackedPair& p : pairs) {
+    from.push_back(p.from);
+    to.push_back(p.to);
+  }
+  std::vector<unsigned char> inliers;
+  // OpenCV's RANSAC seeds its generator the same way on every call: reproducible.
+  const cv::Mat m = cv::estimateAffinePartial2D(from, to, inliers, cv::RANSAC, KltDetector::kStepInlierPx, 2000, 0.99, 10);
+  if (m.empty() || cv::countNonZero(inliers) < KltDetector::kMinTracks) return std::nullopt;
+  return cv::Matx23d(m);
+}
+
+// The one-frame steps from frame t−lag to frame t composed.
+struct StepChain {
+  cv::Matx23d map;          // positions in t−lag to positions in t (work px): seeds for LK
+  cv::Point2d centreShift;  // where the chain moves the centre (work px)
+};
+
+// None when a frame between is missing or a step did not hold. With a focal
+// length the centre's shift is composed as yaw angles (each step's centre
+// shift is the tangent of its yaw): a sum of shifts would miss the tangent's
+// growth, 8 px of 244 at KITTI's lag 7.
+std::optional<StepChain> composeSteps(std::span<const PreparedFrame* const> chain, double focalPx) {
+  cv::Matx33d m = cv::Matx33d::eye();
+  double yaw = 0, dy = 0;
+  const KltPreparedFrame& first = kltPrepared(*chain.front());
+  const cv::Point2d c((first.workSize.width - 1) / 2.0, (first.workSize.height - 1) / 2.0);
+  const double f = focalPx > 0 ? focalPx / first.scale : 0.0;
+  for (std::size_t i = 1; i < chain.size(); ++i) {
+    if (!chain[i]) return std::nullopt;
+    const auto& step = kltPrepared(*chain[i]).step;
+    if (!step) return std::nullopt;
+    const cv::Matx23d& a = *step;
+    m = cv::Matx33d(a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2), 0, 0, 1) * m;
+    const double sx = a(0, 0) * c.x + a(0, 1) * c.y + a(0, 2) - c.x;
+    dy += a(1, 0) * c.x + a(1, 1) * c.y + a(1, 2) - c.y;
+    yaw += f > 0 ? std::atan(sx / f) : sx;
+  }
+  StepChain out;
+  out.map = cv::Matx23d(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2));
+  out.centreShift = {f > 0 ? f * std::tan(yaw) : yaw, dy};
+  return out;
+}
+
+// The chance that the estimate's class is right (MovementClassifier's bands)
+// if its error is normal with a spread that grows with what it had to rely on:
+// a floor of kBaseErrorPx, half its disagreement with the composed one-frame
+// steps (two independent routes to one answer) and half the parallax it added
+// to the rotation (the least certain part). Full-resolution px; the floor
+// scales with the width like the bands, so it means the same angle.
+double classConfidence(double shiftX, double disagreementPx, double parallaxPx, int fullWidth) {
+  const double floor = KltDetector::kBaseErrorPx * fullWidth / 640.0;
+  const double sigma = std::sqrt(floor * floor + 0.25 * disagreementPx * disagreementPx + 0.25 * parallaxPx * parallaxPx);
+  return MovementClassifier{}.classProbability(shiftX, sigma, fullWidth);
+}
+
+// A detection from the prepared pair and, where they hold, the one-frame
+// steps between them.
+MovementDetection detectKlt(const KltPreparedFrame& pa, const KltPreparedFrame& pb,
+                            const std::optional<StepChain>& steps, const MovementDetectorOptions& options) {
+  if (pa.inputSize != pb.inputSize || pa.inputType != pb.inputType)
+    throw std::invalid_argument("movement detector: the two frames differ in size or type");
+  if (!(pa.roles & kAsEarlier) || !(pb.roles & kAsLater))
+    throw std::invalid_argument("movement detector: frame not prepared for its role in the pair");
+  MovementDetection out;
+  MovementEstimate& e = out.estimate;
+  if (pb.glare) e.flags |= kGlare;
+
+  const double scale = pa.scale;
+  if (pa.uniform) {
+    e.flags |= kUniformTexture | kNoEstimate;
+    return out;
+  }
+  const cv::Size work = pa.workSize;
+  const double cx = (work.width - 1) / 2.0;
+  const cv::Point2d centre(cx, (work.height - 1) / 2.0);
+  const double f = options.focalPx > 0 ? options.focalPx / scale : 0.0;
+  // Where the pair holds too few tracks, the steps' composition answers (a
+  // turn faster than LK's reach at this lag): low confidence, flagged.
+  auto fromSteps = [&](MovementDetection& d) {
+    if (!steps) {
+      d.estimate.flags |= kNoEstimate;
+      return;
+    }
+    d.estimate.flags |= kFromSteps;
+    d.estimate.shiftX = steps->centreShift.x * scale;
+    d.estimate.shiftY = steps->centreShift.y * scale;
+    d.estimate.confidence = KltDetector::kStepsOnlyConfidence;
+  };
+  const std::vector<cv::Point2f>& corners = pa.corners;
+  if (static_cast<int>(corners.size()) < KltDetector::kMinTracks) {
+    e.flags |= kTooFewPoints;
+    e.points = static_cast<int>(corners.size());
+    fromSteps(out);
+    return out;
+  }
+
+  // Seeds: through the composed one-frame steps where they hold (each step is
+  // small, so none is beyond LK's reach), else the coarse correlation's guess.
+  std::vector<cv::Point2f> seeds(corners.size());
+  if (steps) {
+    cv::transform(corners, seeds, steps->map);
+  } else {
+    const cv::Point2f guess =
+        coarseShift(pa.coarse, pb.coarse, options.maxShiftFraction, options.maxShiftYFraction) * pa.coarseFactor;
+    for (std::size_t i = 0; i < corners.size(); ++i) seeds[i] = corners[i] + guess;
+  }
+  const std::vector<TrackedPair> pairs = trackBothWays(pa.pyramid, pb.pyramid, corners, seeds);
+
+  // With a known focal length each track's shift becomes the yaw angle that
+  // explains it; without one the tracks are taken as a plain translation.
+  std::vector<Track> tracks;
+  tracks.reserve(pairs.size());
+  for (const TrackedPair& pr : pairs) {
+    Track t;
+    t.from = pr.from;
+    t.to = pr.to;
+    if (f > 0) {
+      const double yaw = std::atan((t.to.x - cx) / f) - std::atan((t.from.x - cx) / f);
+      t.centreShift = f * std::tan(yaw);
+    } else {
+      t.centreShift = t.to.x - t.from.x;
+    }
+    t.dy = t.to.y - t.from.y;
+    t.weight = rowWeight(t.from.y, work.height) * columnWeight(t.from.x, work.width);
+    tracks.push_back(t);
+  }
+  e.points = static_cast<int>(tracks.size());
+  if (e.points < KltDetector::kMinTracks) {
+    e.flags |= kTooFewPoints;
+    fromSteps(out);
+    return out;
+  }
+
+  const Consensus con = trackConsensus(tracks);
+  double s = con.shift, dy = con.dy;
+  e.inliers = con.inliers;
+  // Few agreeing tracks still beat no answer (the thesis's tracker always
+  // answers); the flag and the confidence say how weak it is.
+  if (con.inliers < KltDetector::kMinInliers) e.flags |= kTooFewPoints;
+  // The cross-checks behind the confidence (work px): how far the answer is
+  // from the other route to it, and how much parallax it had to assume.
+  double disagreement = steps ? s - steps->centreShift.x : KltDetector::kNoCrossCheck;
+  double parallax = 0;
+  if (f > 0) {
+    if (const auto pose = poseCentreShift(tracks, f, centre, s)) {
+      s = pose->shift.x;
+      dy = pose->shift.y;
+      e.rotationShiftX = pose->rotationX * scale;
+      parallax = pose->shift.x - pose->rotationX;
+      if (steps) disagreement = s - steps->centreShift.x;
+    } else {
+      e.flags |= kNoPose;
+      // The consensus misses the rotation's growth towards the edges and the
+      // tracks' own parallax; the composed steps (yaw angles summed) are the
+      // better fallback (mountain_down 2.08 → 1.83 px MAE, KITTI's long-lag
+      // turn 11.1 → 9.8 px).
+      if (steps) {
+        s = steps->centreShift.x;
+        dy = steps->centreShift.y;
+      }
+    }
+  }
+  e.shiftX = s * scale;
+  e.shiftY = dy * scale;
+  const int fullWidth = options.fullWidth > 0 ? options.fullWidth
+                                              : static_cast<int>(std::lround(pa.inputSize.width * options.inputScale));
+  e.confidence = classConfidence(e.shiftX, disagreement * scale, parallax * scale, fullWidth);
+  auto full = [scale](cv::Point2f p) { return cv::Point2d((p.x + 0.5) * scale - 0.5, (p.y + 0.5) * scale - 0.5); };
+  out.vectors.reserve(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i)
+    out.vectors.push_back({full(tracks[i].from), full(tracks[i].to), con.agrees[i]});
+  return out;
+}
+
 }  // namespace
 
 std::unique_ptr<const PreparedFrame> KltDetector::prepare(const cv::Mat& frame, unsigned roles) const {
   checkFrame(frame);
+  return prepareKlt(frame, roles);
+}
+
+std::unique_ptr<KltPreparedFrame> KltDetector::prepareKlt(const cv::Mat& frame, unsigned roles) const {
   auto p = std::make_unique<KltPreparedFrame>();
   p->inputSize = frame.size();
   p->inputType = frame.type();
@@ -325,145 +621,29 @@ std::unique_ptr<const PreparedFrame> KltDetector::prepare(const cv::Mat& frame, 
   return p;
 }
 
+std::unique_ptr<const PreparedFrame> KltDetector::prepareAfter(const cv::Mat& frame, const PreparedFrame* previous) const {
+  checkFrame(frame);
+  auto p = prepareKlt(frame, kAsBoth);
+  if (!previous) return p;
+  const KltPreparedFrame& before = kltPrepared(*previous);
+  if (before.inputSize == p->inputSize && before.inputType == p->inputType && (before.roles & kAsEarlier))
+    p->step = oneFrameStep(before, *p, m_options);
+  return p;
+}
+
 MovementDetection KltDetector::detect(const cv::Mat& earlierIn, const cv::Mat& laterIn) const {
   checkPair(earlierIn, laterIn);
   return detectPrepared(*prepare(earlierIn, kAsEarlier), *prepare(laterIn, kAsLater));
 }
 
 MovementDetection KltDetector::detectPrepared(const PreparedFrame& earlier, const PreparedFrame& later) const {
-  const KltPreparedFrame& pa = kltPrepared(earlier);
-  const KltPreparedFrame& pb = kltPrepared(later);
-  if (pa.inputSize != pb.inputSize || pa.inputType != pb.inputType)
-    throw std::invalid_argument("movement detector: the two frames differ in size or type");
-  if (!(pa.roles & kAsEarlier) || !(pb.roles & kAsLater))
-    throw std::invalid_argument("movement detector: frame not prepared for its role in the pair");
-  MovementDetection out;
-  MovementEstimate& e = out.estimate;
-  if (pb.glare) e.flags |= kGlare;
+  return detectKlt(kltPrepared(earlier), kltPrepared(later), std::nullopt, m_options);
+}
 
-  const double scale = pa.scale;
-  if (pa.uniform) {
-    e.flags |= kUniformTexture | kNoEstimate;
-    return out;
-  }
-  const std::vector<cv::Point2f>& corners = pa.corners;
-  if (static_cast<int>(corners.size()) < kMinTracks) {
-    e.flags |= kTooFewPoints | kNoEstimate;
-    e.points = static_cast<int>(corners.size());
-    return out;
-  }
-
-  const cv::Point2f guess =
-      coarseShift(pa.coarse, pb.coarse, m_options.maxShiftFraction, m_options.maxShiftYFraction) * pa.coarseFactor;
-
-  const cv::Size win(kLkWindow, kLkWindow);
-  std::vector<cv::Point2f> forward(corners.size());
-  for (std::size_t i = 0; i < corners.size(); ++i) forward[i] = corners[i] + guess;
-  std::vector<unsigned char> okF;
-  std::vector<float> err;
-  const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
-  cv::calcOpticalFlowPyrLK(pa.pyramid, pb.pyramid, corners, forward, okF, err, win, kLkLevels, term,
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
-  // Back only from the points that were tracked forward: LK treats each point
-  // on its own, so this is exactly the full backward pass for those.
-  std::vector<std::size_t> tracked;
-  std::vector<cv::Point2f> fromB, toB;
-  for (std::size_t i = 0; i < corners.size(); ++i)
-    if (okF[i]) {
-      tracked.push_back(i);
-      fromB.push_back(forward[i]);
-      toB.push_back(corners[i]);
-    }
-  std::vector<unsigned char> okB;
-  if (!tracked.empty())
-    cv::calcOpticalFlowPyrLK(pb.pyramid, pa.pyramid, fromB, toB, okB, err, win, kLkLevels, term,
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
-
-  // With a known focal length each track's shift becomes the yaw angle that
-  // explains it; without one the tracks are taken as a plain translation.
-  const double f = m_options.focalPx > 0 ? m_options.focalPx / scale : 0.0;
-  const cv::Size work = pa.workSize;
-  const double cx = (work.width - 1) / 2.0;
-  std::vector<Track> tracks;
-  for (std::size_t k = 0; k < tracked.size(); ++k) {
-    const std::size_t i = tracked[k];
-    if (!okB[k]) continue;
-    const cv::Point2f fb = toB[k] - corners[i];
-    if (fb.x * fb.x + fb.y * fb.y > kForwardBackwardPx * kForwardBackwardPx) continue;
-    Track t;
-    t.from = corners[i];
-    t.to = forward[i];
-    if (f > 0) {
-      const double yaw = std::atan((t.to.x - cx) / f) - std::atan((t.from.x - cx) / f);
-      t.centreShift = f * std::tan(yaw);
-    } else {
-      t.centreShift = t.to.x - t.from.x;
-    }
-    t.dy = t.to.y - t.from.y;
-    t.weight = rowWeight(t.from.y, work.height) * columnWeight(t.from.x, work.width);
-    tracks.push_back(t);
-  }
-  e.points = static_cast<int>(tracks.size());
-  if (e.points < kMinTracks) {
-    e.flags |= kTooFewPoints | kNoEstimate;
-    return out;
-  }
-
-  auto agrees = [](const Track& t, double s, double dy) {
-    return std::abs(t.centreShift - s) <= kInlierPx && std::abs(t.dy - dy) <= kInlierYPx;
-  };
-  double bestScore = -1, s = 0, dy = 0;
-  for (const Track& h : tracks) {
-    double score = 0;
-    for (const Track& t : tracks)
-      if (agrees(t, h.centreShift, h.dy)) score += t.weight;
-    if (score > bestScore) {
-      bestScore = score;
-      s = h.centreShift;
-      dy = h.dy;
-    }
-  }
-  // Refine on the agreeing tracks (twice, so the set settles around the mean).
-  std::vector<bool> in(tracks.size());
-  double inWeight = 0, totalWeight = 0;
-  int inCount = 0;
-  for (int iter = 0; iter < 3; ++iter) {
-    double ws = 0, wy = 0, w = 0;
-    inCount = 0;
-    for (std::size_t i = 0; i < tracks.size(); ++i) {
-      in[i] = agrees(tracks[i], s, dy);
-      if (!in[i]) continue;
-      ws += tracks[i].weight * tracks[i].centreShift;
-      wy += tracks[i].weight * tracks[i].dy;
-      w += tracks[i].weight;
-      ++inCount;
-    }
-    if (w <= 0) break;
-    s = ws / w;
-    dy = wy / w;
-    inWeight = w;
-  }
-  for (const Track& t : tracks) totalWeight += t.weight;
-  e.inliers = inCount;
-  // Few agreeing tracks still beat no answer (the thesis's tracker always
-  // answers); the flag and the confidence say how weak it is.
-  if (inCount < kMinInliers) e.flags |= kTooFewPoints;
-  if (f > 0) {
-    if (const auto pose = poseCentreShift(tracks, f, {cx, (work.height - 1) / 2.0}, s)) {
-      s = pose->shift.x;
-      dy = pose->shift.y;
-      e.rotationShiftX = pose->rotationX * scale;
-    } else {
-      e.flags |= kNoPose;
-    }
-  }
-  e.shiftX = s * scale;
-  e.shiftY = dy * scale;
-  e.confidence = inWeight / totalWeight * std::min(1.0, inCount / 15.0);
-  auto full = [scale](cv::Point2f p) { return cv::Point2d((p.x + 0.5) * scale - 0.5, (p.y + 0.5) * scale - 0.5); };
-  out.vectors.reserve(tracks.size());
-  for (std::size_t i = 0; i < tracks.size(); ++i) out.vectors.push_back({full(tracks[i].from), full(tracks[i].to), in[i]});
-  return out;
+MovementDetection KltDetector::detectPreparedChain(std::span<const PreparedFrame* const> chain) const {
+  if (chain.size() < 2 || !chain.front() || !chain.back())
+    throw std::invalid_argument("movement detector: a chain needs its two end frames");
+  return detectKlt(kltPrepared(*chain.front()), kltPrepared(*chain.back()), composeSteps(chain, m_options.focalPx), m_options);
 }
 
 }  // namespace digihead

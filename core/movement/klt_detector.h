@@ -4,14 +4,21 @@
 
 namespace digihead {
 
+struct KltPreparedFrame;
+
 /// The modern tracker, registered as "klt": corners tracked with pyramidal
 /// Lucas–Kanade, checked forward–backward, and a robust yaw fit that favours
 /// distant points. Steps (work resolution: the input halved while wider than
 /// kWorkWidth and taller than kWorkHeight px; greyscale):
-///  1. Coarse-to-fine start: at the pyramid level about kCoarseWidth px wide
-///     the central part of frame t−lag is located in frame t by normalised
-///     cross-correlation over ±maxShiftFraction of the width — a shift of a
-///     quarter of the frame is a few pixels there. This global guess seeds LK.
+///  1. Seeds for LK. In a drive run (detectPreparedChain()) every frame was
+///     prepared after the one before it, which tracked that one-frame step
+///     (corners, LK both ways, a RANSAC similarity); the lag steps from t−lag
+///     to t composed carry each corner of t−lag to where it should be in t,
+///     so however fast the turn, LK only corrects a small residual. Without a
+///     whole chain (a pair on its own, a missing frame between): coarse to
+///     fine — at the pyramid level about kCoarseWidth px wide the central part
+///     of frame t−lag is located in frame t by normalised cross-correlation
+///     over ±maxShiftFraction of the width.
 ///  2. Corners (minimum-eigenvalue, spread over a kGridColumns × kGridRows
 ///     grid, kCornersPerCell a cell and kCentreCornersPerCell in the 2×2
 ///     cells at the centre) of frame t−lag are tracked into frame t with pyramidal LK
@@ -55,9 +62,13 @@ namespace digihead {
 ///     kMinCentreWeight, e.g. the centre is on the sky) and no plane, the
 ///     centre is taken as far: R alone; so it is when the parallax would
 ///     exceed kMaxParallaxPx (a poorly fixed t, not the scene).
+/// Where the pair found no trustworthy pose (kNoPose), the composed steps'
+/// centre shift (their yaw angles summed) is the answer rather than step 4's
+/// consensus; where it held fewer than kMinTracks tracks, too (kFromSteps).
+/// Confidence: the chance that the estimate's class is right (kBaseErrorPx).
 /// Flags: kUniformTexture (no corner above an absolute strength),
-/// kTooFewPoints (fewer than kMinTracks tracks: no estimate; fewer than
-/// kMinInliers agreeing: an estimate, flagged, with low confidence),
+/// kTooFewPoints (fewer than kMinTracks tracks: the steps' answer or no
+/// estimate; fewer than kMinInliers agreeing: an estimate, flagged),
 /// kGlare (over a quarter of frame t saturated), kNoPose (a focal length was
 /// given but steps 5–6 found no trustworthy pose: the answer is step 4's
 /// consensus, whose error on mountain bends is ten times the pose's).
@@ -91,6 +102,22 @@ class KltDetector final : public MovementDetector {
   static constexpr double kCentreSigmaPx = 40.0;  ///< work pixels
   static constexpr double kMinCentreWeight = 0.5;
 
+  /// The one-frame steps between t−lag and t (prepareAfter()): corners of
+  /// each frame tracked into the next from the coarse guess, a similarity
+  /// fitted by RANSAC within kStepInlierPx work pixels.
+  static constexpr double kStepInlierPx = 1.0;
+  static constexpr std::size_t kStepCorners = 96;  ///< about this many of the frame's corners track a step
+  /// Confidence of an estimate that only the composed steps give (the pair
+  /// itself held fewer than kMinTracks tracks).
+  static constexpr double kStepsOnlyConfidence = 0.05;
+  /// The confidence is the chance that the estimate's class is right under a
+  /// normal error of spread √(base² + (disagreement/2)² + (parallax/2)²):
+  /// base kBaseErrorPx (full px at 640 px wide, scaled with the width); the
+  /// disagreement with the composed one-frame steps, or kNoCrossCheck work px
+  /// where there are none; the parallax added to the rotation.
+  static constexpr double kBaseErrorPx = 0.5;
+  static constexpr double kNoCrossCheck = 5.0;
+
   explicit KltDetector(MovementDetectorOptions o) : MovementDetector(o) {}
   MovementDetection detect(const cv::Mat& earlier, const cv::Mat& later) const override;
   /// Greyscale, work-size reduction, glare (kAsLater), corners (kAsEarlier),
@@ -99,7 +126,18 @@ class KltDetector final : public MovementDetector {
   /// detectPrepared(), so the two paths agree bit for bit.
   std::unique_ptr<const PreparedFrame> prepare(const cv::Mat& frame, unsigned roles = kAsBoth) const override;
   MovementDetection detectPrepared(const PreparedFrame& earlier, const PreparedFrame& later) const override;
+  /// prepare() plus the one-frame step from `previous` (if given) to this frame.
+  std::unique_ptr<const PreparedFrame> prepareAfter(const cv::Mat& frame, const PreparedFrame* previous) const override;
+  bool tracksThroughFrames() const override { return true; }
+  /// The pair t−lag → t tracked from seeds carried through the composed
+  /// one-frame steps (so a fast turn's large shift never outruns LK), and the
+  /// steps' own answer where the pair holds too few tracks (kFromSteps);
+  /// without a whole chain of steps, detectPrepared() of the ends.
+  MovementDetection detectPreparedChain(std::span<const PreparedFrame* const> chain) const override;
   std::string name() const override { return "klt"; }
+
+ private:
+  std::unique_ptr<KltPreparedFrame> prepareKlt(const cv::Mat& frame, unsigned roles) const;
   FrameMode preferredFrameMode() const override { return FrameMode::GrayHalf; }
 };
 

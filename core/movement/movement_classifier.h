@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 namespace digihead {
 
@@ -29,6 +30,12 @@ class MovementClassifier {
 
   /// Class of a shift measured on a frame `frameWidth` px wide.
   MovementClass classify(double shiftX, int frameWidth) const;
+  /// The shifts of class `c` on a frame `frameWidth` px wide, as [low, high)
+  /// ((low, high] on the left side); ±infinity for the outermost bands.
+  std::pair<double, double> bounds(MovementClass c, int frameWidth) const;
+  /// The chance that a shift estimated as `shiftX` with a normal error of
+  /// `sigmaPx` (> 0) truly lies in the class of `shiftX`.
+  double classProbability(double shiftX, double sigmaPx, int frameWidth) const;
   /// "Left6" … "Left1", "Center", "Right1" … "Right6".
   std::string name(MovementClass c) const;
   /// Inverse of name(); throws std::invalid_argument for an unknown name.

@@ -50,6 +50,12 @@ MovementDetection MovementDetector::detectPrepared(const PreparedFrame& earlier,
   return detect(rawFrame(earlier), rawFrame(later));
 }
 
+MovementDetection MovementDetector::detectPreparedChain(std::span<const PreparedFrame* const> chain) const {
+  if (chain.size() < 2 || !chain.front() || !chain.back())
+    throw std::invalid_argument("movement detector: a chain needs its two end frames");
+  return detectPrepared(*chain.front(), *chain.back());
+}
+
 std::vector<std::string> movementDetectorNames() { return {"thesis", "klt"}; }
 
 MovementDetectorOptions defaultMovementDetectorOptions(const std::string& name) {

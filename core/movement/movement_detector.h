@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,26 @@ class MovementDetector {
   /// versa). The default keeps the frame itself. Thread-safe, like detect().
   /// @throws std::invalid_argument if the frame is empty or not 8-bit grey/BGR
   virtual std::unique_ptr<const PreparedFrame> prepare(const cv::Mat& frame, unsigned roles = kAsBoth) const;
+  /// The same, for a frame whose predecessor in the drive (frame − 1) was
+  /// prepared as `previous` (null: none, or unreadable): a detector that
+  /// tracks through the frames between t−lag and t (tracksThroughFrames())
+  /// works out here how the view moved in that one-frame step, once per
+  /// frame however many pairs it serves in. Others ignore `previous`.
+  virtual std::unique_ptr<const PreparedFrame> prepareAfter(const cv::Mat& frame, const PreparedFrame* previous) const {
+    (void)previous;
+    return prepare(frame, kAsBoth);
+  }
+  /// Whether detectPreparedChain() uses the frames between t−lag and t. If
+  /// so, a drive run prepares every frame t−lag … t with prepareAfter() and
+  /// the detection stays a pure function of those frames.
+  virtual bool tracksThroughFrames() const { return false; }
+  /// The detection of the pair (chain.front() = frame t−lag, chain.back() =
+  /// frame t) from the prepared frames t−lag … t in order (prepareAfter(),
+  /// each after the one before it); an entry in between may be null (a
+  /// missing or unreadable frame): the detector then does without the chain.
+  /// The default is detectPrepared() of the two ends.
+  /// @throws std::invalid_argument if an end is null or the chain is shorter than 2
+  virtual MovementDetection detectPreparedChain(std::span<const PreparedFrame* const> chain) const;
   /// Bit for bit the result of detect() on the two frames the arguments were
   /// prepared from (by this detector).
   /// @throws std::invalid_argument if the frames differ in size or type

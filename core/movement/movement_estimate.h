@@ -15,7 +15,11 @@ enum MovementFlag : unsigned {
   /// No trustworthy relative pose although one was sought (klt with a focal
   /// length): the shift is the tracks' plain consensus, which misses the
   /// centre's parallax and is often far off in bends
-  kNoPose = 1u << 5
+  kNoPose = 1u << 5,
+  /// The pair itself held too few tracks (`klt`: a turn too fast for the
+  /// lag): the shift is the composition of the one-frame steps between t−lag
+  /// and t, with low confidence
+  kFromSteps = 1u << 6
 };
 
 /// The movement of frame t: where the content at the centre of frame t−lag is

@@ -13,6 +13,7 @@
 #include "drive/drive.h"
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
+#include "movement/klt_detector.h"
 #include "movement_test_images.h"
 #include "test_support.h"
 
@@ -223,10 +224,11 @@ void writeTurningDrive(const std::filesystem::path& dir, int count, int lag) {
 
 }  // namespace
 
-// The drive loop prepares each frame once (klt: pyramids, corners) and pairs
-// the prepared frames; that must give exactly what estimate() gives on the
-// two decoded frames.
-TEST(DriveMovementDetection, PreparedFramesGiveThePairwiseEstimates) {
+// The drive loop prepares each frame once (klt: pyramids, corners, the step
+// from the frame before) and hands each detection its prepared frames
+// t−lag … t; that must give exactly what the detector gives on the decoded
+// frames t−lag … t prepared one after the other.
+TEST(DriveMovementDetection, PreparedFramesGiveTheChainedEstimates) {
   TempDir tmp;
   constexpr int kLag = 2;
   writeTurningDrive(tmp.path(), 14, kLag);
@@ -250,7 +252,16 @@ TEST(DriveMovementDetection, PreparedFramesGiveThePairwiseEstimates) {
     auto pairwise = [&](int t) {
       MovementEstimate e;
       e.flags = kNoEstimate;
-      if (decoded.count(t) && decoded.count(t - kLag)) e = detector->estimate(decoded[t - kLag], decoded[t]);
+      if (decoded.count(t) && decoded.count(t - kLag)) {
+        std::vector<std::unique_ptr<const PreparedFrame>> prepared;
+        std::vector<const PreparedFrame*> chain;
+        for (int f = t - kLag; f <= t; ++f) {
+          const PreparedFrame* before = prepared.empty() ? nullptr : prepared.back().get();
+          prepared.push_back(decoded.count(f) ? detector->prepareAfter(decoded[f], before) : nullptr);
+          chain.push_back(prepared.back().get());
+        }
+        e = detector->detectPreparedChain(chain).estimate;
+      }
       e.frame = t;
       return e;
     };
@@ -299,4 +310,75 @@ TEST(DriveMovementDetection, OneFrameWithItsVectorsMatchesTheDriveRun) {
   }
   EXPECT_FALSE(detectFrameMovement(drive, *source, "klt", DriveDetectionOptions{}, 9).estimate.valid());
   EXPECT_THROW(detectFrameMovement(drive, *source, "nope", DriveDetectionOptions{}, 5), std::invalid_argument);
+}
+
+// A pan of 20 px a frame at lag 10: 200 px of a 320-px frame between t−lag
+// and t, beyond the coarse correlation's ±30 % (96 px) by far more than LK's
+// reach, but each one-frame step is small. The chain of steps carries the seeds; the
+// pair alone loses the frame.
+TEST(DriveMovementDetection, KltChainsOneFrameStepsThroughAFastPan) {
+  TempDir tmp;
+  constexpr int kCount = 16, kLag = 10, kPan = 20;
+  std::filesystem::create_directories(tmp.path() / "frames");
+  {
+    Drive d = Drive::create(tmp.path(), "fast-pan", 30);
+    d.setFramesPattern("frames/%06d.png");
+    d.setMovementLag(kLag);
+    d.save();
+  }
+  const cv::Mat canvas = digihead::test::texturedCanvas({kFrame.width + kPan * kCount + 20, kFrame.height + 10}, 5);
+  const int x0 = kPan * kCount + 10;
+  for (int f = 0; f < kCount; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", f);
+    cv::imwrite((tmp.path() / "frames" / name).string(), digihead::test::window(canvas, x0 - kPan * f, kFrame));
+  }
+  const Drive drive = Drive::open(tmp.path());
+  const auto run = detectDriveMovement(drive, "klt", DriveDetectionOptions{}, FrameRange{}, JobControl{});
+  ASSERT_EQ(run.size(), static_cast<std::size_t>(kCount));
+  const auto source = drive.openFrames();
+  const auto pairOnly = createMovementDetector(
+      "klt", driveDetectorOptions(drive, *source, FrameMode::GrayHalf, MovementDetectorOptions{}));
+  for (int t = kLag; t < kCount; ++t) {
+    const MovementEstimate& e = run[static_cast<std::size_t>(t)];
+    ASSERT_TRUE(e.valid()) << "frame " << t;
+    EXPECT_EQ(e.flags & (kTooFewPoints | kFromSteps), 0u) << "frame " << t;
+    EXPECT_NEAR(e.shiftX, kLag * kPan, 0.5) << "frame " << t;
+    EXPECT_NEAR(e.shiftY, 0, 0.5) << "frame " << t;
+    // The same pair without the frames between: lost or far off.
+    const MovementEstimate alone =
+        pairOnly->estimate(source->read(t - kLag, FrameMode::GrayHalf), source->read(t, FrameMode::GrayHalf));
+    EXPECT_FALSE(alone.valid() && std::abs(alone.shiftX - kLag * kPan) < 0.5) << "frame " << t << ": " << alone.shiftX;
+  }
+}
+
+// So fast (30 px a frame, 300 of 320 px at lag 10) that frames t−lag and t
+// share a strip too narrow for the pair's own tracks: the composed steps
+// answer, flagged kFromSteps, with low confidence — an estimate, not a loss.
+TEST(DriveMovementDetection, KltAnswersFromTheStepsWhenThePairSharesTooLittle) {
+  TempDir tmp;
+  constexpr int kCount = 12, kLag = 10, kPan = 30;
+  std::filesystem::create_directories(tmp.path() / "frames");
+  {
+    Drive d = Drive::create(tmp.path(), "faster-pan", 30);
+    d.setFramesPattern("frames/%06d.png");
+    d.setMovementLag(kLag);
+    d.save();
+  }
+  const cv::Mat canvas = digihead::test::texturedCanvas({kFrame.width + kPan * kCount + 20, kFrame.height + 10}, 9);
+  const int x0 = kPan * kCount + 10;
+  for (int f = 0; f < kCount; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", f);
+    cv::imwrite((tmp.path() / "frames" / name).string(), digihead::test::window(canvas, x0 - kPan * f, kFrame));
+  }
+  const Drive drive = Drive::open(tmp.path());
+  const auto run = detectDriveMovement(drive, "klt", DriveDetectionOptions{}, FrameRange{kLag, {}}, JobControl{});
+  ASSERT_EQ(run.size(), 2u);
+  for (const MovementEstimate& e : run) {
+    ASSERT_TRUE(e.valid()) << "frame " << e.frame;
+    EXPECT_TRUE(e.flags & kFromSteps) << "frame " << e.frame;
+    EXPECT_NEAR(e.shiftX, kLag * kPan, 2.0) << "frame " << e.frame;
+    EXPECT_EQ(e.confidence, KltDetector::kStepsOnlyConfidence) << "frame " << e.frame;
+  }
 }

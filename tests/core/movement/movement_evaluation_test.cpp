@@ -100,3 +100,51 @@ TEST(MovementEvaluation, GoldFromDotsAndStyle) {
   EXPECT_EQ(driveStyle(nlohmann::json::parse(R"({"generator": {"options": {"style": "mountain"}}})")), "mountain");
   EXPECT_EQ(driveStyle(nlohmann::json::object()), "");
 }
+
+// Worked by hand: sorted by confidence A(0.1) E(0.2) B(0.5) C(0.5) D(0.9),
+// ranks 1, 2, 3.5, 3.5, 5. Adjacency misses A and D: of the 6 (miss, right)
+// pairs A is below all three right frames, D below none: 3/6. Exact misses
+// A, B, D against C, E: A below both, B ties C (½) and is above E, D above
+// both: 2.5/6. The least confident 5 % and 10 % of 5 frames are ⌈0.25⌉ = ⌈0.5⌉
+// = 1 frame, A, with 10 of the 20 px of error.
+TEST(ConfidenceRanking, AucAndErrorShareAsWorkedByHand) {
+  const auto r = rankByConfidence({{2, 0.5, 1, false, true},
+                                   {1, 0.1, 10, true, true},
+                                   {3, 0.5, 0, false, false},
+                                   {4, 0.9, 5, true, true},
+                                   {5, 0.2, 4, false, false}});
+  EXPECT_DOUBLE_EQ(r.aucAdjacent, 0.5);
+  EXPECT_DOUBLE_EQ(r.aucExact, 2.5 / 6);
+  EXPECT_DOUBLE_EQ(r.errorShareLeast5, 0.5);
+  EXPECT_DOUBLE_EQ(r.errorShareLeast10, 0.5);
+
+  // 20 frames, confidence rising with the frame: the least confident 5 % is
+  // frame 1 (6 px of 19), the least confident 10 % frames 1 and 2 (10 of 19).
+  std::vector<ConfidenceSample> twenty;
+  for (int f = 1; f <= 20; ++f) twenty.push_back({f, f / 20.0, f == 1 ? 6.0 : f == 2 ? 4.0 : 0.5, f <= 2, f <= 2});
+  const auto t = rankByConfidence(twenty);
+  EXPECT_DOUBLE_EQ(t.errorShareLeast5, 6.0 / 19);
+  EXPECT_DOUBLE_EQ(t.errorShareLeast10, 10.0 / 19);
+  EXPECT_DOUBLE_EQ(t.aucAdjacent, 1.0);
+
+  // Nothing to rank: no error, or no right frame.
+  EXPECT_TRUE(std::isnan(rankByConfidence({{1, 0.5, 0, false, false}}).errorShareLeast10));
+  EXPECT_TRUE(std::isnan(rankByConfidence({{1, 0.5, 3, true, true}}).aucAdjacent));
+}
+
+// scoreMovement fills the ranking from the estimates' confidence.
+TEST(ConfidenceRanking, ScoreMovementRanksItsFrames) {
+  const std::vector<GoldMovement> gold{{1, 0}, {2, 0}, {3, 0}};
+  std::vector<MovementEstimate> est(3);
+  for (int i = 0; i < 3; ++i) {
+    est[static_cast<std::size_t>(i)].frame = i + 1;
+    est[static_cast<std::size_t>(i)].shiftX = i == 0 ? 40.0 : 1.0;  // frame 1 far off
+    est[static_cast<std::size_t>(i)].shiftY = 0;
+    est[static_cast<std::size_t>(i)].confidence = i == 0 ? 0.1 : 0.8;
+  }
+  const MovementScore s = scoreMovement(gold, est, 640);
+  EXPECT_DOUBLE_EQ(s.confidence.aucAdjacent, 1.0);
+  EXPECT_DOUBLE_EQ(s.confidence.errorShareLeast5, 40.0 / 42);
+  est[0].confidence = 0.9;  // now the wrong frame is the most confident
+  EXPECT_DOUBLE_EQ(scoreMovement(gold, est, 640).confidence.aucAdjacent, 0.0);
+}

@@ -206,6 +206,14 @@ TEST(BadFrames, DetectionSkipsACorruptMiddleFrameAndGoesOn) {
         EXPECT_EQ(got[i].flags, kNoEstimate) << "frame " << f;
         continue;
       }
+      if (f > 10 && f < 10 + lag) {
+        // klt's chain t−lag … t runs through the bad frame: the pair is
+        // tracked from the coarse guess instead, still an estimate.
+        ASSERT_TRUE(got[i].valid()) << "frame " << f;
+        EXPECT_NEAR(got[i].shiftX, expected[i].shiftX, 0.05) << "frame " << f;
+        valid += 1;
+        continue;
+      }
       EXPECT_EQ(got[i].flags, expected[i].flags) << "frame " << f;
       EXPECT_EQ(got[i].points, expected[i].points) << "frame " << f;
       if (expected[i].valid()) {
