@@ -11,6 +11,7 @@ target_sources(digihead_core PRIVATE
   frame_file_name.cpp
   frame_source.cpp
   number_format.cpp
+  output_guard.cpp
   png_header.cpp
   unreadable_frames.cpp
 )

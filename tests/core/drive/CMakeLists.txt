@@ -9,4 +9,5 @@ target_sources(digihead_core_tests PRIVATE
   frame_cache_test.cpp
   frame_file_name_test.cpp
   frame_source_test.cpp
+  output_guard_test.cpp
 )
