@@ -9,7 +9,8 @@
 #   GRIDS.pgrids from `digihead-cli build-grids`; SHARD_FRAMES per shard
 #   (default 10000); JOBS at once (default: one per core, each single-threaded).
 # Env: DIGIHEAD_CLI (default build/app/digihead-cli); extra annotate options in
-#   ANNOTATE_ARGS (e.g. "--threshold 0.98 --cell 5").
+#   ANNOTATE_ARGS (e.g. "--threshold 0.98 --cell 5"; "--overwrite" to rerun into
+#   an OUT that already holds an earlier run's files, which annotate refuses).
 set -euo pipefail
 DRIVE=$1 GRIDS=$2 OUT=$3 SHARD=${4:-10000} JOBS=${5:-$(nproc)}
 CLI="${DIGIHEAD_CLI:-$(dirname "$0")/../build/app/digihead-cli}"

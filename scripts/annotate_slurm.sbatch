@@ -8,7 +8,9 @@
 #          scripts/annotate_slurm.sbatch
 #
 # Env: DRIVE, GRIDS, OUT (required); SHARD_FRAMES (default 10000); FIRST_FRAME
-# (default 0); DIGIHEAD_CLI (default digihead-cli on PATH); ANNOTATE_ARGS.
+# (default 0); DIGIHEAD_CLI (default digihead-cli on PATH); ANNOTATE_ARGS
+# (add --overwrite to rerun tasks whose shards already wrote files: annotate
+# refuses to replace them otherwise).
 #SBATCH --job-name=digihead-annotate
 #SBATCH --cpus-per-task=2
 #SBATCH --mem=1G

@@ -15,7 +15,8 @@ OUT="${OUT:-out}"
 D=sample_drives
 
 echo "== Auto-annotating every frame of city from its own hand-annotated frames"
-"$CLI" annotate "$D/city" --train "$D/city" --threshold 0.9 --confidence --overlay --out "$OUT/city"
+# --overwrite: a rerun replaces this script's own earlier output in $OUT/city.
+"$CLI" annotate "$D/city" --train "$D/city" --threshold 0.9 --confidence --overlay --overwrite --out "$OUT/city"
 
 tests=(--test "$D/city:$D/city"
        --test "$D/mountain_up:$D/mountain_up"

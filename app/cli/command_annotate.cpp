@@ -18,6 +18,9 @@
 #include "interrupt_guard.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
+#include "drive/frame_file_name.h"
+#include "drive/output_guard.h"
+#include "output_checks.h"
 #include "pgrid/class_source.h"
 #include "pgrid/drive_annotation.h"
 #include "pgrid/grid_training.h"
@@ -48,6 +51,19 @@ std::pair<int, int> parseFrameRange(const std::string& text) {
   return {a, b};
 }
 
+// The files one annotate run writes into OUT, for the check that none is there yet.
+std::vector<std::filesystem::path> annotateOutputFiles(const std::filesystem::path& out, const std::vector<int>& frames,
+                                                       bool confidence, bool overlay, const std::string& summaryName) {
+  std::vector<std::filesystem::path> files;
+  for (int f : frames) {
+    files.push_back(out / "regions" / frameFileName(f, "png"));
+    if (confidence) files.push_back(out / "confidence" / frameFileName(f, "png"));
+    if (overlay) files.push_back(out / "overlay" / frameFileName(f, "jpg"));
+  }
+  files.push_back(out / summaryName);
+  return files;
+}
+
 }  // namespace
 
 void addAnnotateCommand(CLI::App& app) {
@@ -57,7 +73,7 @@ void addAnnotateCommand(CLI::App& app) {
     int cell = 5, workers = 0;
     double threshold = 0.9, subsample = 1.0;
     std::uint64_t seed = 1;
-    bool confidence = false, overlay = false, json = false, quiet = false, strict = false;
+    bool confidence = false, overlay = false, json = false, quiet = false, strict = false, overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("annotate", "Auto-annotate every frame of a drive with Probability Grids (thesis 5.2)");
@@ -80,7 +96,9 @@ void addAnnotateCommand(CLI::App& app) {
   cmd->add_option("--threshold", opt->threshold, "Threshold T in [0.5, 1)")->capture_default_str();
   cmd->add_option("--subsample", opt->subsample, "With --train: per-class sub-sample rate in (0, 1]")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "With --train: sub-sample seed")->capture_default_str();
-  cmd->add_option("--out", opt->out, "Output folder (gets regions/NNNNNN.png)")->required();
+  cmd->add_option("--out", opt->out, "Output folder (gets regions/NNNNNN.png); never inside a drive's annotations/ or truth/")
+      ->required();
+  cmd->add_flag("--overwrite", opt->overwrite, "Replace the files an earlier run left in --out (default: refuse)");
   cmd->add_flag("--confidence", opt->confidence, "Also write confidence/NNNNNN.png (grid value × 255)");
   cmd->add_flag("--overlay", opt->overlay, "Also write overlay/NNNNNN.jpg previews");
   cmd->add_option("--workers", opt->workers, "Threads (0 = all cores)");
@@ -99,6 +117,14 @@ void addAnnotateCommand(CLI::App& app) {
     if (opt->cell < 1 || opt->cell > 255) throw std::invalid_argument("--cell must be 1 to 255 pixels");
     if (!(opt->subsample > 0 && opt->subsample <= 1)) throw std::invalid_argument("--subsample must be in (0, 1]");
     if (opt->workers < 0) throw std::invalid_argument("--workers must be 0 (all cores) or more");
+    std::vector<std::string> readDrives = opt->train;
+    readDrives.push_back(opt->drive);
+    refuseOutputsInDrives({opt->out}, readDrives);
+    // Only what this run writes may be replaced, and only when asked.
+    auto refuseToReplace = [&](const std::vector<int>& frames, const std::string& summaryName) {
+      if (!opt->overwrite)
+        checkNoFileToReplace(annotateOutputFiles(opt->out, frames, opt->confidence, opt->overlay, summaryName), "--overwrite");
+    };
     const auto t0 = std::chrono::steady_clock::now();
     const Drive drive = Drive::open(opt->drive);
     const InterruptStopper interrupt;
@@ -135,6 +161,7 @@ void addAnnotateCommand(CLI::App& app) {
         throw std::invalid_argument("--annotator " + opt->annotator + " takes --model, not --pgrids or --train");
       if (!opt->range.empty()) throw std::invalid_argument("--range works with --annotator grid only");
       const AppearanceModel model = AppearanceModel::load(opt->model);
+      refuseToReplace(drive.openFrames()->presentFrames(), "annotate.json");
       UnreadableFrames unreadable(opt->strict ? UnreadableFramePolicy::Fail : UnreadableFramePolicy::Skip);
       const FrameShifts shifts = loadShifts(drive, opt->classes, {}, makeJob("movement"), &unreadable);
       if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
@@ -165,12 +192,26 @@ void addAnnotateCommand(CLI::App& app) {
       return;
     }
 
+    if (opt->pgrids.empty() && opt->train.empty()) throw std::invalid_argument("give --pgrids FILE or --train DRIVE...");
+    DriveAnnotationOptions ao;
+    std::vector<int> rangeFrames;  // empty = the whole drive
+    if (!opt->range.empty()) {
+      const auto [a, b] = parseFrameRange(opt->range);
+      ao.rangeBegin = a;
+      ao.rangeEnd = b;
+      for (int f : drive.openFrames()->presentFrames())
+        if (f >= a && f < b) rangeFrames.push_back(f);
+      if (rangeFrames.empty()) throw std::invalid_argument("--range " + opt->range + " holds none of the drive's frames");
+    }
+    // Shards write side by side into one folder: each its own summary.
+    const std::string summaryName =
+        opt->range.empty() ? "annotate.json" : "annotate-" + std::to_string(ao.rangeBegin) + "-" + std::to_string(ao.rangeEnd) + ".json";
+    refuseToReplace(opt->range.empty() ? drive.openFrames()->presentFrames() : rangeFrames, summaryName);
     PGridSet set;
     nlohmann::json training;
     if (!opt->pgrids.empty()) {
       set = PGridSet::load(opt->pgrids);
     } else {
-      if (opt->train.empty()) throw std::invalid_argument("give --pgrids FILE or --train DRIVE...");
       std::vector<GridTrainingDrive> drives;
       for (const std::string& t : opt->train) {
         const Drive td = Drive::open(t);
@@ -187,16 +228,6 @@ void addAnnotateCommand(CLI::App& app) {
       set = r.set;
       training = {{"frames", r.framesUsed}, {"frames_without_class", r.framesWithoutClass}, {"mode", opt->mode},
                   {"shrink_frames", set.shrinkFrames()}};
-    }
-    DriveAnnotationOptions ao;
-    std::vector<int> rangeFrames;  // empty = the whole drive
-    if (!opt->range.empty()) {
-      const auto [a, b] = parseFrameRange(opt->range);
-      ao.rangeBegin = a;
-      ao.rangeEnd = b;
-      for (int f : drive.openFrames()->presentFrames())
-        if (f >= a && f < b) rangeFrames.push_back(f);
-      if (rangeFrames.empty()) throw std::invalid_argument("--range " + opt->range + " holds none of the drive's frames");
     }
     UnreadableFrames unreadable(opt->strict ? UnreadableFramePolicy::Fail : UnreadableFramePolicy::Skip);
     const FrameShifts shifts = loadShifts(drive, opt->classes, rangeFrames, makeJob("movement"), &unreadable);
@@ -228,9 +259,6 @@ void addAnnotateCommand(CLI::App& app) {
     for (const auto& f : unreadable.skipped()) skipped.push_back({{"frame", f.frame}, {"file", f.file}, {"reason", f.reason}});
     summary["skipped_frames"] = skipped;
     if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
-    // Shards write side by side into one folder: each its own summary.
-    const std::string summaryName =
-        opt->range.empty() ? "annotate.json" : "annotate-" + std::to_string(ao.rangeBegin) + "-" + std::to_string(ao.rangeEnd) + ".json";
     writeFileAtomically(std::filesystem::path(opt->out) / summaryName, summary.dump(2) + "\n");
     if (opt->json) std::cout << summary.dump() << "\n";
     else

@@ -10,6 +10,7 @@
 
 #include "bench/pipeline_benchmark.h"
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/drive.h"
 #include "synth/synthetic_drive.h"
 
@@ -63,6 +64,7 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_flag("--no-classifier", opt->noClassifier, "Skip the appearance classifier phases");
   cmd->add_flag("--json", opt->json, "Figures as JSON on stdout (schema in docs/performance.md)");
   cmd->callback([opt] {
+    refuseOutputsInDrives({opt->keep, opt->tmp}, {opt->drive});
     const fs::path tmpRoot = opt->tmp.empty() ? fs::temp_directory_path() : fs::path(opt->tmp);
     const ScratchDir scratch(tmpRoot);
     fs::path drivePath = opt->drive;

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
 #include "pgrid/class_source.h"
@@ -39,6 +40,7 @@ void addBuildGridsCommand(CLI::App& app) {
   cmd->callback([opt] {
     if (opt->cell < 1 || opt->cell > 255) throw std::invalid_argument("--cell must be 1 to 255");
     if (!(opt->subsample > 0 && opt->subsample <= 1)) throw std::invalid_argument("--subsample must be in (0, 1]");
+    refuseOutputsInDrives({opt->out, opt->render}, opt->drives);
     std::vector<GridTrainingDrive> drives;
     for (const std::string& t : opt->drives) {
       const Drive d = Drive::open(t);

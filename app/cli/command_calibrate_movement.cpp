@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/drive.h"
 #include "interrupt_guard.h"
 #include "movement/calibrated_drive_movement.h"
@@ -28,6 +29,7 @@ void addCalibrateMovementCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Calibration file to write (JSON, docs/formats.md)")->required();
   cmd->add_flag("--json", opt->json, "Machine-readable report on stdout");
   cmd->callback([opt] {
+    refuseOutputsInDrives({opt->out}, opt->drives);
     const InterruptStopper interrupt;
     std::vector<Drive> drives;
     for (const auto& d : opt->drives) drives.push_back(Drive::open(d));

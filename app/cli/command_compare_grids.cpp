@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/atomic_file.h"
 #include "eval/region_evaluation.h"
 #include "pgrid/grid_comparison.h"
@@ -35,6 +36,7 @@ void addCompareGridsCommand(CLI::App& app) {
     if (!(opt->threshold >= 0.5 && opt->threshold < 1)) throw std::invalid_argument("--threshold must be in [0.5, 1)");
     if (opt->cell < 1 || opt->cell > 255) throw std::invalid_argument("--cell must be 1 to 255");
     if (!(opt->roiTop >= 0 && opt->roiTop < 1)) throw std::invalid_argument("--roi-top must be in [0, 1)");
+    refuseOutputsInDrives({opt->out}, {});  // reads no drive: only the drive --out may lie in
     const PGridSet a = PGridSet::load(opt->a), b = PGridSet::load(opt->b);
     const MovementClass c = a.classifier().fromName(opt->cls);
     RegionOfInterest roi;

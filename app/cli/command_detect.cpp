@@ -13,6 +13,7 @@
 
 #include "accel/accel_drive_methods.h"
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/drive.h"
 #include "drive/unreadable_frames.h"
 #include "interrupt_guard.h"
@@ -128,6 +129,7 @@ void addDetectCommand(CLI::App& app) {
     const InterruptStopper interrupt;
     if (opt->lag < 0) throw std::invalid_argument("--lag must be at least 1 (0 = the drive's movement_lag)");
     if (opt->workers < 0) throw std::invalid_argument("--workers must be at least 1 (0 = all cores)");
+    refuseOutputsInDrives({opt->out}, {opt->drive});
     const Drive drive = Drive::open(opt->drive);
     {
       const auto source = drive.openFrames();

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "output_checks.h"
 #include "common/error.h"
 #include "record/drive_importer.h"
 
@@ -50,6 +51,7 @@ void addImportCommand(CLI::App& app) {
     p.imuParams.accelUnit = opt->accelUnit == "g"     ? SensorAccelUnit::StandardGravity
                             : opt->accelUnit == "ms2" ? SensorAccelUnit::MetresPerSecond2
                                                       : SensorAccelUnit::Auto;
+    refuseOutputsInDrives({opt->out}, {});  // reads no drive: only a drive --out may lie in
     const ImportResult r = importDrive(p);
     if (opt->json) {
       std::cout << r.toJson().dump(2) << "\n";

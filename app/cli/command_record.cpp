@@ -8,6 +8,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "commands.h"
+#include "output_checks.h"
 #include "interrupt_guard.h"
 #include "common/error.h"
 #include "record/drive_recorder.h"
@@ -57,6 +58,7 @@ void addRecordCommand(CLI::App& app) {
   cmd->add_flag("--json", opt->json, "Print the final statistics as JSON on stdout");
   cmd->add_flag("--quiet", opt->quiet, "No progress line on stderr");
   cmd->callback([opt] {
+    refuseOutputsInDrives({opt->p.out.string()}, {});  // reads no drive: only a drive --out may lie in
     RecordParams p = opt->p;
     p.accel = opt->accel;
     if (!opt->size.empty()) p.size = parseSize(opt->size);

@@ -12,6 +12,7 @@
 #include "appearance/appearance_sweep.h"
 #include "appearance_forest_options.h"
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
 #include "eval/sweep.h"
@@ -136,6 +137,9 @@ void addSweepCommand(CLI::App& app) {
     sources.gold = opt->gold;
     sources.testFrames = opt->testFrames;
     sources.testClasses = opt->testClasses;
+    std::vector<std::string> readDrives = opt->train;
+    readDrives.insert(readDrives.end(), opt->test.begin(), opt->test.end());
+    refuseOutputsInDrives({opt->csv, opt->plot}, readDrives);
     std::vector<SweepTrainDrive> train;
     for (const std::string& t : opt->train) train.push_back(sweepTrainDrive(Drive::open(t), sources));
     std::vector<SweepTestDrive> test;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "output_checks.h"
 #include "synth/preview_montage.h"
 #include "synth/synthetic_drive.h"
 
@@ -54,6 +55,7 @@ void addSynthCommand(CLI::App& app) {
     if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || !in.eof()) throw std::invalid_argument("--size must look like 640x480");
     s.size = {w, h};
     if (opt->out.empty() && !opt->dryRun) throw std::invalid_argument("--out is required (or --dry-run)");
+    refuseOutputsInDrives({opt->out, opt->preview}, {});  // reads no drive: only a drive the outputs lie in
     JobControl job;
     if (!opt->quiet)
       job.progress = [last = std::make_shared<std::atomic<int>>(-1)](std::size_t done, std::size_t total) {

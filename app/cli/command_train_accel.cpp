@@ -12,6 +12,7 @@
 #include "accel/accel_model.h"
 #include "accel/accel_samples.h"
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/drive.h"
 #include "eval/movement_evaluation.h"
 
@@ -64,6 +65,7 @@ void addTrainAccelCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Model file to write (JSON, docs/formats.md)")->required();
   cmd->add_flag("--json", opt->json, "Machine-readable report on stdout");
   cmd->callback([opt] {
+    refuseOutputsInDrives({opt->out}, opt->drives);
     AccelTrainingOptions t;
     t.learner = accelLearnerFromName(opt->learner);
     t.features.wide = opt->wide;

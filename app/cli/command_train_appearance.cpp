@@ -11,6 +11,7 @@
 #include "appearance/appearance_training.h"
 #include "appearance_forest_options.h"
 #include "commands.h"
+#include "output_checks.h"
 #include "drive/drive.h"
 #include "pgrid/class_source.h"
 #include "pgrid/frame_subsample.h"
@@ -51,6 +52,9 @@ void addTrainAppearanceCommand(CLI::App& app) {
     if (opt->block < 1 || opt->block > 64) throw std::invalid_argument("--block must be 1 to 64");
     if (opt->annotateDrive.empty() != opt->annotateOut.empty())
       throw std::invalid_argument("--annotate-drive and --annotate-out go together");
+    std::vector<std::string> readDrives = opt->train;
+    readDrives.push_back(opt->annotateDrive);
+    refuseOutputsInDrives({opt->out, opt->annotateOut}, readDrives);
     const AppearanceOptions ao = opt->forest.appearance(opt->block, opt->seed);
     const MovementClassifier classifier;
     // Frames and classes as build-grids takes them; a per-class sub-sample over all drives.

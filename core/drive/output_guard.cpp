@@ -61,7 +61,8 @@ void checkEnclosingDrives(const fs::path& out, const fs::path& resolvedOut) {
 
 void checkOutputOutsideDrives(const fs::path& out, const std::vector<fs::path>& drives) {
   const fs::path r = resolved(out);
-  for (const fs::path& d : drives) checkAgainstDrive(out, r, d);
+  for (const fs::path& d : drives)
+    if (!d.empty()) checkAgainstDrive(out, r, d);
   checkEnclosingDrives(out, r);
 }
 

@@ -12,7 +12,8 @@ namespace digihead {
 /// answers are (docs/formats.md, "Outputs").
 ///
 /// Checked against each of `drives` (the drive folders the command reads,
-/// whether or not their annotations/ exists yet), and against any drive that
+/// whether or not their annotations/ exists yet; an empty path, a drive
+/// option left unset, is skipped), and against any drive that
 /// `out` lies in (an `annotations` or `truth` folder beside a drive.json).
 /// Paths are resolved with weakly_canonical, so `.`, `..` and symlinks are
 /// seen through.

@@ -4,6 +4,7 @@ target_sources(digihead_core_tests PRIVATE
   atomic_file_test.cpp
   atomic_kill_test.cpp
   cli_info_test.cpp
+  cli_safe_outputs_test.cpp
   csv_table_test.cpp
   drive_test.cpp
   frame_cache_test.cpp

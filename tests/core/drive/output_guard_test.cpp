@@ -105,6 +105,11 @@ TEST_F(OutputGuard, AllowsOutputsOutsideAnnotationsAndTruth) {
   EXPECT_EQ(refusalFor("relative-out", {drive}), "");
 }
 
+TEST_F(OutputGuard, SkipsAnEmptyDrivePath) {
+  // Not the working folder's annotations/: an empty path is a drive option left unset.
+  EXPECT_EQ(refusalFor("annotations", {""}), "");
+}
+
 TEST(NoFileToReplace, AllowsFilesThatDoNotExist) {
   test::TempDir dir;
   EXPECT_EQ(refusal([&] { checkNoFileToReplace({dir / "a.png", dir / "b" / "c.png"}, "--overwrite"); }), "");
