@@ -17,6 +17,7 @@
 #include <QLabel>
 #include <QLegend>
 #include <QLineSeries>
+#include <QMessageBox>
 #include <QPainter>
 #include <QPointer>
 #include <QPushButton>
@@ -34,6 +35,8 @@
 #include <QValueAxis>
 #include <cmath>
 
+#include "common/error.h"
+#include "drive/output_guard.h"
 #include "eval/movement_evaluation.h"
 #include "frame_view.h"
 #include "movement/calibrated_drive_movement.h"
@@ -318,14 +321,15 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   exportCsv->setObjectName("evalExportCsv");
   connect(exportCsv, &QPushButton::clicked, this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, tr("Export tables"), "sweep_tables.csv", tr("CSV (*.csv)"));
-    if (!path.isEmpty()) exportTablesCsv(path);
+    if (path.isEmpty() || warnIfRefused(path)) return;
+    exportTablesCsv(path);
   });
   auto* exportCharts = new QPushButton(tr("Export charts (PNG/SVG)…"));
   exportCharts->setObjectName("evalExportCharts");
   connect(exportCharts, &QPushButton::clicked, this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, tr("Export charts"), "sweep_threshold.png",
                                                       tr("PNG (*.png);;SVG (*.svg)"));
-    if (path.isEmpty()) return;
+    if (path.isEmpty() || warnIfRefused(path)) return;
     const QFileInfo info(path);
     const QString other = info.dir().filePath(info.completeBaseName() + "_subsample." + info.suffix());
     exportChart(m_thresholdChartView, path);
@@ -746,7 +750,23 @@ QString EvaluatePane::tablesCsv() const {
   return out;
 }
 
+QString EvaluatePane::exportRefusal(const QString& path) const {
+  try {
+    checkOutputOutsideDrives(path.toStdString(), {trainDrive().toStdString(), testDrive().toStdString()});
+  } catch (const InputError& e) {
+    return QString::fromStdString(e.what());
+  }
+  return {};
+}
+
+bool EvaluatePane::warnIfRefused(const QString& path) {
+  const QString why = exportRefusal(path);
+  if (!why.isEmpty()) QMessageBox::warning(this, tr("Export"), why);
+  return !why.isEmpty();
+}
+
 bool EvaluatePane::exportTablesCsv(const QString& path) const {
+  if (!exportRefusal(path).isEmpty()) return false;
   QSaveFile f(path);  // written to a temporary and renamed: never a half-written file
   if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) return false;
   f.write(tablesCsv().toUtf8());
@@ -754,6 +774,7 @@ bool EvaluatePane::exportTablesCsv(const QString& path) const {
 }
 
 bool EvaluatePane::exportChart(QChartView* chart, const QString& path) const {
+  if (!exportRefusal(path).isEmpty()) return false;
   const QSize size = chart->size().expandedTo(QSize(640, 420));
   if (path.endsWith(".svg", Qt::CaseInsensitive)) {
     QSvgGenerator svg;

@@ -109,8 +109,12 @@ class EvaluatePane : public QWidget {
   QChartView* subsampleChart() const { return m_subsampleChartView; }
   /// Both tables as CSV (a block per table: header row of thresholds, a row per rate).
   QString tablesCsv() const;
+  /// Why an export may not go to `path` (inside a train or test drive's
+  /// annotations/ or truth/, docs/formats.md "Outputs"), or empty if it may.
+  QString exportRefusal(const QString& path) const;
+  /// False, and nothing written, if the file cannot be written or exportRefusal() refuses it.
   bool exportTablesCsv(const QString& path) const;
-  /// Writes a chart as PNG or SVG (by the file's suffix).
+  /// Writes a chart as PNG or SVG (by the file's suffix); refused as exportTablesCsv() is.
   bool exportChart(QChartView* chart, const QString& path) const;
 
   /// The frame previewed: its image, and its movement shift (dot_x − centre_x) if known.
@@ -128,6 +132,8 @@ class EvaluatePane : public QWidget {
   void loadFailed(const QString& message);
 
  private:
+  /// Shows why an export to `path` is refused; true if it is.
+  bool warnIfRefused(const QString& path);
   void updatePoint();
   void updateDeferred();
   void requestDraws(double subsample);

@@ -12,8 +12,13 @@
 #include <QThread>
 #include <QTimer>
 
+#include <filesystem>
+#include <vector>
+
+#include "common/error.h"
 #include "common/image_allocator.h"
 #include "common/opencv_threads.h"
+#include "drive/output_guard.h"
 #include "evaluate_pane.h"
 #include "grids_pane.h"
 #include "job_runner.h"
@@ -45,6 +50,14 @@ int main(int argc, char** argv) {
     QTextStream err(stderr);
     if (args.isEmpty()) {
       err << "error: --grab-panes needs a drive\n";
+      return 1;
+    }
+    try {  // screenshots are computed output: never into a drive's annotations/ or truth/
+      std::vector<std::filesystem::path> drives;
+      for (const QString& d : args) drives.emplace_back(d.toStdString());
+      digihead::checkOutputOutsideDrives(parser.value(grab).toStdString(), drives);
+    } catch (const digihead::InputError& e) {
+      err << "error: " << e.what() << "\n";
       return 1;
     }
     const QStringList wh = parser.value(size).split('x');

@@ -226,6 +226,21 @@ TEST(EvaluatePane, TablesChartsAndExportsFollowTheSweep) {
   EXPECT_NE(digihead::test::readText(out / "s.svg").find("<svg"), std::string::npos);
 }
 
+TEST(EvaluatePane, ExportsRefuseTheDrivesAnnotationsAndTruth) {
+  LoadedPane t(1);
+  const std::filesystem::path regions = t.fx.drive / "annotations" / "regions";
+  const QString why = t.pane.exportRefusal(qpath(regions / "tables.csv"));
+  EXPECT_TRUE(why.contains("is inside the hand annotations of drive")) << why.toStdString();
+  EXPECT_FALSE(t.pane.exportTablesCsv(qpath(regions / "tables.csv")));
+  EXPECT_FALSE(t.pane.exportChart(t.pane.thresholdChart(), qpath(regions / "000000.png")));
+  EXPECT_FALSE(std::filesystem::exists(regions / "tables.csv"));
+  EXPECT_EQ(AnnotationStore(t.fx.drive / "annotations").readMask(0).at<uchar>(0, 0), 1);  // the hand mask is intact
+  EXPECT_TRUE(t.pane.exportRefusal(qpath(t.fx.drive / "truth" / "t.svg")).contains("ground truth"));
+  // Beside the drive's folders it is written.
+  EXPECT_TRUE(t.pane.exportRefusal(qpath(t.fx.drive / "tables.csv")).isEmpty());
+  EXPECT_TRUE(t.pane.exportTablesCsv(qpath(t.fx.drive / "tables.csv")));
+}
+
 TEST(EvaluatePane, PreviewsTheCurrentFrameAutoAnnotatedAtTheChosenPoint) {
   LoadedPane t(1);
   ASSERT_TRUE(t.load());
