@@ -3,6 +3,8 @@
 # installs the Debian packages the project needs (only those missing), then
 # configures and builds. Safe to run again: it skips what is already done.
 #   usage: scripts/setup.sh [preset]     (preset: dev (default), ci, asan)
+# Each preset has its own build folder (dev: build/, ci: build-ci/, asan:
+# build-asan/), so configuring one never invalidates another's build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-dev}"
