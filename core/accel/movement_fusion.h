@@ -11,10 +11,15 @@ namespace digihead {
 /// When a visual estimate is replaced by the accelerometer's (beyond the
 /// thesis: section 4.7.3 names glare, close uniform walls and too few points
 /// as where vision fails, and those are exactly what the detectors flag; klt
-/// also flags a pair whose relative pose it could not fix).
+/// also flags a pair that held too few tracks and was answered by its
+/// one-frame steps alone).
 struct FusionOptions {
-  /// A visual estimate with any of these flags is "flagged".
-  unsigned flagMask = kTooFewPoints | kUniformTexture | kGlare | kNoEstimate | kNoPose | kFromSteps;
+  /// A visual estimate with any of these flags is "flagged". Not kNoPose:
+  /// since klt answers those frames from its composed one-frame steps, the
+  /// visual estimate there beats the accelerometer's (full-length drives:
+  /// 0.00 % adjacency error on them against 0.47–11.2 % for the accelerometer;
+  /// docs/movement.md).
+  unsigned flagMask = kUniformTexture | kGlare | kNoEstimate | kFromSteps;
   /// A valid visual estimate below this confidence is flagged too (0 = off).
   double minConfidence = 0;
   /// Innovation gate (0 = off): a flagged frame whose visual estimate lies

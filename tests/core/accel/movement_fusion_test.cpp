@@ -46,8 +46,8 @@ TEST(MovementFusion, TakesTheAccelerometerExactlyWhereVisionIsFlagged) {
 // accelerometer's is kept (the two agree, and vision is the more precise);
 // one the accelerometer contradicts is replaced. Exactly 3σ away is kept.
 TEST(MovementFusion, KeepsAFlaggedVisualEstimateTheAccelerometerAgreesWith) {
-  const std::vector<MovementEstimate> visual = {est(1, 58, kTooFewPoints), est(2, -71, kTooFewPoints),
-                                                est(3, 45, kTooFewPoints), est(4, 0, kTooFewPoints | kNoEstimate)};
+  const std::vector<MovementEstimate> visual = {est(1, 58, kFromSteps), est(2, -71, kFromSteps),
+                                                est(3, 45, kFromSteps), est(4, 0, kTooFewPoints | kNoEstimate)};
   const std::vector<MovementEstimate> accel = {est(1, 40), est(2, 32), est(3, 30), est(4, 12)};
   FusionOptions o;
   o.gateSigmas = 3;
@@ -59,7 +59,7 @@ TEST(MovementFusion, KeepsAFlaggedVisualEstimateTheAccelerometerAgreesWith) {
   EXPECT_EQ(r.fused[0].shiftX, 40);   // 18 px apart: replaced
   EXPECT_EQ(r.fused[1].shiftX, 32);   // contradicted: replaced
   EXPECT_EQ(r.fused[2].shiftX, 45);   // 15 px apart: kept
-  EXPECT_EQ(r.fused[2].flags, kTooFewPoints);
+  EXPECT_EQ(r.fused[2].flags, kFromSteps);
   EXPECT_EQ(r.fused[3].shiftX, 12);   // no visual estimate: nothing to keep
   // Without a known σ (or with the gate off) every flagged frame is replaced.
   o.accelSigmaPx = 0;
@@ -67,6 +67,18 @@ TEST(MovementFusion, KeepsAFlaggedVisualEstimateTheAccelerometerAgreesWith) {
   o.accelSigmaPx = 5;
   o.gateSigmas = 0;
   EXPECT_EQ(fuseMovement(visual, accel, o).fromAccelerometer, 4u);
+}
+
+// klt answers a pair without a pose, or with few agreeing tracks, from its
+// one-frame steps; such an estimate is not flagged by default (on the
+// full-length drives the accelerometer made those frames worse).
+TEST(MovementFusion, NoPoseAndFewAgreeingTracksAloneAreNotFlagged) {
+  EXPECT_FALSE(visionFlagged(est(1, 20, kNoPose)));
+  EXPECT_FALSE(visionFlagged(est(1, 20, kTooFewPoints)));
+  EXPECT_TRUE(visionFlagged(est(1, 20, kFromSteps | kTooFewPoints)));
+  FusionOptions o;
+  o.flagMask |= kNoPose;
+  EXPECT_TRUE(visionFlagged(est(1, 20, kNoPose), o));
 }
 
 TEST(MovementFusion, ScoresTheFlaggedFramesBeforeAndAfter) {

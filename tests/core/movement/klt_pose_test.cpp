@@ -200,7 +200,9 @@ TEST(KltPose, FlagsAPairWhosePoseItCouldNotFix) {
   EXPECT_TRUE(std::isnan(unposed.rotationShiftX));
   EXPECT_NE(unposed.flags & kNoPose, 0u);
   EXPECT_NEAR(unposed.shiftX, b.rotationOnly, 1.0);  // the consensus is still the rotation here
-  EXPECT_TRUE(visionFlagged(unposed));
+  // Fusion no longer takes such a frame from the accelerometer: in a drive run
+  // klt answers it from its one-frame steps (drive_movement_detection_test).
+  EXPECT_FALSE(visionFlagged(unposed));
 
   const MovementEstimate noFocal = createMovementDetector("klt", MovementDetectorOptions{})->estimate(earlier, farOnly);
   ASSERT_TRUE(noFocal.valid());
