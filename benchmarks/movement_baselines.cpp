@@ -30,7 +30,6 @@
 
 #include "common/error.h"
 #include "common/image_geometry.h"
-#include "drive/annotation_store.h"
 #include "drive/drive.h"
 #include "eval/movement_evaluation.h"
 #include "movement/calibrated_drive_movement.h"
@@ -165,15 +164,7 @@ int main(int argc, char** argv) {
     std::vector<DriveMethodEstimates> all;
     for (const auto& dir : drives) {
       const Drive drive = Drive::open(dir);
-      const cv::Size size = drive.openFrames()->frameSize();
-      AnnotationStore store(gold == "truth" ? drive.truthDir() : drive.annotationsDir());
-      if (gold == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
-      if (!store.hasMovement()) throw InputError(store.movementPath().string(), "", "no movement gold standard");
-      DriveMethodEstimates d;
-      d.drive = drive.name();
-      d.style = driveStyle(drive.extra());
-      d.frameWidth = size.width;
-      d.gold = goldFromDots(store.readMovement(size), size);
+      DriveMethodEstimates d = driveMovementGold(drive, gold);
       std::vector<int> frames;
       for (const auto& g : d.gold) frames.push_back(g.frame);
       for (const auto& m : methods) d.byMethod[m] = visualMethodEstimates(drive, m, frames, {}, JobControl{});

@@ -6,7 +6,6 @@
 #include "accel/accel_drive_methods.h"
 #include "commands.h"
 #include "common/error.h"
-#include "drive/annotation_store.h"
 #include "drive/drive.h"
 #include "eval/movement_evaluation.h"
 #include "movement/calibrated_drive_movement.h"
@@ -59,16 +58,7 @@ void addEvaluateMovementCommand(CLI::App& app) {
     accel.visualCalibration = calibrated.calibration;  // fused starts from klt-cal
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
-      const cv::Size size = drive.openFrames()->frameSize();
-      AnnotationStore store(opt->gold == "truth" ? drive.truthDir() : drive.annotationsDir());
-      if (opt->gold == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
-      if (!store.hasMovement())
-        throw InputError(store.movementPath().string(), "", "no movement gold standard (--gold " + opt->gold + ")");
-      DriveMethodEstimates d;
-      d.drive = drive.name();
-      d.style = driveStyle(drive.extra());
-      d.frameWidth = size.width;
-      d.gold = goldFromDots(store.readMovement(size), size);
+      DriveMethodEstimates d = driveMovementGold(drive, opt->gold);
       std::vector<int> frames;
       for (const auto& g : d.gold) frames.push_back(g.frame);
       for (const auto& m : opt->methods) d.byMethod[m] = estimatesFor(drive, m, frames, accel, calibrated);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <unordered_map>
 
+#include "common/error.h"
 #include "common/image_geometry.h"
 
 namespace digihead {
@@ -15,6 +16,20 @@ std::vector<GoldMovement> goldFromDots(const MovementDots& dots, cv::Size frameS
   g.reserve(dots.size());
   for (const auto& [frame, d] : dots.dots()) g.push_back({frame, d.x - cx});
   return g;
+}
+
+DriveMethodEstimates driveMovementGold(const Drive& drive, const std::string& gold) {
+  const cv::Size size = drive.openFrames()->frameSize();
+  AnnotationStore store(gold == "truth" ? drive.truthDir() : drive.annotationsDir());
+  if (gold == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
+  if (!store.hasMovement())
+    throw InputError(store.movementPath().string(), "", "no movement gold standard (--gold " + gold + ")");
+  DriveMethodEstimates d;
+  d.drive = drive.name();
+  d.style = driveStyle(drive.extra());
+  d.frameWidth = size.width;
+  d.gold = goldFromDots(store.readMovement(size), size);
+  return d;
 }
 
 MovementScore scoreMovement(const std::vector<GoldMovement>& gold, const std::vector<MovementEstimate>& estimates,

@@ -8,6 +8,7 @@
 #include <opencv2/core/types.hpp>
 
 #include "drive/annotation_store.h"
+#include "drive/drive.h"
 #include "movement/movement_classifier.h"
 #include "movement/movement_estimate.h"
 
@@ -82,6 +83,11 @@ struct DriveMethodEstimates {
   std::vector<GoldMovement> gold;
   std::map<std::string, std::vector<MovementEstimate>> byMethod;
 };
+
+/// A drive's name, style, width and gold frames, read from its movement dots:
+/// `gold` "annotations", "truth", or "auto" (annotations if present, else truth).
+/// @throws InputError naming the file when the drive has no such gold standard
+DriveMethodEstimates driveMovementGold(const Drive& drive, const std::string& gold);
 
 /// Figure 29 / Figure 31: per drive × method scores, then per method the
 /// Max / Min / Mean / sample standard deviation over drives of each rate,

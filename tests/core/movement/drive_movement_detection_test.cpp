@@ -25,21 +25,27 @@ namespace {
 const cv::Size kFrame(320, 240);
 constexpr int kPanPerFrame = 4;  // px: frame f shows the canvas from x0 − 4f, content moves right
 
-// A drive of `count` PNG frames panning steadily; frame `gap` (if ≥ 0) missing.
-void writePanDrive(const std::filesystem::path& dir, int count, int lag, int gap = -1) {
+// A drive of `count` PNG frames panning `pan` px a frame (content moving
+// right) over a canvas made from `seed`; frame `gap` (if ≥ 0) missing.
+void writeFastPanDrive(const std::filesystem::path& dir, int count, int lag, int pan, unsigned seed, int gap = -1) {
   std::filesystem::create_directories(dir / "frames");
   Drive d = Drive::create(dir, "pan", 30);
   d.setFramesPattern("frames/%06d.png");
   d.setMovementLag(lag);
   d.save();
-  const cv::Mat canvas = digihead::test::texturedCanvas({kFrame.width + kPanPerFrame * count + 20, kFrame.height + 10}, 31);
-  const int x0 = kPanPerFrame * count + 10;
+  const cv::Mat canvas = digihead::test::texturedCanvas({kFrame.width + pan * count + 20, kFrame.height + 10}, seed);
+  const int x0 = pan * count + 10;
   for (int f = 0; f < count; ++f) {
     if (f == gap) continue;
     char name[32];
     std::snprintf(name, sizeof name, "%06d.png", f);
-    cv::imwrite((dir / "frames" / name).string(), digihead::test::window(canvas, x0 - kPanPerFrame * f, kFrame));
+    cv::imwrite((dir / "frames" / name).string(), digihead::test::window(canvas, x0 - pan * f, kFrame));
   }
+}
+
+// The same at kPanPerFrame.
+void writePanDrive(const std::filesystem::path& dir, int count, int lag, int gap = -1) {
+  writeFastPanDrive(dir, count, lag, kPanPerFrame, 31, gap);
 }
 
 }  // namespace
@@ -319,20 +325,7 @@ TEST(DriveMovementDetection, OneFrameWithItsVectorsMatchesTheDriveRun) {
 TEST(DriveMovementDetection, KltChainsOneFrameStepsThroughAFastPan) {
   TempDir tmp;
   constexpr int kCount = 16, kLag = 10, kPan = 20;
-  std::filesystem::create_directories(tmp.path() / "frames");
-  {
-    Drive d = Drive::create(tmp.path(), "fast-pan", 30);
-    d.setFramesPattern("frames/%06d.png");
-    d.setMovementLag(kLag);
-    d.save();
-  }
-  const cv::Mat canvas = digihead::test::texturedCanvas({kFrame.width + kPan * kCount + 20, kFrame.height + 10}, 5);
-  const int x0 = kPan * kCount + 10;
-  for (int f = 0; f < kCount; ++f) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06d.png", f);
-    cv::imwrite((tmp.path() / "frames" / name).string(), digihead::test::window(canvas, x0 - kPan * f, kFrame));
-  }
+  writeFastPanDrive(tmp.path(), kCount, kLag, kPan, 5);
   const Drive drive = Drive::open(tmp.path());
   const auto run = detectDriveMovement(drive, "klt", DriveDetectionOptions{}, FrameRange{}, JobControl{});
   ASSERT_EQ(run.size(), static_cast<std::size_t>(kCount));
@@ -358,20 +351,7 @@ TEST(DriveMovementDetection, KltChainsOneFrameStepsThroughAFastPan) {
 TEST(DriveMovementDetection, KltAnswersFromTheStepsWhenThePairSharesTooLittle) {
   TempDir tmp;
   constexpr int kCount = 12, kLag = 10, kPan = 30;
-  std::filesystem::create_directories(tmp.path() / "frames");
-  {
-    Drive d = Drive::create(tmp.path(), "faster-pan", 30);
-    d.setFramesPattern("frames/%06d.png");
-    d.setMovementLag(kLag);
-    d.save();
-  }
-  const cv::Mat canvas = digihead::test::texturedCanvas({kFrame.width + kPan * kCount + 20, kFrame.height + 10}, 9);
-  const int x0 = kPan * kCount + 10;
-  for (int f = 0; f < kCount; ++f) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06d.png", f);
-    cv::imwrite((tmp.path() / "frames" / name).string(), digihead::test::window(canvas, x0 - kPan * f, kFrame));
-  }
+  writeFastPanDrive(tmp.path(), kCount, kLag, kPan, 9);
   const Drive drive = Drive::open(tmp.path());
   const auto run = detectDriveMovement(drive, "klt", DriveDetectionOptions{}, FrameRange{kLag, {}}, JobControl{});
   ASSERT_EQ(run.size(), 2u);
