@@ -31,7 +31,7 @@
 #include "common/error.h"
 #include "common/image_geometry.h"
 #include "drive/drive.h"
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "movement/calibrated_drive_movement.h"
 
 using namespace digihead;

@@ -17,6 +17,7 @@ add_subdirectory(core/eval)
 add_subdirectory(core/bench)
 add_subdirectory(core/appearance)
 add_subdirectory(core/reliability)
+add_subdirectory(layering)
 target_link_libraries(digihead_core_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
 target_compile_definitions(digihead_core_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DIGIHEAD_CLI="$<TARGET_FILE:digihead-cli>")

@@ -37,7 +37,7 @@
 
 #include "common/error.h"
 #include "drive/output_guard.h"
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "frame_view.h"
 #include "movement/calibrated_drive_movement.h"
 #include "job_runner.h"

@@ -20,7 +20,7 @@
 #include "job_runner.h"
 #include "label_overlay.h"
 #include "thread_priority.h"
-#include "pgrid/grid_training.h"
+#include "eval/grid_training.h"
 
 namespace digihead {
 

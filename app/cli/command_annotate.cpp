@@ -23,7 +23,7 @@
 #include "output_checks.h"
 #include "pgrid/class_source.h"
 #include "pgrid/drive_annotation.h"
-#include "pgrid/grid_training.h"
+#include "eval/grid_training.h"
 
 namespace digihead::cli {
 

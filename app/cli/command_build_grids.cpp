@@ -11,7 +11,7 @@
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
 #include "pgrid/class_source.h"
-#include "pgrid/grid_training.h"
+#include "eval/grid_training.h"
 
 namespace digihead::cli {
 

@@ -7,7 +7,7 @@
 #include "commands.h"
 #include "common/error.h"
 #include "drive/drive.h"
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/movement_detector.h"
 

@@ -14,7 +14,7 @@
 #include "commands.h"
 #include "output_checks.h"
 #include "drive/drive.h"
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 
 namespace digihead::cli {
 

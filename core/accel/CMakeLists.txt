@@ -1,4 +1,4 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(accel STAGES movement drive common SOURCES
   tids.cpp
   accel_features.cpp
   accel_feature_stream.cpp

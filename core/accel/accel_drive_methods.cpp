@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
 

@@ -13,6 +13,7 @@
 #include "accel/accel_samples.h"
 #include "accel/decision_tree_model.h"
 #include "accel/least_squares_model.h"
+#include "common/cross_validation.h"
 #include "movement/movement_classifier.h"
 #include "movement/movement_estimate.h"
 
@@ -95,20 +96,6 @@ struct AccelValidation {
   std::vector<MovementEstimate> training;        ///< model trained on every row, applied to the same rows
   std::vector<MovementEstimate> crossValidated;  ///< each row predicted by the model of the folds without it
 };
-
-/// How rows are split into folds.
-struct CrossValidationOptions {
-  int folds = 10;
-  std::uint64_t seed = 1;  ///< fixed: the same folds on every run and platform
-  /// false: rows shuffled (mt19937_64 Fisher–Yates, our own so it is the same
-  /// on every standard library) and dealt round-robin, as usual for k-fold;
-  /// true: contiguous runs of frames per fold, which keeps neighbouring
-  /// (near-duplicate) frames out of each other's test folds.
-  bool contiguous = false;
-};
-
-/// Fold of each row (0 … folds−1). @throws std::invalid_argument for folds < 2
-std::vector<int> assignFolds(std::size_t rows, const CrossValidationOptions& o);
 
 /// Trains on `set` and reports both kinds of estimate. With fewer rows than
 /// folds, the folds shrink to the row count (leave-one-out).

@@ -39,12 +39,4 @@ AccelSampleSet buildAccelSamples(const std::string& driveName, int frameWidth, c
   return s;
 }
 
-std::vector<GoldMovement> loadGoldMovement(const Drive& drive, const std::string& folder, cv::Size frameSize) {
-  AnnotationStore store(folder == "truth" ? drive.truthDir() : drive.annotationsDir());
-  if (folder == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
-  if (!store.hasMovement())
-    throw InputError(store.movementPath().string(), "", "no movement dots to learn from or score against (gold: " + folder + ")");
-  return goldFromDots(store.readMovement(frameSize), frameSize);
-}
-
 }  // namespace digihead

@@ -7,7 +7,7 @@
 
 #include "accel/accel_feature_stream.h"
 #include "drive/drive.h"
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 
 namespace digihead {
 
@@ -30,10 +30,5 @@ AccelFeatureStream openAccelFeatureStream(const Drive& drive, const AccelFeature
 /// Rows for `gold` (goldFromDots of annotations/ or truth/).
 AccelSampleSet buildAccelSamples(const std::string& driveName, int frameWidth, const AccelFeatureStream& stream,
                                  const std::vector<GoldMovement>& gold);
-
-/// Loads the gold movement of a drive from `folder` ("annotations", "truth",
-/// or "auto" = annotations if it has movement.csv, else truth).
-/// @throws InputError if that folder has no movement.csv
-std::vector<GoldMovement> loadGoldMovement(const Drive& drive, const std::string& folder, cv::Size frameSize);
 
 }  // namespace digihead

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "movement/movement_estimate.h"
 
 namespace digihead {

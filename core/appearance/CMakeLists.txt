@@ -1,4 +1,4 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(appearance STAGES eval pgrid movement drive common SOURCES
   appearance_annotation.cpp
   appearance_evaluation.cpp
   appearance_model.cpp

@@ -1,4 +1,4 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(bench STAGES appearance eval pgrid movement drive common SOURCES
   peak_memory.cpp
   pipeline_benchmark.cpp
 )

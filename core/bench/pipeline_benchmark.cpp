@@ -23,7 +23,7 @@
 #include "movement/drive_movement_detection.h"
 #include "pgrid/drive_annotation.h"
 #include "pgrid/frame_classes.h"
-#include "pgrid/grid_training.h"
+#include "eval/grid_training.h"
 
 namespace fs = std::filesystem;
 

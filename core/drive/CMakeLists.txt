@@ -1,4 +1,4 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(drive STAGES common SOURCES
   accel_stream.cpp
   annotation_store.cpp
   atomic_file.cpp

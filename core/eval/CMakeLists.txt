@@ -1,5 +1,5 @@
-target_sources(digihead_core PRIVATE
-  movement_evaluation.cpp
+digihead_stage(eval STAGES pgrid movement drive common SOURCES
+  grid_training.cpp
   region_evaluation.cpp
   results_table.cpp
   sweep.cpp

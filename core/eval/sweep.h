@@ -12,7 +12,7 @@
 #include "eval/region_evaluation.h"
 #include "movement/movement_classifier.h"
 #include "pgrid/frame_classes.h"
-#include "pgrid/grid_training.h"
+#include "eval/grid_training.h"
 #include "pgrid/pgrid_set.h"
 #include "pgrid/probability_grid.h"
 

@@ -1,4 +1,4 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(movement STAGES drive common SOURCES
   movement_classifier.cpp
   movement_detector.cpp
   vector_composition.cpp
@@ -11,6 +11,7 @@ target_sources(digihead_core PRIVATE
   calibrated_drive_movement.cpp
   drive_movement_detection.cpp
   annotation_schedule.cpp
+  movement_evaluation.cpp
 )
 # sqrt never sees a negative here; without errno to set, the loop vectorises.
-set_source_files_properties(corner_response.cpp TARGET_DIRECTORY digihead_core PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(corner_response.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "accel/accel_samples.h"
+#include "movement/movement_evaluation.h"
 #include "drive/annotation_store.h"
 
 namespace digihead {

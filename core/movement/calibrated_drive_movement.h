@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "accel/accel_model.h"
+#include "common/cross_validation.h"
 #include "common/progress.h"
 #include "drive/drive.h"
 #include "movement/drive_movement_detection.h"

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "movement/movement_estimate.h"
 
 namespace digihead {

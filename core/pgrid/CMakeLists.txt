@@ -1,10 +1,10 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(pgrid STAGES movement drive common SOURCES
   frame_classes.cpp
   frame_subsample.cpp
-  grid_training.cpp
   class_source.cpp
   drive_annotation.cpp
   pgrid_set.cpp
   grid_comparison.cpp
   probability_grid.cpp
+  region_of_interest.cpp
 )

@@ -2,7 +2,7 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "eval/region_evaluation.h"
+#include "pgrid/region_of_interest.h"
 #include "pgrid/pgrid_set.h"
 
 namespace digihead {

@@ -1,4 +1,4 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(record STAGES drive common SOURCES
   accel_line.cpp
   accel_port.cpp
   csv_appender.cpp

@@ -1,4 +1,4 @@
-target_sources(digihead_core PRIVATE
+digihead_stage(synth STAGES drive common SOURCES
   accel_simulator.cpp
   annotation_simulator.cpp
   frame_renderer.cpp
@@ -18,9 +18,8 @@ target_sources(digihead_core PRIVATE
 
 # The renderer's per-pixel sqrt and friends never need errno; without this
 # flag GCC keeps a check and a library call beside each one (+1–5 %). It
-# changes no computed value. (Source properties live in the directory that
-# defines the target, hence TARGET_DIRECTORY.)
+# changes no computed value.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(frame_renderer.cpp scene_panel.cpp mip_texture.cpp synth_world.cpp
-    TARGET_DIRECTORY digihead_core PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+    PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 endif()

@@ -13,7 +13,7 @@
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
 #include "eval/sweep.h"
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "eval/sweep_drives.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"

@@ -13,7 +13,7 @@
 #include "frame_loader.h"
 #include "eval/sweep_drives.h"
 #include "grids_pane.h"
-#include "pgrid/grid_training.h"
+#include "eval/grid_training.h"
 #include "frame_view.h"
 #include "job_runner.h"
 #include "main_window.h"

@@ -8,7 +8,7 @@
 #include "accel/accel_drive_methods.h"
 #include "accel/accel_model.h"
 #include "accel/accel_samples.h"
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 #include "drive/accel_stream.h"
 #include "drive/annotation_store.h"
 #include "drive/drive.h"

@@ -1,3 +1,4 @@
 target_sources(digihead_core_tests PRIVATE
+  cross_validation_test.cpp
   parallel_items_test.cpp
 )

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include "drive/annotation_store.h"
-#include "record/frame_writer.h"
 
 namespace digihead {
 namespace {
@@ -14,11 +13,6 @@ TEST(FrameFileName, SixDigitsThenTheExtension) {
   EXPECT_EQ(frameFileName(999999, "png"), "999999.png");
   // An hour at 30 fps is 108,000 frames; ten hours and more still get a name, just wider.
   EXPECT_EQ(frameFileName(1080000, "jpg"), "1080000.jpg");
-}
-
-TEST(FrameFileName, FramesAndMasksOfOneFramePairUp) {
-  EXPECT_EQ(AnnotationStore("/d/annotations").maskPath(17).filename().string(), "000017.png");
-  EXPECT_EQ(FrameWriter::jpegName(17), "000017.jpg");
 }
 
 }  // namespace

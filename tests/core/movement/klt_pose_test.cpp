@@ -5,7 +5,6 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "accel/movement_fusion.h"
 #include "movement/klt_detector.h"
 #include "movement/movement_detector.h"
 #include "movement_test_images.h"
@@ -200,9 +199,6 @@ TEST(KltPose, FlagsAPairWhosePoseItCouldNotFix) {
   EXPECT_TRUE(std::isnan(unposed.rotationShiftX));
   EXPECT_NE(unposed.flags & kNoPose, 0u);
   EXPECT_NEAR(unposed.shiftX, b.rotationOnly, 1.0);  // the consensus is still the rotation here
-  // Fusion no longer takes such a frame from the accelerometer: in a drive run
-  // klt answers it from its one-frame steps (drive_movement_detection_test).
-  EXPECT_FALSE(visionFlagged(unposed));
 
   const MovementEstimate noFocal = createMovementDetector("klt", MovementDetectorOptions{})->estimate(earlier, farOnly);
   ASSERT_TRUE(noFocal.valid());

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 
 using namespace digihead;
 

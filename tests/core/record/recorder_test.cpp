@@ -19,10 +19,12 @@
 
 #include "common/error.h"
 #include "drive/accel_stream.h"
+#include "drive/annotation_store.h"
 #include "drive/csv_table.h"
 #include "drive/drive.h"
 #include "drive/drive_summary.h"
 #include "record/drive_recorder.h"
+#include "record/frame_writer.h"
 #include "test_support.h"
 
 using namespace digihead;
@@ -233,4 +235,9 @@ TEST(DriveRecorder, RecordsAVideoDrive) {
   const DriveSummary s = summariseDrive(d);
   EXPECT_EQ(s.frames, 15u);
   EXPECT_EQ(s.width, 320);
+}
+
+TEST(FrameFileName, FramesAndMasksOfOneFramePairUp) {
+  EXPECT_EQ(AnnotationStore("/d/annotations").maskPath(17).filename().string(), "000017.png");
+  EXPECT_EQ(FrameWriter::jpegName(17), "000017.jpg");
 }

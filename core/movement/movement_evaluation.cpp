@@ -1,4 +1,4 @@
-#include "eval/movement_evaluation.h"
+#include "movement/movement_evaluation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,17 +18,21 @@ std::vector<GoldMovement> goldFromDots(const MovementDots& dots, cv::Size frameS
   return g;
 }
 
+std::vector<GoldMovement> loadGoldMovement(const Drive& drive, const std::string& folder, cv::Size frameSize) {
+  AnnotationStore store(folder == "truth" ? drive.truthDir() : drive.annotationsDir());
+  if (folder == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
+  if (!store.hasMovement())
+    throw InputError(store.movementPath().string(), "", "no movement dots to learn from or score against (gold: " + folder + ")");
+  return goldFromDots(store.readMovement(frameSize), frameSize);
+}
+
 DriveMethodEstimates driveMovementGold(const Drive& drive, const std::string& gold) {
   const cv::Size size = drive.openFrames()->frameSize();
-  AnnotationStore store(gold == "truth" ? drive.truthDir() : drive.annotationsDir());
-  if (gold == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
-  if (!store.hasMovement())
-    throw InputError(store.movementPath().string(), "", "no movement gold standard (--gold " + gold + ")");
   DriveMethodEstimates d;
   d.drive = drive.name();
   d.style = driveStyle(drive.extra());
   d.frameWidth = size.width;
-  d.gold = goldFromDots(store.readMovement(size), size);
+  d.gold = loadGoldMovement(drive, gold, size);
   return d;
 }
 

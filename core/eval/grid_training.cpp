@@ -1,4 +1,4 @@
-#include "pgrid/grid_training.h"
+#include "eval/grid_training.h"
 
 #include <algorithm>
 

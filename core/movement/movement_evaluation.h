@@ -84,6 +84,11 @@ struct DriveMethodEstimates {
   std::map<std::string, std::vector<MovementEstimate>> byMethod;
 };
 
+/// Loads the gold movement of a drive from `folder` ("annotations", "truth",
+/// or "auto" = annotations if it has movement.csv, else truth).
+/// @throws InputError if that folder has no movement.csv
+std::vector<GoldMovement> loadGoldMovement(const Drive& drive, const std::string& folder, cv::Size frameSize);
+
 /// A drive's name, style, width and gold frames, read from its movement dots:
 /// `gold` "annotations", "truth", or "auto" (annotations if present, else truth).
 /// @throws InputError naming the file when the drive has no such gold standard
