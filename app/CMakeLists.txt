@@ -1,6 +1,7 @@
 add_executable(digihead-cli
   cli/main.cpp
   cli/interrupt_guard.cpp
+  cli/command_progress.cpp
   cli/output_checks.cpp
   cli/appearance_forest_options.cpp
   cli/command_info.cpp

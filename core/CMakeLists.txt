@@ -24,8 +24,9 @@ add_subdirectory(accel)
 add_subdirectory(synth)
 add_subdirectory(record)
 add_subdirectory(pgrid)
-add_subdirectory(eval)
 add_subdirectory(appearance)
+add_subdirectory(annotate)
+add_subdirectory(eval)
 add_subdirectory(bench)
 
 # digihead_core: every stage, for the drivers (app/, widgets/) and the tests.

@@ -68,6 +68,12 @@ QColor scaleColor(double v, double lo, double hi) {
   return QColor::fromHsvF(static_cast<float>(t / 3.0), 0.55f, 1.0f);
 }
 
+QStringList toQStringList(const std::vector<std::string>& names) {
+  QStringList list;
+  for (const std::string& n : names) list << QString::fromStdString(n);
+  return list;
+}
+
 QComboBox* sourceBox(const QStringList& items, const QString& current, const QString& name) {
   auto* b = new QComboBox;
   b->setObjectName(name);
@@ -127,11 +133,12 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
     return row;
   };
   const SweepSources defaults;
-  m_trainMasks = sourceBox({"annotations", "truth"}, QString::fromStdString(defaults.trainMasks), "evalTrainMasks");
-  m_trainClasses = sourceBox({"klt", "klt-cal", "thesis", "truth", "annotations"}, QString::fromStdString(defaults.trainClasses), "evalTrainClasses");
-  m_gold = sourceBox({"annotations", "truth"}, QString::fromStdString(defaults.gold), "evalGold");
-  m_testFrames = sourceBox({"annotated", "all"}, QString::fromStdString(defaults.testFrames), "evalTestFrames");
-  m_testClasses = sourceBox({"klt", "klt-cal", "thesis", "annotations", "truth"}, QString::fromStdString(defaults.testClasses), "evalTestClasses");
+  const QStringList masks{"annotations", "truth"}, classes = toQStringList(classSourceNames());
+  m_trainMasks = sourceBox(masks, QString::fromStdString(maskSourceName(defaults.trainMasks)), "evalTrainMasks");
+  m_trainClasses = sourceBox(classes, QString::fromStdString(classSourceName(defaults.trainClasses)), "evalTrainClasses");
+  m_gold = sourceBox(masks, QString::fromStdString(maskSourceName(defaults.gold)), "evalGold");
+  m_testFrames = sourceBox({"annotated", "all"}, QString::fromStdString(testFramesName(defaults.testFrames)), "evalTestFrames");
+  m_testClasses = sourceBox(classes, QString::fromStdString(classSourceName(defaults.testClasses)), "evalTestClasses");
   m_trainMasks->setToolTip(tr("Masks that build the grids: hand annotations, or the truth of every frame (synthetic drives)"));
   m_trainClasses->setToolTip(tr("Class of a training frame without a hand dot: a detector, or the truth"));
   m_gold->setToolTip(tr("Gold masks the automatic annotation is scored against"));
@@ -398,20 +405,21 @@ QString EvaluatePane::trainDrive() const { return m_train->currentText(); }
 QString EvaluatePane::testDrive() const { return m_test->currentText(); }
 
 void EvaluatePane::setSources(const SweepSources& s) {
-  m_trainMasks->setCurrentText(QString::fromStdString(s.trainMasks));
-  m_trainClasses->setCurrentText(QString::fromStdString(s.trainClasses));
-  m_gold->setCurrentText(QString::fromStdString(s.gold));
-  m_testFrames->setCurrentText(QString::fromStdString(s.testFrames));
-  m_testClasses->setCurrentText(QString::fromStdString(s.testClasses));
+  m_trainMasks->setCurrentText(QString::fromStdString(maskSourceName(s.trainMasks)));
+  m_trainClasses->setCurrentText(QString::fromStdString(classSourceName(s.trainClasses)));
+  m_gold->setCurrentText(QString::fromStdString(maskSourceName(s.gold)));
+  m_testFrames->setCurrentText(QString::fromStdString(testFramesName(s.testFrames)));
+  m_testClasses->setCurrentText(QString::fromStdString(classSourceName(s.testClasses)));
 }
 
 SweepSources EvaluatePane::sources() const {
   SweepSources s;
-  s.trainMasks = m_trainMasks->currentText().toStdString();
-  s.trainClasses = m_trainClasses->currentText().toStdString();
-  s.gold = m_gold->currentText().toStdString();
-  s.testFrames = m_testFrames->currentText().toStdString();
-  s.testClasses = m_testClasses->currentText().toStdString();
+  // The boxes hold only names these parse (classSourceNames() and the like).
+  s.trainMasks = parseMaskSource(m_trainMasks->currentText().toStdString());
+  s.trainClasses = parseClassSource(m_trainClasses->currentText().toStdString());
+  s.gold = parseMaskSource(m_gold->currentText().toStdString());
+  s.testFrames = parseTestFrames(m_testFrames->currentText().toStdString());
+  s.testClasses = parseClassSource(m_testClasses->currentText().toStdString());
   return s;
 }
 
@@ -499,12 +507,7 @@ int EvaluatePane::scoreMovement() {
         std::vector<DriveMethodEstimates> drives;
         for (const std::string& dir : dirs) {
           const Drive d = Drive::open(dir);
-          const cv::Size size = d.openFrames()->frameSize();
-          const AnnotationStore store(truth ? d.truthDir() : d.annotationsDir());
-          DriveMethodEstimates e;
-          e.drive = d.name();
-          e.frameWidth = size.width;
-          e.gold = goldFromDots(store.readMovement(size), size);
+          DriveMethodEstimates e = driveMovementGold(d, truth ? "truth" : "annotations");
           std::vector<int> frames;
           for (const GoldMovement& g : e.gold) frames.push_back(g.frame);
           CalibratedMethodOptions calibrated;  // klt-cal: on the drive's own hand dots, dot frames cross-validated

@@ -178,7 +178,7 @@ void GridsPane::setDrive(const QString& dir) { m_drive = dir; }
 
 void GridsPane::setSources(const SweepSources& s) {
   m_sources = s;
-  m_masksBox->setCurrentText(QString::fromStdString(s.trainMasks));
+  m_masksBox->setCurrentText(QString::fromStdString(maskSourceName(s.trainMasks)));
 }
 
 int GridsPane::buildFromDrive(const QString& dir, bool second) {
@@ -186,7 +186,7 @@ int GridsPane::buildFromDrive(const QString& dir, bool second) {
   int& id = second ? m_jobB : m_jobA;
   if (id) m_jobs->cancel(id);
   SweepSources src = m_sources;
-  src.trainMasks = m_masksBox->currentText().toStdString();
+  src.trainMasks = parseMaskSource(m_masksBox->currentText().toStdString());
   GridTrainingOptions options;
   options.mode = m_mode;
   options.cell = cellSize();

@@ -1,55 +1,28 @@
 // digihead-cli annotate: the product's main job — auto-annotate a whole drive
 // from Probability Grids and the detected movement of each frame.
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <mutex>
-#include <thread>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
-#include "appearance/appearance_annotation.h"
+#include "annotate/frame_annotator.h"
 #include "appearance/appearance_model.h"
 #include "commands.h"
-#include "interrupt_guard.h"
+#include "command_progress.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
 #include "drive/frame_file_name.h"
 #include "drive/output_guard.h"
 #include "output_checks.h"
 #include "pgrid/class_source.h"
-#include "pgrid/drive_annotation.h"
+#include "annotate/drive_annotation.h"
 #include "eval/grid_training.h"
 
 namespace digihead::cli {
 
 namespace {
-
-// "A:B" → [A, B); an empty end is open.
-std::pair<int, int> parseFrameRange(const std::string& text) {
-  const auto colon = text.find(':');
-  auto number = [&](const std::string& part, int empty) {
-    if (part.empty()) return empty;
-    std::size_t n = 0;
-    int v = 0;
-    try {
-      v = std::stoi(part, &n);
-    } catch (const std::exception&) {
-      n = 0;
-    }
-    if (n != part.size()) throw std::invalid_argument("--range '" + text + "' is not A:B (frame numbers)");
-    return v;
-  };
-  if (colon == std::string::npos) throw std::invalid_argument("--range '" + text + "' is not A:B (half-open)");
-  const int a = number(text.substr(0, colon), std::numeric_limits<int>::min());
-  const int b = number(text.substr(colon + 1), std::numeric_limits<int>::max());
-  if (b <= a) throw std::invalid_argument("--range '" + text + "' is empty (B must be greater than A)");
-  return {a, b};
-}
 
 // The files one annotate run writes into OUT, for the check that none is there yet.
 std::vector<std::filesystem::path> annotateOutputFiles(const std::filesystem::path& out, const std::vector<int>& frames,
@@ -125,134 +98,90 @@ void addAnnotateCommand(CLI::App& app) {
       if (!opt->overwrite)
         checkNoFileToReplace(annotateOutputFiles(opt->out, frames, opt->confidence, opt->overlay, summaryName), "--overwrite");
     };
+    const ClassSource classes = parseClassSource(opt->classes), trainClasses = parseClassSource(opt->trainClasses);
     const auto t0 = std::chrono::steady_clock::now();
     const Drive drive = Drive::open(opt->drive);
-    const InterruptStopper interrupt;
+    const CommandProgress progress(CommandProgress::styleFor(opt->json, opt->quiet));
+    auto makeJob = [&](const std::string& stage) { return progress.stage(stage); };
 
-    const bool tty = isatty(STDERR_FILENO);
-    auto makeJob = [&](const std::string& stage) {
-      JobControl job;
-      job.stop = interrupt.token();
-      if (opt->quiet) return job;
-      auto last = std::make_shared<std::atomic<long long>>(-1);
-      auto mutex = std::make_shared<std::mutex>();
-      job.progress = [=, json = opt->json](std::size_t done, std::size_t total) {
-        const long long pct = total ? static_cast<long long>(100 * done / total) : 100;
-        if (pct == last->load() && done != total) return;
-        std::lock_guard lock(*mutex);
-        if (pct <= last->load() && done != total) return;
-        *last = pct;
-        if (json)
-          std::cout << nlohmann::json{{"stage", stage}, {"done", done}, {"total", total}}.dump() << std::endl;
-        else if (tty) {
-          const int w = 30, filled = static_cast<int>(w * pct / 100);
-          std::cerr << "\r" << stage << " [" << std::string(static_cast<std::size_t>(filled), '#')
-                    << std::string(static_cast<std::size_t>(w - filled), '.') << "] " << done << "/" << total << std::flush;
-          if (done == total) std::cerr << "\n";
-        }
-      };
-      return job;
-    };
-
-    const Annotator annotator = annotatorFromName(opt->annotator);
-    if (annotator != Annotator::Grid) {
+    // What annotates: the grids (from a file, or built from --train) or an appearance model.
+    const Annotator kind = annotatorFromName(opt->annotator);
+    std::unique_ptr<FrameAnnotator> annotator;
+    PGridSet set;
+    nlohmann::json training;
+    if (kind == Annotator::Grid) {
+      if (opt->pgrids.empty() && opt->train.empty()) throw std::invalid_argument("give --pgrids FILE or --train DRIVE...");
+    } else {
       if (opt->model.empty()) throw std::invalid_argument("--annotator " + opt->annotator + " needs --model FILE (from train-appearance)");
       if (!opt->pgrids.empty() || !opt->train.empty())
         throw std::invalid_argument("--annotator " + opt->annotator + " takes --model, not --pgrids or --train");
-      if (!opt->range.empty()) throw std::invalid_argument("--range works with --annotator grid only");
-      const AppearanceModel model = AppearanceModel::load(opt->model);
-      refuseToReplace(drive.openFrames()->presentFrames(), "annotate.json");
-      UnreadableFrames unreadable(opt->strict ? UnreadableFramePolicy::Fail : UnreadableFramePolicy::Skip);
-      const FrameShifts shifts = loadShifts(drive, opt->classes, {}, makeJob("movement"), &unreadable);
-      if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
-      AppearanceDriveOptions ao;
-      ao.threshold = opt->threshold;
-      ao.annotator = annotator;
-      ao.confidence = opt->confidence;
-      ao.overlay = opt->overlay;
-      ao.workers = opt->workers;
-      const AppearanceDriveResult r = annotateDriveWithAppearance(drive, model, shifts, opt->out, ao, makeJob("annotate"));
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const nlohmann::json summary{{"drive", drive.name()},
-                                   {"frames", r.frames},
-                                   {"frames_without_class", r.framesWithoutClass},
-                                   {"classes_from", opt->classes},
-                                   {"annotator", opt->annotator},
-                                   {"model", opt->model},
-                                   {"threshold", opt->threshold},
-                                   {"annotate_seconds", r.seconds},
-                                   {"total_seconds", seconds},
-                                   {"frames_per_second", r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0}};
-      writeFileAtomically(std::filesystem::path(opt->out) / "annotate.json", summary.dump(2) + "\n");
-      if (opt->json) std::cout << summary.dump() << "\n";
-      else
-        std::cout << "annotated " << r.frames << " frames of " << drive.name() << " with the " << opt->annotator << " into "
-                  << opt->out << "/regions; " << static_cast<long long>(r.seconds > 0 ? r.frames / r.seconds : 0)
-                  << " frames/s, " << seconds << " s in all\n";
-      return;
     }
-
-    if (opt->pgrids.empty() && opt->train.empty()) throw std::invalid_argument("give --pgrids FILE or --train DRIVE...");
     DriveAnnotationOptions ao;
-    std::vector<int> rangeFrames;  // empty = the whole drive
-    if (!opt->range.empty()) {
-      const auto [a, b] = parseFrameRange(opt->range);
-      ao.rangeBegin = a;
-      ao.rangeEnd = b;
-      for (int f : drive.openFrames()->presentFrames())
-        if (f >= a && f < b) rangeFrames.push_back(f);
-      if (rangeFrames.empty()) throw std::invalid_argument("--range " + opt->range + " holds none of the drive's frames");
-    }
+    ao.range = parseFrameRange(opt->range);
+    const std::vector<int> frames = drive.openFrames()->presentFrames(ao.range);
+    if (frames.empty()) throw std::invalid_argument("--range " + opt->range + " holds none of the drive's frames");
     // Shards write side by side into one folder: each its own summary.
     const std::string summaryName =
-        opt->range.empty() ? "annotate.json" : "annotate-" + std::to_string(ao.rangeBegin) + "-" + std::to_string(ao.rangeEnd) + ".json";
-    refuseToReplace(opt->range.empty() ? drive.openFrames()->presentFrames() : rangeFrames, summaryName);
-    PGridSet set;
-    nlohmann::json training;
-    if (!opt->pgrids.empty()) {
-      set = PGridSet::load(opt->pgrids);
+        ao.range.whole() ? "annotate.json"
+                         : "annotate-" + std::to_string(ao.range.begin.value_or(std::numeric_limits<int>::min())) + "-" +
+                               std::to_string(ao.range.end.value_or(std::numeric_limits<int>::max())) + ".json";
+    refuseToReplace(frames, summaryName);
+    if (kind != Annotator::Grid) {
+      annotator = makeAppearanceAnnotator(AppearanceModel::load(opt->model), kind, opt->threshold);
     } else {
-      std::vector<GridTrainingDrive> drives;
-      for (const std::string& t : opt->train) {
-        const Drive td = Drive::open(t);
-        const std::vector<int> frames = AnnotationStore(td.annotationsDir()).maskFrames();
-        drives.push_back({td.dir(), td.annotationsDir(), loadShifts(td, "annotations", frames),
-                          loadShifts(td, opt->trainClasses, frames, makeJob("training classes"))});
+      if (!opt->pgrids.empty()) {
+        set = PGridSet::load(opt->pgrids);
+      } else {
+        std::vector<GridTrainingDrive> drives;
+        for (const std::string& t : opt->train) {
+          const Drive td = Drive::open(t);
+          const std::vector<int> masked = AnnotationStore(td.annotationsDir()).maskFrames();
+          drives.push_back({td.dir(), td.annotationsDir(), handDotShifts(td),
+                            loadShifts(td, trainClasses, masked, makeJob("training classes"))});
+        }
+        GridTrainingOptions to;
+        to.subsample = opt->subsample;
+        to.seed = opt->seed;
+        to.mode = gridModeFromName(opt->mode);
+        to.cell = opt->cell;
+        const GridTrainingResult r = trainPGridSet(drives, to, makeJob("grids"));
+        set = r.set;
+        training = {{"frames", r.framesUsed}, {"frames_without_class", r.framesWithoutClass}, {"mode", opt->mode},
+                    {"shrink_frames", set.shrinkFrames()}};
       }
-      GridTrainingOptions to;
-      to.subsample = opt->subsample;
-      to.seed = opt->seed;
-      to.mode = gridModeFromName(opt->mode);
-      to.cell = opt->cell;
-      const GridTrainingResult r = trainPGridSet(drives, to, makeJob("grids"));
-      set = r.set;
-      training = {{"frames", r.framesUsed}, {"frames_without_class", r.framesWithoutClass}, {"mode", opt->mode},
-                  {"shrink_frames", set.shrinkFrames()}};
+      annotator = makeGridAnnotator(set, {opt->cell, opt->threshold, {}});
     }
+    annotator->checkFrameSize(drive.frameSize());  // before the movement, which takes longer
+
     UnreadableFrames unreadable(opt->strict ? UnreadableFramePolicy::Fail : UnreadableFramePolicy::Skip);
-    const FrameShifts shifts = loadShifts(drive, opt->classes, rangeFrames, makeJob("movement"), &unreadable);
+    const FrameShifts shifts = loadShifts(drive, classes, ao.range.whole() ? std::vector<int>{} : frames, makeJob("movement"),
+                                          &unreadable);
     ao.unreadable = &unreadable;
-    ao.cell = opt->cell;
-    ao.threshold = opt->threshold;
     ao.confidence = opt->confidence;
     ao.overlay = opt->overlay;
     ao.workers = opt->workers;
-    const DriveAnnotationResult r = annotateDrive(drive, set, shifts, opt->out, ao, makeJob("annotate"));
+    const DriveAnnotationResult r = annotateDrive(drive, *annotator, shifts, opt->out, ao, makeJob("annotate"));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json perClass = nlohmann::json::object();
-    for (const auto& [c, n] : r.framesPerClass) perClass[set.classifier().name(c)] = n;
+    for (const auto& [c, n] : r.framesPerClass) perClass[annotator->classifier().name(c)] = n;
     nlohmann::json summary{{"drive", drive.name()},
                            {"frames", r.frames},
                            {"frames_without_class", r.framesWithoutClass},
+                           {"frames_unreadable", r.framesUnreadable},
                            {"frames_per_class", perClass},
                            {"classes_from", opt->classes},
-                           {"grid_mode", gridModeName(set.mode())},
-                           {"shrink_frames", set.shrinkFrames()},
-                           {"cell", opt->cell},
+                           {"annotator", opt->annotator},
                            {"threshold", opt->threshold},
                            {"annotate_seconds", r.seconds},
                            {"total_seconds", seconds},
                            {"frames_per_second", r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0}};
+    if (kind == Annotator::Grid) {
+      summary["grid_mode"] = gridModeName(set.mode());
+      summary["shrink_frames"] = set.shrinkFrames();
+      summary["cell"] = opt->cell;
+    } else {
+      summary["model"] = opt->model;
+    }
     if (!training.is_null()) summary["training"] = training;
     if (!opt->range.empty()) summary["range"] = opt->range;
     nlohmann::json skipped = nlohmann::json::array();
@@ -262,10 +191,10 @@ void addAnnotateCommand(CLI::App& app) {
     writeFileAtomically(std::filesystem::path(opt->out) / summaryName, summary.dump(2) + "\n");
     if (opt->json) std::cout << summary.dump() << "\n";
     else
-      std::cout << "annotated " << r.frames << " frames of " << drive.name() << " into " << opt->out << "/regions ("
-                << r.framesWithoutClass << " without a movement estimate got the Center grid); "
-                << static_cast<long long>(r.seconds > 0 ? r.frames / r.seconds : 0) << " frames/s writing, "
-                << seconds << " s in all\n";
+      std::cout << "annotated " << r.frames << " frames of " << drive.name() << " with the " << opt->annotator << " into "
+                << opt->out << "/regions (" << r.framesWithoutClass << " without a movement estimate were taken as Center); "
+                << static_cast<long long>(r.seconds > 0 ? r.frames / r.seconds : 0) << " frames/s, " << seconds
+                << " s in all\n";
   });
 }
 

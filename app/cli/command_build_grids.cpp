@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "command_progress.h"
 #include "commands.h"
 #include "output_checks.h"
 #include "drive/atomic_file.h"
@@ -40,19 +41,21 @@ void addBuildGridsCommand(CLI::App& app) {
   cmd->callback([opt] {
     if (opt->cell < 1 || opt->cell > 255) throw std::invalid_argument("--cell must be 1 to 255");
     if (!(opt->subsample > 0 && opt->subsample <= 1)) throw std::invalid_argument("--subsample must be in (0, 1]");
+    const ClassSource classes = parseClassSource(opt->classes);
     refuseOutputsInDrives({opt->out, opt->render}, opt->drives);
+    const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<GridTrainingDrive> drives;
     for (const std::string& t : opt->drives) {
       const Drive d = Drive::open(t);
       const std::vector<int> frames = AnnotationStore(d.annotationsDir()).maskFrames();
-      drives.push_back({d.dir(), d.annotationsDir(), loadShifts(d, "annotations", frames), loadShifts(d, opt->classes, frames)});
+      drives.push_back({d.dir(), d.annotationsDir(), handDotShifts(d), loadShifts(d, classes, frames, progress.stage("classes of " + d.name()))});
     }
     GridTrainingOptions to;
     to.subsample = opt->subsample;
     to.seed = opt->seed;
     to.mode = gridModeFromName(opt->mode);
     to.cell = opt->cell;
-    const GridTrainingResult r = trainPGridSet(drives, to);
+    const GridTrainingResult r = trainPGridSet(drives, to, progress.stage("grids"));
     if (r.set.empty()) throw std::invalid_argument("no hand-annotated frame with a movement class: nothing to build grids from");
     r.set.save(opt->out);
     nlohmann::json perClass = nlohmann::json::object();

@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "command_progress.h"
 #include "commands.h"
 #include "output_checks.h"
 #include "drive/drive.h"
-#include "interrupt_guard.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/movement_detector.h"
 
@@ -30,11 +30,10 @@ void addCalibrateMovementCommand(CLI::App& app) {
   cmd->add_flag("--json", opt->json, "Machine-readable report on stdout");
   cmd->callback([opt] {
     refuseOutputsInDrives({opt->out}, opt->drives);
-    const InterruptStopper interrupt;
+    const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<Drive> drives;
     for (const auto& d : opt->drives) drives.push_back(Drive::open(d));
-    JobControl job;
-    job.stop = interrupt.token();
+    const JobControl job = progress.stage("detect");
     const MovementCalibration c = fitMovementCalibration(drives, opt->method, CalibratedMethodOptions{}, job);
     c.save(opt->out);
     if (opt->json) {

@@ -12,11 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "accel/accel_drive_methods.h"
+#include "command_progress.h"
 #include "commands.h"
 #include "output_checks.h"
 #include "drive/drive.h"
 #include "drive/unreadable_frames.h"
-#include "interrupt_guard.h"
 #include "drive/number_format.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/detection_file.h"
@@ -28,29 +28,6 @@ namespace digihead::cli {
 
 namespace {
 
-// "A:B", "A:" or ":B" (inclusive frame numbers).
-FrameRange parseRange(const std::string& text) {
-  FrameRange r;
-  if (text.empty()) return r;
-  const auto colon = text.find(':');
-  if (colon == std::string::npos) throw std::invalid_argument("--range must look like A:B, A: or :B");
-  auto num = [&](const std::string& s) -> std::optional<int> {
-    if (s.empty()) return std::nullopt;
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(s, &used);
-    } catch (const std::logic_error&) {  // std::stoi says only "stoi"
-      used = 0;
-    }
-    if (used == 0 || used != s.size()) throw std::invalid_argument("--range: '" + s + "' is not a frame number");
-    return v;
-  };
-  r.first = num(text.substr(0, colon));
-  r.last = num(text.substr(colon + 1));
-  return r;
-}
-
 // Same frames, same workers, same decoding: first decode only, then detect.
 void runBenchmark(const Drive& drive, const std::string& method, const DriveDetectionOptions& o, const FrameRange& range,
                   bool json) {
@@ -58,7 +35,7 @@ void runBenchmark(const Drive& drive, const std::string& method, const DriveDete
   const auto source = drive.openFrames();
   const std::string detector = detectorOfVisualMethod(method);
   const FrameMode mode = createMovementDetector(detector, defaultMovementDetectorOptions(detector))->preferredFrameMode();
-  std::vector<int> frames = presentFramesIn(*source, range);
+  std::vector<int> frames = source->presentFrames(range);
   const int workers = o.workers > 0 ? o.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto t0 = Clock::now();
   {
@@ -108,14 +85,13 @@ void addDetectCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("detect", "Detect the movement of every frame visually (thesis 4.6)");
   cmd->add_option("DRIVE", opt->drive, "Drive folder")->required();
-  cmd->add_option("--method", opt->method, "Detector: thesis, klt, klt-cal, thesis-cal, accel-lsq, accel-tree or fused")
-      ->check(CLI::IsMember({"thesis", "klt", "klt-cal", "thesis-cal", "accel-lsq", "accel-tree", "fused"}));
+  cmd->add_option("--method", opt->method, "Movement method")->check(CLI::IsMember(detectionMethodNames()))->capture_default_str();
   cmd->add_option("--model", opt->model, "Accelerometer model (train-accel) for accel-lsq, accel-tree and fused");
   cmd->add_option("--calibration", opt->calibration,
                   "Movement calibration (calibrate-movement) for klt-cal/thesis-cal; without it they are calibrated "
                   "on the drive's own hand movement dots (docs/movement.md)");
   cmd->add_option("--out", opt->out, "Write the detection CSV here (docs/formats.md) instead of to stdout");
-  cmd->add_option("--range", opt->range, "Frames A:B (inclusive; A: or :B leave an end open)");
+  cmd->add_option("--range", opt->range, "Frames A to B-1 (half-open A:B, as annotate's; A: or :B leave an end open)");
   cmd->add_option("--lag", opt->lag, "Frames between the pair (default: the drive's movement_lag)");
   cmd->add_option("--workers", opt->workers, "Threads (default: all cores)");
   cmd->add_flag("--json", opt->json, "Machine-readable output on stdout");
@@ -126,7 +102,7 @@ void addDetectCommand(CLI::App& app) {
   cmd->callback([opt] {
     // Ctrl-C stops the job between frames; nothing is written then (the output
     // file is written once, atomically, at the end).
-    const InterruptStopper interrupt;
+    const CommandProgress progress(CommandProgress::Style::Bar);
     if (opt->lag < 0) throw std::invalid_argument("--lag must be at least 1 (0 = the drive's movement_lag)");
     if (opt->workers < 0) throw std::invalid_argument("--workers must be at least 1 (0 = all cores)");
     refuseOutputsInDrives({opt->out}, {opt->drive});
@@ -148,22 +124,21 @@ void addDetectCommand(CLI::App& app) {
     if (opt->bench) {
       if (isAccelMethod(opt->method))
         throw std::invalid_argument("--bench measures the visual methods (thesis, klt, thesis-cal, klt-cal), not " + opt->method);
-      runBenchmark(drive, opt->method, o, parseRange(opt->range), opt->json);
+      runBenchmark(drive, opt->method, o, parseFrameRange(opt->range), opt->json);
       return;
     }
-    JobControl job;
-    job.stop = interrupt.token();
+    const JobControl job = progress.stage("detect");
     AccelMethodOptions accel = accelMethodOptions(opt->model);
     accel.visual = o;
     CalibratedMethodOptions calibrated;
     if (!opt->calibration.empty()) calibrated.calibration = MovementCalibration::load(opt->calibration);
     calibrated.detection = o;
     accel.visualCalibration = calibrated.calibration;
-    const FrameRange range = parseRange(opt->range);
+    const FrameRange range = parseFrameRange(opt->range);
     const auto estimates = isAccelMethod(opt->method) ? accelMethodEstimates(drive, opt->method, range, accel, job)
                                                       : visualMethodEstimates(drive, opt->method, range, calibrated, job);
     if (unreadable.count() > 0) std::cerr << "warning: " << unreadable.summary() << "\n";
-    const int width = drive.openFrames()->frameSize().width;
+    const int width = drive.frameSize().width;
     const MovementClassifier classifier;
     if (!opt->out.empty()) writeDetections(opt->out, estimates, width, classifier);
     if (opt->json) {

@@ -5,11 +5,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "appearance/appearance_evaluation.h"
+#include "eval/appearance_evaluation.h"
 #include "appearance_forest_options.h"
+#include "command_progress.h"
 #include "commands.h"
 #include "drive/drive.h"
-#include "interrupt_guard.h"
 #include "pgrid/class_source.h"
 
 namespace digihead::cli {
@@ -49,8 +49,8 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
   cmd->add_flag("--json", opt->json, "JSON on stdout (schema in docs/appearance.md)");
   cmd->callback([opt] {
     if (opt->protocol != "honest" && opt->protocol != "cross") throw std::invalid_argument("--protocol must be honest or cross");
-    if (opt->masks != "annotations" && opt->masks != "truth") throw std::invalid_argument("--masks must be annotations or truth");
-    if (opt->gold != "annotations" && opt->gold != "truth") throw std::invalid_argument("--gold must be annotations or truth");
+    const MaskSource masks = parseMaskSource(opt->masks), gold = parseMaskSource(opt->gold);
+    const ClassSource trainClasses = parseClassSource(opt->trainClasses), testClasses = parseClassSource(opt->testClasses);
     if (opt->repeats < 1) throw std::invalid_argument("--repeats must be at least 1");
     AppearanceEvaluationOptions eo;
     SweepOptions& so = eo.sweep;
@@ -86,30 +86,27 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
     }
     eo.appearance = opt->forest.appearance(opt->block, opt->seed);
     // Drives exactly as `sweep` reads them.
+    const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<SweepTrainDrive> train;
     for (const std::string& t : opt->train) {
       const Drive d = Drive::open(t);
-      const std::filesystem::path masks = opt->masks == "truth" ? d.truthDir() : d.annotationsDir();
-      const std::vector<int> frames = AnnotationStore(masks).maskFrames();
-      train.push_back({d.dir(), masks, loadShifts(d, "annotations", frames), loadShifts(d, opt->trainClasses, frames)});
+      const std::filesystem::path folder = maskFolder(d, masks);
+      const std::vector<int> frames = AnnotationStore(folder).maskFrames();
+      train.push_back({d.dir(), folder, handDotShifts(d), loadShifts(d, trainClasses, frames, progress.stage("train classes"))});
     }
     std::vector<SweepTestDrive> test;
     for (const std::string& t : opt->test) {
       const Drive d = Drive::open(t);
-      const std::filesystem::path gold = opt->gold == "truth" ? d.truthDir() : d.annotationsDir();
-      const std::filesystem::path from = opt->masks == "truth" ? d.truthDir() : d.annotationsDir();
+      const std::filesystem::path from = maskFolder(d, masks);
       const std::vector<int> frames = AnnotationStore(from).maskFrames();
-      test.push_back({d.dir(), from, gold, loadShifts(d, opt->testClasses, frames), {}});
+      test.push_back({d.dir(), from, maskFolder(d, gold), loadShifts(d, testClasses, frames, progress.stage("test classes")), {}});
     }
-    const SweepData data = SweepData::load(train, test, so);
+    const SweepData data = SweepData::load(train, test, so, progress.stage("masks"));
     if (opt->protocol == "honest" && !data.overlap())
       throw std::invalid_argument("--protocol honest needs test drives that share frames with the training drives");
     if (opt->protocol == "cross" && data.overlap())
       throw std::invalid_argument("--protocol cross needs test drives other than the training drives");
-    const InterruptStopper interrupt;
-    JobControl job;
-    job.stop = interrupt.token();
-    const AppearanceEvaluation r = evaluateAppearance(data, train, test, eo, job);
+    const AppearanceEvaluation r = evaluateAppearance(data, train, test, eo, progress.stage("evaluate"));
     if (opt->json) {
       nlohmann::json j = r.toJson();
       j["train"] = opt->train;

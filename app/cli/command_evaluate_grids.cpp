@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "command_progress.h"
 #include "commands.h"
 #include "drive/drive.h"
 #include "eval/results_table.h"
@@ -76,7 +77,6 @@ void addEvaluateGridsCommand(CLI::App& app) {
   cmd->add_option("--seed", opt->seed, "Sub-sample seed")->capture_default_str();
   cmd->add_flag("--json", opt->json, "The table as JSON on stdout (schema in docs/pgrid.md)");
   cmd->callback([opt] {
-    if (opt->gold != "annotations" && opt->gold != "truth") throw std::invalid_argument("--gold must be annotations or truth");
     ResultsTableOptions ro;
     ro.points = parsePoints(opt->points);
     ro.sweep.cell = opt->cell;
@@ -86,9 +86,10 @@ void addEvaluateGridsCommand(CLI::App& app) {
     ro.sweep.modes.clear();
     for (const std::string& m : split(opt->modes, ',')) ro.sweep.modes.push_back(gridModeFromName(m));
     SweepSources sources;
-    sources.gold = opt->gold;
-    sources.testClasses = opt->testClasses;
-    sources.trainClasses = opt->trainClasses;
+    sources.gold = parseMaskSource(opt->gold);
+    sources.testClasses = parseClassSource(opt->testClasses);
+    sources.trainClasses = parseClassSource(opt->trainClasses);
+    const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<ResultsTest> tests;
     for (const std::string& spec : opt->tests) {
       const auto sides = split(spec, ':');
@@ -98,15 +99,15 @@ void addEvaluateGridsCommand(CLI::App& app) {
       std::string trainNames;
       for (const std::string& path : split(sides[0], '+')) {
         const Drive d = Drive::open(path);
-        t.train.push_back(sweepTrainDrive(d, sources));
+        t.train.push_back(sweepTrainDrive(d, sources, progress.stage("train classes")));
         trainNames += (trainNames.empty() ? "" : "+") + d.name();
       }
       const Drive testDrive = Drive::open(sides[1]);
-      t.test.push_back(sweepTestDrive(testDrive, sources));
+      t.test.push_back(sweepTestDrive(testDrive, sources, progress.stage("test classes")));
       t.label = trainNames == testDrive.name() ? trainNames : trainNames + " - " + testDrive.name();
       tests.push_back(std::move(t));
     }
-    const ResultsTable table = buildResultsTable(tests, ro);
+    const ResultsTable table = buildResultsTable(tests, ro, progress.stage("table"));
     if (opt->json) {
       nlohmann::json j = table.toJson();
       j["gold"] = opt->gold;

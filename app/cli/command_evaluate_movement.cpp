@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "accel/accel_drive_methods.h"
+#include "command_progress.h"
 #include "commands.h"
 #include "common/error.h"
 #include "drive/drive.h"
@@ -18,12 +19,16 @@ namespace {
 // The estimates of `method` on the gold frames of `drive`. The one place a
 // method name becomes estimates: accelerometer and fused methods join here.
 std::vector<MovementEstimate> estimatesFor(const Drive& drive, const std::string& method, const std::vector<int>& frames,
-                                           const AccelMethodOptions& accel, const CalibratedMethodOptions& calibrated) {
-  if (isAccelMethod(method)) return accelMethodEstimates(drive, method, frames, accel, JobControl{});
-  const auto visual = movementDetectorNames();
-  if (isCalibratedMethod(method) || std::find(visual.begin(), visual.end(), method) != visual.end())
-    return visualMethodEstimates(drive, method, frames, calibrated, JobControl{});
-  throw std::invalid_argument("unknown movement method '" + method + "' (known: thesis, klt, thesis-cal, klt-cal, accel-lsq, accel-tree, accel-lsq-train, accel-tree-train, fused)");
+                                           const AccelMethodOptions& accel, const CalibratedMethodOptions& calibrated,
+                                           const JobControl& job) {
+  if (isAccelMethod(method)) return accelMethodEstimates(drive, method, frames, accel, job);
+  const auto visual = visualMethodNames();
+  if (std::find(visual.begin(), visual.end(), method) != visual.end())
+    return visualMethodEstimates(drive, method, frames, calibrated, job);
+  std::string known;
+  for (const auto& names : {visual, accelMethodNames()})
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown movement method '" + method + "' (known: " + known + ")");
 }
 
 }  // namespace
@@ -51,6 +56,7 @@ void addEvaluateMovementCommand(CLI::App& app) {
                   "Movement calibration (calibrate-movement) for klt-cal/thesis-cal; without it they are calibrated on "
                   "each drive's hand movement dots, cross-validated (docs/movement.md)");
   cmd->callback([opt] {
+    const CommandProgress progress(CommandProgress::Style::Bar);  // stdout holds the one result
     std::vector<DriveMethodEstimates> drives;
     AccelMethodOptions accel = accelMethodOptions(opt->model, opt->gold);
     CalibratedMethodOptions calibrated;
@@ -61,7 +67,7 @@ void addEvaluateMovementCommand(CLI::App& app) {
       DriveMethodEstimates d = driveMovementGold(drive, opt->gold);
       std::vector<int> frames;
       for (const auto& g : d.gold) frames.push_back(g.frame);
-      for (const auto& m : opt->methods) d.byMethod[m] = estimatesFor(drive, m, frames, accel, calibrated);
+      for (const auto& m : opt->methods) d.byMethod[m] = estimatesFor(drive, m, frames, accel, calibrated, progress.stage(m + " on " + drive.name()));
       drives.push_back(std::move(d));
     }
     const MovementEvaluation ev = evaluateMovement(drives, opt->methods);

@@ -9,8 +9,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "appearance/appearance_sweep.h"
+#include "eval/appearance_sweep.h"
 #include "appearance_forest_options.h"
+#include "command_progress.h"
 #include "commands.h"
 #include "output_checks.h"
 #include "drive/atomic_file.h"
@@ -130,24 +131,25 @@ void addSweepCommand(CLI::App& app) {
       std::string m;
       while (std::getline(in, m, ',')) so.modes.push_back(gridModeFromName(m));
     }
-    if (opt->gold != "annotations" && opt->gold != "truth") throw std::invalid_argument("--gold must be annotations or truth");
     SweepSources sources;
-    sources.trainMasks = opt->trainMasks;
-    sources.trainClasses = opt->trainClasses;
-    sources.gold = opt->gold;
-    sources.testFrames = opt->testFrames;
-    sources.testClasses = opt->testClasses;
+    sources.trainMasks = parseMaskSource(opt->trainMasks);
+    sources.trainClasses = parseClassSource(opt->trainClasses);
+    sources.gold = parseMaskSource(opt->gold);
+    sources.testFrames = parseTestFrames(opt->testFrames);
+    sources.testClasses = parseClassSource(opt->testClasses);
     std::vector<std::string> readDrives = opt->train;
     readDrives.insert(readDrives.end(), opt->test.begin(), opt->test.end());
     refuseOutputsInDrives({opt->csv, opt->plot}, readDrives);
+    const CommandProgress progress(CommandProgress::Style::Bar);  // stdout holds the one result
     std::vector<SweepTrainDrive> train;
-    for (const std::string& t : opt->train) train.push_back(sweepTrainDrive(Drive::open(t), sources));
+    for (const std::string& t : opt->train) train.push_back(sweepTrainDrive(Drive::open(t), sources, progress.stage("train classes")));
     std::vector<SweepTestDrive> test;
-    for (const std::string& t : opt->test) test.push_back(sweepTestDrive(Drive::open(t), sources));
+    for (const std::string& t : opt->test) test.push_back(sweepTestDrive(Drive::open(t), sources, progress.stage("test classes")));
     const auto t0 = std::chrono::steady_clock::now();
-    const SweepData data = SweepData::load(train, test, so);
+    const SweepData data = SweepData::load(train, test, so, progress.stage("masks"));
     const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const SweepResult r = ap.annotators.empty() ? runSweep(data, so) : runAppearanceSweep(data, train, test, so, ap);
+    const SweepResult r = ap.annotators.empty() ? runSweep(data, so, progress.stage("sweep"))
+                                                : runAppearanceSweep(data, train, test, so, ap, progress.stage("sweep"));
     const std::size_t points = so.subsamples.size() * static_cast<std::size_t>(so.repeats) * so.modes.size();
     if (!opt->csv.empty()) writeFileAtomically(opt->csv, r.toCsv());
     if (!opt->plot.empty()) {

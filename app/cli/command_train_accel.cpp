@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "accel/accel_drive_methods.h"
+#include "movement/calibrated_drive_movement.h"
 #include "accel/accel_model.h"
 #include "accel/accel_samples.h"
 #include "commands.h"
@@ -83,7 +84,7 @@ void addTrainAccelCommand(CLI::App& app) {
     std::vector<std::vector<GoldMovement>> golds;
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
-      const cv::Size size = drive.openFrames()->frameSize();
+      const cv::Size size = drive.frameSize();
       const AccelFeatureStream stream = openAccelFeatureStream(drive, t.features);
       golds.push_back(loadGoldMovement(drive, opt->gold, size));
       sets.push_back(buildAccelSamples(drive.name(), size.width, stream, golds.back()));
@@ -146,8 +147,8 @@ void addEvaluateFusionCommand(CLI::App& app) {
       "evaluate-fusion", "Fuse the accelerometer into a visual detector where vision flags a frame; score those frames");
   cmd->add_option("DRIVE", opt->drives, "Drive folders")->required();
   cmd->add_option("--model", opt->model, "Accelerometer model (train-accel); default: a tree cross-validated on each drive");
-  cmd->add_option("--visual", opt->visual, "Visual method: thesis, klt, thesis-cal or klt-cal (calibrated on each drive's hand dots)")
-      ->check(CLI::IsMember({"thesis", "klt", "thesis-cal", "klt-cal"}))
+  cmd->add_option("--visual", opt->visual, "Visual method (a calibrated one on each drive's hand dots)")
+      ->check(CLI::IsMember(visualMethodNames()))
       ->capture_default_str();
   cmd->add_option("--gold", opt->gold, "Gold standard: annotations, truth, or auto")
       ->check(CLI::IsMember({"annotations", "truth", "auto"}));
@@ -174,7 +175,7 @@ void addEvaluateFusionCommand(CLI::App& app) {
          << "all: visual" << std::setw(9) << "fused" << "\n";
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
-      const cv::Size size = drive.openFrames()->frameSize();
+      const cv::Size size = drive.frameSize();
       const auto gold = loadGoldMovement(drive, opt->gold, size);
       std::vector<int> frames;
       for (const auto& g : gold) frames.push_back(g.frame);

@@ -7,15 +7,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "appearance/appearance_annotation.h"
+#include "annotate/drive_annotation.h"
 #include "appearance/appearance_training.h"
 #include "appearance_forest_options.h"
+#include "command_progress.h"
 #include "commands.h"
 #include "output_checks.h"
 #include "drive/drive.h"
 #include "pgrid/class_source.h"
 #include "pgrid/frame_subsample.h"
-#include "interrupt_guard.h"
 
 namespace digihead::cli {
 
@@ -47,7 +47,8 @@ void addTrainAppearanceCommand(CLI::App& app) {
   cmd->add_flag("--confidence", opt->confidence, "With --annotate-drive: also write confidence/NNNNNN.png");
   cmd->add_flag("--json", opt->json, "Summary as JSON on stdout");
   cmd->callback([opt] {
-    if (opt->masks != "annotations" && opt->masks != "truth") throw std::invalid_argument("--masks must be annotations or truth");
+    const MaskSource masks = parseMaskSource(opt->masks);
+    const ClassSource classes = parseClassSource(opt->classes);
     if (!(opt->subsample > 0 && opt->subsample <= 1)) throw std::invalid_argument("--subsample must be in (0, 1]");
     if (opt->block < 1 || opt->block > 64) throw std::invalid_argument("--block must be 1 to 64");
     if (opt->annotateDrive.empty() != opt->annotateOut.empty())
@@ -58,17 +59,18 @@ void addTrainAppearanceCommand(CLI::App& app) {
     const AppearanceOptions ao = opt->forest.appearance(opt->block, opt->seed);
     const MovementClassifier classifier;
     // Frames and classes as build-grids takes them; a per-class sub-sample over all drives.
+    const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<AppearanceTrainingDrive> drives;
     std::map<MovementClass, std::vector<std::size_t>> byClass;
     std::vector<std::pair<std::size_t, AppearanceDriveFrame>> all;
     std::size_t withoutClass = 0;
     for (const std::string& t : opt->train) {
       const Drive d = Drive::open(t);
-      const std::filesystem::path store = opt->masks == "truth" ? d.truthDir() : d.annotationsDir();
+      const std::filesystem::path store = maskFolder(d, masks);
       const std::vector<int> frames = AnnotationStore(store).maskFrames();
-      const int width = d.openFrames()->frameSize().width;
+      const int width = d.frameSize().width;
       std::size_t missing = 0;
-      for (const ClassifiedFrame& cf : classifyFrames(frames, loadShifts(d, "annotations", frames), loadShifts(d, opt->classes, frames),
+      for (const ClassifiedFrame& cf : classifyFrames(frames, handDotShifts(d), loadShifts(d, classes, frames, progress.stage("classes of " + d.name())),
                                                       classifier, width, &missing)) {
         byClass[cf.cls].push_back(all.size());
         all.push_back({drives.size(), {cf.frame, cf.cls}});
@@ -82,9 +84,7 @@ void addTrainAppearanceCommand(CLI::App& app) {
     for (auto& d : drives)
       std::sort(d.frames.begin(), d.frames.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
 
-    const InterruptStopper interrupt;
-    JobControl job;
-    job.stop = interrupt.token();
+    const JobControl job = progress.stage("train");
     AppearanceTrainingStats stats;
     const auto t0 = std::chrono::steady_clock::now();
     const AppearanceModel model = trainAppearance(drives, ao, job, &stats, classifier.options());
@@ -105,11 +105,11 @@ void addTrainAppearanceCommand(CLI::App& app) {
     if (!opt->annotateDrive.empty()) {
       const Drive d = Drive::open(opt->annotateDrive);
       const std::unique_ptr<FrameSource> src = d.openFrames();
-      const FrameShifts shifts = loadShifts(d, opt->classes, src->presentFrames(), job);
-      AppearanceDriveOptions o;
-      o.threshold = opt->threshold;
+      const FrameShifts shifts = loadShifts(d, classes, src->presentFrames(), progress.stage("movement"));
+      DriveAnnotationOptions o;
       o.confidence = opt->confidence;
-      const AppearanceDriveResult r = annotateDriveWithAppearance(d, model, shifts, opt->annotateOut, o, job);
+      const DriveAnnotationResult r =
+          annotateDrive(d, *makeAppearanceAnnotator(model, Annotator::Classifier, opt->threshold), shifts, opt->annotateOut, o, progress.stage("annotate"));
       j["annotate"] = {{"frames", r.frames},
                        {"frames_without_class", r.framesWithoutClass},
                        {"seconds", r.seconds},

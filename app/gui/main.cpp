@@ -71,11 +71,11 @@ int main(int argc, char** argv) {
     // Fill every pane: detection (timeline strip, suggestions), grids, evaluation.
     digihead::SweepSources src;
     if (parser.value(sources) == "truth") {
-      src.trainMasks = src.gold = "truth";
-      src.trainClasses = src.testClasses = "truth";
-      src.testFrames = "all";
+      src.trainMasks = src.gold = digihead::MaskSource::Truth;
+      src.trainClasses = src.testClasses = digihead::TruthDots{};
+      src.testFrames = digihead::TestFrames::All;
     } else {
-      src.trainClasses = src.testClasses = "annotations";
+      src.trainClasses = src.testClasses = digihead::HandDots{};
     }
     window.detectMovement();
     window.gridsPane()->setSources(src);

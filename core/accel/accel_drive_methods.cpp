@@ -11,6 +11,12 @@ namespace digihead {
 
 std::vector<std::string> accelMethodNames() { return {"accel-lsq", "accel-tree", "accel-lsq-train", "accel-tree-train", "fused"}; }
 
+std::vector<std::string> detectionMethodNames() {
+  std::vector<std::string> names = visualMethodNames();
+  for (const char* m : {"accel-lsq", "accel-tree", "fused"}) names.push_back(m);
+  return names;
+}
+
 bool isAccelMethod(const std::string& method) {
   const auto n = accelMethodNames();
   return std::find(n.begin(), n.end(), method) != n.end();
@@ -22,7 +28,7 @@ std::vector<MovementEstimate> accelEstimates(const Drive& drive, AccelLearner le
                                              std::vector<int> frames, const AccelMethodOptions& o) {
   std::sort(frames.begin(), frames.end());
   frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
-  const cv::Size size = drive.openFrames()->frameSize();
+  const cv::Size size = drive.frameSize();
   if (o.model) {
     if (o.model->options().learner != learner)
       throw std::invalid_argument("the model is a '" + accelLearnerName(o.model->options().learner) +
@@ -87,7 +93,7 @@ DriveFusion fuseDrive(const Drive& drive, const std::vector<int>& frames, const 
     // how many there are (least squares with a hundred hand dots, the tree
     // with thousands of truth frames), so both are cross-validated and the
     // one with the lower cross-validated error on those frames is fused.
-    const cv::Size size = drive.openFrames()->frameSize();
+    const cv::Size size = drive.frameSize();
     const std::vector<GoldMovement> gold = loadGoldMovement(drive, o.gold, size);
     std::vector<MovementEstimate> lsq = accelEstimates(drive, AccelLearner::LeastSquares, false, sorted, o);
     std::vector<MovementEstimate> tree = accelEstimates(drive, AccelLearner::DecisionTree, false, sorted, o);
@@ -115,7 +121,7 @@ std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std
 
 std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std::string& method, const FrameRange& range,
                                                    const AccelMethodOptions& o, const JobControl& job) {
-  return accelMethodEstimates(drive, method, presentFramesIn(*drive.openFrames(), range), o, job);
+  return accelMethodEstimates(drive, method, drive.openFrames()->presentFrames(range), o, job);
 }
 
 AccelMethodOptions accelMethodOptions(const std::string& modelPath, const std::string& gold) {

@@ -47,6 +47,9 @@ struct AccelMethodOptions {
 ///                            tree has the lower cross-validated error on the drive's gold frames)
 std::vector<std::string> accelMethodNames();
 bool isAccelMethod(const std::string& method);
+/// Every method that detects a drive's movement (`detect --method`): the
+/// visual ones (visualMethodNames()), then accel-lsq, accel-tree and fused.
+std::vector<std::string> detectionMethodNames();
 
 /// Estimates of `method` for `frames` of `drive`, following `frames`.
 /// With a model: the model applied to every frame (kNoEstimate where the

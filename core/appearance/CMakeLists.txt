@@ -1,10 +1,8 @@
-digihead_stage(appearance STAGES eval pgrid movement drive common SOURCES
+digihead_stage(appearance STAGES pgrid movement drive common SOURCES
   appearance_annotation.cpp
-  appearance_evaluation.cpp
   appearance_model.cpp
   appearance_prior.cpp
   appearance_samples.cpp
-  appearance_sweep.cpp
   appearance_training.cpp
   block_features.cpp
   block_labels.cpp

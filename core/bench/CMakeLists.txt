@@ -1,4 +1,4 @@
-digihead_stage(bench STAGES appearance eval pgrid movement drive common SOURCES
+digihead_stage(bench STAGES eval annotate appearance pgrid movement drive common SOURCES
   peak_memory.cpp
   pipeline_benchmark.cpp
 )

@@ -13,7 +13,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "appearance/appearance_annotation.h"
 #include "appearance/appearance_training.h"
 #include "bench/peak_memory.h"
 #include "drive/annotation_store.h"
@@ -21,7 +20,7 @@
 #include "eval/sweep_drives.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
-#include "pgrid/drive_annotation.h"
+#include "annotate/drive_annotation.h"
 #include "pgrid/frame_classes.h"
 #include "eval/grid_training.h"
 
@@ -157,22 +156,21 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
   GridTrainingOptions to;
   to.cell = options.cell;
   const PGridSet set = trainPGridSet({{drive.dir(), drive.annotationsDir(), dots, detected}}, to, job).set;
+  const std::unique_ptr<FrameAnnotator> gridAnnotator = makeGridAnnotator(set, {options.cell, options.threshold, {}});
   DriveAnnotationOptions ao;
-  ao.cell = options.cell;
-  ao.threshold = options.threshold;
   ao.workers = result.workers;
   const auto clearScratch = [&] { fs::remove_all(options.scratch / "regions"); };
   // Each timed phase starts from an empty output folder; deleting the last
   // phase's masks is not part of the phase.
   clearScratch();
   result.phases.push_back(measure("apply_fps", "grid apply + mask write", [&] {
-    return annotateDrive(drive, set, detected, options.scratch, ao, job).frames;
+    return annotateDrive(drive, *gridAnnotator, detected, options.scratch, ao, job).frames;
   }));
   clearScratch();
   result.phases.push_back(measure("annotate_fps", "annotate end to end (decode, " + options.annotateMethod +
                                                       ", apply, threshold, write)", [&] {
     const FrameShifts shifts = shiftsOf(detectAll(drive, options.annotateMethod, dopt, job));
-    return annotateDrive(drive, set, shifts, options.scratch, ao, job).frames;
+    return annotateDrive(drive, *gridAnnotator, shifts, options.scratch, ao, job).frames;
   }));
   clearScratch();
 
@@ -202,19 +200,18 @@ PipelineBenchmarkResult runPipelineBenchmark(const Drive& drive, const PipelineB
       train.milliseconds = 1000 * train.seconds;
       train.rate = 0;
       result.phases.push_back(train);
-      AppearanceDriveOptions co;
-      co.threshold = options.threshold;
-      co.workers = result.workers;
+      const std::unique_ptr<FrameAnnotator> classifierAnnotator =
+          makeAppearanceAnnotator(*model, Annotator::Classifier, options.threshold);
       clearScratch();
       result.phases.push_back(measure("classifier_apply_fps", "annotate --annotator classifier, classes given (decode, "
                                                               "features, forest, threshold, write)", [&] {
-        return annotateDriveWithAppearance(drive, *model, detected, options.scratch, co, job).frames;
+        return annotateDrive(drive, *classifierAnnotator, detected, options.scratch, ao, job).frames;
       }));
       clearScratch();
       result.phases.push_back(measure("annotate_classifier_fps", "annotate --annotator classifier end to end (" +
                                                                      options.annotateMethod + " classes first)", [&] {
         const FrameShifts shifts = shiftsOf(detectAll(drive, options.annotateMethod, dopt, job));
-        return annotateDriveWithAppearance(drive, *model, shifts, options.scratch, co, job).frames;
+        return annotateDrive(drive, *classifierAnnotator, shifts, options.scratch, ao, job).frames;
       }));
       clearScratch();
     }

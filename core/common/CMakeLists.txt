@@ -3,6 +3,7 @@
 digihead_stage(common SOURCES
   cross_validation.cpp
   error.cpp
+  frame_range.cpp
   image_allocator.cpp
   opencv_threads.cpp
   parallel_items.cpp

@@ -112,6 +112,8 @@ void Drive::save() const {
   writeFileAtomically(jsonPath(), j.dump(2) + "\n");
 }
 
+cv::Size Drive::frameSize() const { return openFrames()->frameSize(); }
+
 std::unique_ptr<FrameSource> Drive::openFrames() const {
   if (!m_video.empty()) return std::make_unique<VideoSource>(m_dir / m_video, m_videoFirstFrame);
   return std::make_unique<ImageSequenceSource>(m_dir, m_framesPattern);

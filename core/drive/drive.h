@@ -61,6 +61,10 @@ class Drive {
 
   /// A fresh reader of the drive's frames (each thread opens its own).
   std::unique_ptr<FrameSource> openFrames() const;
+  /// The size of the drive's frames (its first frame's; a video's stream
+  /// size). Opens the frames to read it, so callers keep the value.
+  /// @throws InputError when the drive has no readable frame
+  cv::Size frameSize() const;
 
  private:
   std::filesystem::path m_dir;

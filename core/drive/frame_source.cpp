@@ -43,6 +43,13 @@ std::vector<int> FrameSource::presentFrames() const {
   return out;
 }
 
+std::vector<int> FrameSource::presentFrames(const FrameRange& range) const {
+  std::vector<int> out;
+  for (int f : presentFrames())
+    if (range.contains(f)) out.push_back(f);
+  return out;
+}
+
 void FrameSource::checkSize(const cv::Mat& m, int frame, FrameMode mode) const {
   const cv::Size expect = mode == FrameMode::GrayHalf ? cv::Size((m_size.width + 1) / 2, (m_size.height + 1) / 2) : m_size;
   if (m.size() != expect)

@@ -9,6 +9,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "common/error.h"
+#include "common/frame_range.h"
 
 namespace cv {
 class VideoCapture;
@@ -50,6 +51,8 @@ class FrameSource {
   std::vector<int> missingFrames() const;
   /// The frames present, ascending.
   std::vector<int> presentFrames() const;
+  /// The present frames in `range` (half-open), ascending.
+  std::vector<int> presentFrames(const FrameRange& range) const;
 
   /// Size of every frame, taken from the first decodable one (full resolution).
   cv::Size frameSize() const { return m_size; }

@@ -1,4 +1,6 @@
-digihead_stage(eval STAGES pgrid movement drive common SOURCES
+digihead_stage(eval STAGES annotate appearance pgrid movement drive common SOURCES
+  appearance_evaluation.cpp
+  appearance_sweep.cpp
   grid_training.cpp
   region_evaluation.cpp
   results_table.cpp

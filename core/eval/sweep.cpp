@@ -33,7 +33,7 @@ std::string canonicalName(const fs::path& p) {
 
 cv::Size driveFrameSize(const fs::path& driveDir) {
   const Drive d = Drive::open(driveDir);
-  return d.openFrames()->frameSize();
+  return d.frameSize();
 }
 
 }  // namespace

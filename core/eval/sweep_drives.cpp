@@ -4,35 +4,33 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "pgrid/class_source.h"
 #include "pgrid/frame_subsample.h"
 
 namespace digihead {
 
 namespace {
 
-std::filesystem::path masksOf(const Drive& d, const std::string& which, const char* option) {
-  if (which == "annotations") return d.annotationsDir();
-  if (which == "truth") return d.truthDir();
-  throw std::invalid_argument(std::string(option) + " must be annotations or truth, not '" + which + "'");
-}
-
 std::int64_t millionths(double x) { return std::llround(x * 1e6); }
 
 }  // namespace
 
+TestFrames parseTestFrames(const std::string& text) {
+  if (text == "annotated") return TestFrames::Annotated;
+  if (text == "all") return TestFrames::All;
+  throw std::invalid_argument("test frames must be annotated or all, not '" + text + "'");
+}
+
+std::string testFramesName(TestFrames frames) { return frames == TestFrames::All ? "all" : "annotated"; }
+
 SweepTrainDrive sweepTrainDrive(const Drive& d, const SweepSources& s, const JobControl& job) {
-  const std::filesystem::path masks = masksOf(d, s.trainMasks, "train masks");
+  const std::filesystem::path masks = maskFolder(d, s.trainMasks);
   const std::vector<int> frames = AnnotationStore(masks).maskFrames();
-  return {d.dir(), masks, loadShifts(d, "annotations", frames, job), loadShifts(d, s.trainClasses, frames, job)};
+  return {d.dir(), masks, handDotShifts(d), loadShifts(d, s.trainClasses, frames, job)};
 }
 
 SweepTestDrive sweepTestDrive(const Drive& d, const SweepSources& s, const JobControl& job) {
-  const std::filesystem::path gold = masksOf(d, s.gold, "gold");
-  std::filesystem::path from;
-  if (s.testFrames == "all") from = gold;
-  else if (s.testFrames == "annotated") from = d.annotationsDir();
-  else throw std::invalid_argument("test frames must be annotated or all, not '" + s.testFrames + "'");
+  const std::filesystem::path gold = maskFolder(d, s.gold);
+  const std::filesystem::path from = s.testFrames == TestFrames::All ? gold : d.annotationsDir();
   return {d.dir(), from, gold, loadShifts(d, s.testClasses, AnnotationStore(from).maskFrames(), job), {}};
 }
 

@@ -7,23 +7,30 @@
 #include "common/progress.h"
 #include "drive/drive.h"
 #include "eval/sweep.h"
+#include "pgrid/class_source.h"
 
 namespace digihead {
 
+/// Which frames a sweep scores: the hand-annotated ones, or every frame with a gold mask.
+enum class TestFrames { Annotated, All };
+/// "annotated" | "all". @throws std::invalid_argument otherwise
+TestFrames parseTestFrames(const std::string& text);
+std::string testFramesName(TestFrames frames);
+
 /// Where a sweep's train and test descriptions take their masks and classes
 /// from (the options of `digihead-cli sweep`, shared with the workbench's
-/// Evaluate pane so both describe a drive the same way).
+/// Evaluate pane so both describe a drive the same way), parsed at that edge.
 struct SweepSources {
-  std::string trainMasks = "annotations";  ///< masks that build the grids: "annotations" (hand) or "truth" (every frame)
-  std::string trainClasses = "klt";        ///< class of a training frame without a hand dot (see loadShifts())
-  std::string gold = "annotations";        ///< gold masks: "annotations" or "truth"
-  std::string testFrames = "annotated";    ///< frames scored: "annotated" (hand-annotated) or "all" (every gold mask)
-  std::string testClasses = "klt";         ///< class of a test frame (see loadShifts())
+  MaskSource trainMasks = MaskSource::Hand;      ///< masks that build the grids: hand, or the truth of every frame
+  ClassSource trainClasses = VisualMethod{"klt"};  ///< class of a training frame without a hand dot
+  MaskSource gold = MaskSource::Hand;            ///< gold masks
+  TestFrames testFrames = TestFrames::Annotated;  ///< frames scored
+  ClassSource testClasses = VisualMethod{"klt"};   ///< class of a test frame
 };
 
 /// A drive's training description: its masks (per `sources.trainMasks`), classed by
 /// the hand dots, else by `sources.trainClasses` (a detector is run on the masked frames).
-/// @throws InputError, std::invalid_argument for an unknown source name, JobCancelled
+/// @throws InputError (also for a source the drive does not have), JobCancelled
 SweepTrainDrive sweepTrainDrive(const Drive& drive, const SweepSources& sources, const JobControl& job = {});
 /// A drive's test description (per `sources.gold`, `testFrames`, `testClasses`).
 SweepTestDrive sweepTestDrive(const Drive& drive, const SweepSources& sources, const JobControl& job = {});

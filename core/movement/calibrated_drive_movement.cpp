@@ -16,7 +16,7 @@ constexpr const char* kSuffix = "-cal";
 // The hand dots a calibration learns from: what an annotator gives, never the
 // generator's truth (which a real drive does not have).
 std::vector<GoldMovement> handDots(const Drive& drive) {
-  return loadGoldMovement(drive, "annotations", drive.openFrames()->frameSize());
+  return loadGoldMovement(drive, "annotations", drive.frameSize());
 }
 
 // The same, or none when the drive has no annotations/movement.csv.
@@ -30,6 +30,16 @@ std::vector<GoldMovement> handDotsIfAny(const Drive& drive) {
 std::vector<std::string> calibratedMethodNames() {
   std::vector<std::string> names;
   for (const auto& d : movementDetectorNames()) names.push_back(d + kSuffix);
+  return names;
+}
+
+std::vector<std::string> visualMethodNames() {
+  std::vector<std::string> names;
+  for (const std::string& d : movementDetectorNames()) {
+    names.push_back(d);
+    names.push_back(d + kSuffix);
+  }
+  std::rotate(names.begin(), std::find(names.begin(), names.end(), "klt"), names.end());  // the default first
   return names;
 }
 
@@ -101,7 +111,7 @@ std::vector<MovementEstimate> visualMethodEstimates(const Drive& drive, const st
 
 std::vector<MovementEstimate> visualMethodEstimates(const Drive& drive, const std::string& method, const FrameRange& range,
                                                     const CalibratedMethodOptions& o, const JobControl& job) {
-  return visualMethodEstimates(drive, method, presentFramesIn(*drive.openFrames(), range), o, job);
+  return visualMethodEstimates(drive, method, drive.openFrames()->presentFrames(range), o, job);
 }
 
 MovementCalibration fitMovementCalibration(const std::vector<Drive>& drives, const std::string& detector,

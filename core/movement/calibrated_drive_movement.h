@@ -16,6 +16,9 @@ namespace digihead {
 /// detector's estimates through a MovementCalibration.
 bool isCalibratedMethod(const std::string& method);
 std::vector<std::string> calibratedMethodNames();
+/// Every visual method, the one list the CLI options and the workbench's
+/// choices read: each detector and its calibrated form, the default (klt) first.
+std::vector<std::string> visualMethodNames();
 /// "klt-cal" → "klt". @throws std::invalid_argument if `method` is not one
 std::string baseDetectorOf(const std::string& method);
 /// The detector behind any visual method: "klt-cal" → "klt", "klt" → "klt"

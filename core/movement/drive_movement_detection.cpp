@@ -151,19 +151,11 @@ MovementDetection detectFrameMovement(const Drive& drive, FrameSource& frames, c
   return out;
 }
 
-std::vector<int> presentFramesIn(const FrameSource& source, const FrameRange& range) {
-  const int first = std::max(range.first.value_or(source.firstFrame()), source.firstFrame());
-  const int last = std::min(range.last.value_or(source.lastFrame()), source.lastFrame());
-  std::vector<int> frames;
-  for (int f = first; f <= last; ++f)
-    if (source.has(f)) frames.push_back(f);
-  return frames;
-}
 
 std::vector<MovementEstimate> detectDriveMovement(const Drive& drive, const std::string& method,
                                                   const DriveDetectionOptions& options, const FrameRange& range,
                                                   const JobControl& job) {
-  return detectDriveMovement(drive, method, options, presentFramesIn(*drive.openFrames(), range), job);
+  return detectDriveMovement(drive, method, options, drive.openFrames()->presentFrames(range), job);
 }
 
 }  // namespace digihead

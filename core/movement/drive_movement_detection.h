@@ -30,14 +30,6 @@ struct DriveDetectionOptions {
   UnreadableFrames* unreadable = nullptr;
 };
 
-/// Inclusive frame range; empty ends mean the drive's first / last frame.
-struct FrameRange {
-  std::optional<int> first, last;
-};
-
-/// The present frames of `source` in `range`, ascending.
-std::vector<int> presentFramesIn(const FrameSource& source, const FrameRange& range);
-
 /// The movement of every present frame t in `range`, ascending by frame.
 /// Frames whose partner t−lag is absent (before the drive, or a gap) get an
 /// estimate flagged kNoEstimate. Runs in parallel: each worker walks a

@@ -27,7 +27,7 @@ std::vector<GoldMovement> loadGoldMovement(const Drive& drive, const std::string
 }
 
 DriveMethodEstimates driveMovementGold(const Drive& drive, const std::string& gold) {
-  const cv::Size size = drive.openFrames()->frameSize();
+  const cv::Size size = drive.frameSize();
   DriveMethodEstimates d;
   d.drive = drive.name();
   d.style = driveStyle(drive.extra());

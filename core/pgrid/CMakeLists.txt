@@ -2,7 +2,6 @@ digihead_stage(pgrid STAGES movement drive common SOURCES
   frame_classes.cpp
   frame_subsample.cpp
   class_source.cpp
-  drive_annotation.cpp
   pgrid_set.cpp
   grid_comparison.cpp
   probability_grid.cpp

@@ -11,7 +11,7 @@ add_test(NAME core_stage_layering_finds_cycle
   COMMAND ${CMAKE_COMMAND} -DLAYERS=${fixtures}/cycle.cmake -DSOURCES=${fixtures}/cycle/core -P ${check})
 add_test(NAME core_stage_layering_finds_qt
   COMMAND ${CMAKE_COMMAND} -DLAYERS=${fixtures}/layers.cmake -DSOURCES=${fixtures}/qt/core -P ${check})
-set_tests_properties(core_stage_layering PROPERTIES LABELS core PASS_REGULAR_EXPRESSION "layering holds: 10 stages")
+set_tests_properties(core_stage_layering PROPERTIES LABELS core PASS_REGULAR_EXPRESSION "layering holds: 11 stages")
 set_tests_properties(core_stage_layering_finds_upward_include PROPERTIES LABELS core
   PASS_REGULAR_EXPRESSION "drive/frames.h:2: stage drive includes movement/, which it does not link")
 set_tests_properties(core_stage_layering_finds_cycle PROPERTIES LABELS core

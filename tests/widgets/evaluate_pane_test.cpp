@@ -55,8 +55,8 @@ struct EvalFixture {
       dots.set({f, 31.5 + offsets[(f / 3) % 7], 20, {}});
     }
     store.writeMovement(dots);
-    sources.trainClasses = "annotations";
-    sources.testClasses = "annotations";
+    sources.trainClasses = HandDots{};
+    sources.testClasses = HandDots{};
   }
   SweepOptions options(int repeats) const {
     SweepOptions so;
@@ -312,9 +312,9 @@ TEST(EvaluatePane, PrintsTheCostOfALiveSliderMove) {
     src = fx->sources;
     dir = qpath(fx->drive);
   } else {
-    src.trainMasks = src.gold = "truth";
-    src.trainClasses = src.testClasses = "truth";
-    src.testFrames = "all";
+    src.trainMasks = src.gold = MaskSource::Truth;
+    src.trainClasses = src.testClasses = TruthDots{};
+    src.testFrames = TestFrames::All;
   }
   pane.setSources(src);
   pane.setTrainDrive(dir);

@@ -123,7 +123,7 @@ TEST(GridsPane, BuildsTheGridsFromADriveInABackgroundJob) {
   GridsPane pane;
   pane.setJobRunner(&jobs);
   SweepSources src;
-  src.trainClasses = "annotations";
+  src.trainClasses = HandDots{};
   pane.setSources(src);
   ASSERT_GT(pane.buildFromDrive(qpath(drive)), 0);
   ASSERT_TRUE(QTest::qWaitFor([&] { return pane.grids().has_value(); }, 10000));

@@ -174,27 +174,5 @@ TEST(AppearanceModel, BadModelFilesAreInputErrorsNamingTheFile) {
   EXPECT_THROW(AppearanceModel::load(dir / "missing"), InputError);
 }
 
-TEST(AppearanceModel, AnnotatesADriveLikeTheGridPath) {
-  test::TempDir dir;
-  test::writeImageDrive(dir / "d", 0, 4, {160, 120});
-  const TwoTextures t(7);
-  const AppearanceModel model = trainAppearance({{t.bgr, t.mask, 0}}, smallOptions());
-  AppearanceDriveOptions o;
-  o.confidence = true;
-  o.overlay = true;
-  const AppearanceDriveResult r =
-      annotateDriveWithAppearance(Drive::open(dir / "d"), model, {{0, 0.0}, {1, 30.0}}, dir / "out", o);
-  EXPECT_EQ(r.frames, 4u);
-  EXPECT_EQ(r.framesWithoutClass, 2u);
-  const AnnotationStore out(dir / "out");
-  EXPECT_EQ(out.maskFrames(), (std::vector<int>{0, 1, 2, 3}));
-  // Each written mask is exactly annotateFrame's for that frame.
-  auto frames = Drive::open(dir / "d").openFrames();
-  const cv::Mat expected = annotateFrame(model, frames->read(2, FrameMode::Color), 0, ThresholdRule(0.9)).mask;
-  EXPECT_EQ(cv::countNonZero(out.readMask(2) != expected), 0);
-  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "confidence" / "000003.png"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "overlay" / "000003.jpg"));
-}
-
 }  // namespace
 }  // namespace digihead

@@ -1,4 +1,5 @@
 target_sources(digihead_core_tests PRIVATE
+  appearance_sweep_test.cpp
   region_evaluation_test.cpp
   results_table_test.cpp
   sweep_test.cpp

@@ -34,27 +34,29 @@ TEST(SweepDrives, DescribesTrainAndTestDrivesFromNamedSources) {
   digihead::test::TempDir tmp;
   const Drive d = Drive::open(makeDrive(tmp));
   SweepSources s;
-  s.trainClasses = s.testClasses = "annotations";
+  s.trainClasses = s.testClasses = HandDots{};
   const SweepTrainDrive t = sweepTrainDrive(d, s);
   EXPECT_EQ(t.store, d.annotationsDir());
   EXPECT_EQ(t.classShifts.size(), 6u);
   const SweepTestDrive g = sweepTestDrive(d, s);
   EXPECT_EQ(g.gold, d.annotationsDir());
   EXPECT_EQ(g.framesFrom, d.annotationsDir());
-  s.gold = "truth";
-  s.testFrames = "all";
-  s.trainMasks = "truth";
+  s.gold = MaskSource::Truth;
+  s.testFrames = TestFrames::All;
+  s.trainMasks = MaskSource::Truth;
   EXPECT_EQ(sweepTrainDrive(d, s).store, d.truthDir());
   EXPECT_EQ(sweepTestDrive(d, s).framesFrom, d.truthDir());
-  s.gold = "elsewhere";
-  EXPECT_THROW(sweepTestDrive(d, s), std::invalid_argument);
+  // The names are parsed where a person gives them: a wrong one never gets this far.
+  EXPECT_THROW(parseMaskSource("elsewhere"), std::invalid_argument);
+  EXPECT_THROW(parseTestFrames("some"), std::invalid_argument);
+  EXPECT_EQ(parseTestFrames(testFramesName(TestFrames::All)), TestFrames::All);
 }
 
 TEST(SweepDrives, PointEvaluatorGivesRunSweepsNumbersForEveryPoint) {
   digihead::test::TempDir tmp;
   const Drive d = Drive::open(makeDrive(tmp));
   SweepSources s;
-  s.trainClasses = s.testClasses = "annotations";
+  s.trainClasses = s.testClasses = HandDots{};
   SweepOptions o;
   o.cell = 4;
   o.repeats = 3;

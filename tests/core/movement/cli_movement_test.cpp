@@ -49,7 +49,7 @@ void writeDrive(const std::filesystem::path& dir, const std::string& style) {
 TEST(CliMovement, DetectWritesTheDetectionCsv) {
   TempDir tmp;
   writeDrive(tmp / "city1", "city");
-  const auto r = runCommand(cli() + " detect " + (tmp / "city1").string() + " --method klt --range 1:6 --out " +
+  const auto r = runCommand(cli() + " detect " + (tmp / "city1").string() + " --method klt --range 1:7 --out " +
                             (tmp / "d.csv").string());
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto rows = readDetections(tmp / "d.csv");
@@ -167,9 +167,9 @@ TEST(CliMovement, CalibrateMovementWritesGainsThatOtherDrivesUse) {
   EXPECT_EQ(c.provenance()["drives"][0], "a");
 
   const auto d = runCommand(cli() + " detect " + (tmp / "b").string() + " --method klt-cal --calibration " +
-                            (tmp / "cal.json").string() + " --range 4:4 --json");
+                            (tmp / "cal.json").string() + " --range 4:5 --json");
   ASSERT_EQ(d.exitCode, 0) << d.err;
-  const auto raw = runCommand(cli() + " detect " + (tmp / "b").string() + " --method klt --range 4:4 --json");
+  const auto raw = runCommand(cli() + " detect " + (tmp / "b").string() + " --method klt --range 4:5 --json");
   ASSERT_EQ(raw.exitCode, 0) << raw.err;
   const double calibrated = nlohmann::json::parse(d.out)["frames"][0]["shift_x"].get<double>();
   const double plain = nlohmann::json::parse(raw.out)["frames"][0]["shift_x"].get<double>();

@@ -212,7 +212,7 @@ TEST(CliReliability, AbsurdOptionValuesAreClearErrors) {
       {"detect --lag 1000 " + d, "error: --lag 1000 is longer than the drive (frames 0 to 11): no frame would have a partner"},
       {"detect --lag -3 " + d, "error: --lag must be at least 1 (0 = the drive's movement_lag)"},
       {"detect --workers -2 " + d, "error: --workers must be at least 1 (0 = all cores)"},
-      {"detect --range 5:x " + d, "error: --range: 'x' is not a frame number"},
+      {"detect --range 5:x " + d, "error: --range '5:x': 'x' is not a frame number"},
       {"compare-grids " + g + " " + g + " --threshold 1.5 --out " + (tmp / "c.png").string(),
        "error: --threshold must be in [0.5, 1)"},
       {"compare-grids " + g + " " + g + " --cell 0 --out " + (tmp / "c.png").string(), "error: --cell must be 1 to 255"},

@@ -1,4 +1,4 @@
-#include "appearance/appearance_sweep.h"
+#include "eval/appearance_sweep.h"
 
 #include <cstdio>
 #include <random>
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "appearance/appearance_evaluation.h"
+#include "eval/appearance_evaluation.h"
 #include "appearance/appearance_training.h"
 #include "drive/annotation_store.h"
 #include "eval/sweep_drives.h"
@@ -50,7 +50,7 @@ void writeTextureDrive(const std::filesystem::path& dir, int frames, unsigned se
 
 SweepSources dotSources() {
   SweepSources s;
-  s.trainClasses = s.testClasses = "annotations";
+  s.trainClasses = s.testClasses = HandDots{};
   return s;
 }
 
@@ -107,7 +107,9 @@ NaiveTally naiveTally(const AppearanceModel& model, const SweepData& data, const
   for (std::size_t k : testFrames) {
     const SweepData::TestFrame& tf = data.testFrames()[k];
     const cv::Mat bgr = frameOf(drive, tf.frame);
-    const AppearanceFrameAnnotation a = annotateFrame(model, bgr, tf.cls, ThresholdRule(threshold), annotator);
+    const AppearanceFrameAnnotation a = annotateFrame(model, bgr, tf.cls, ThresholdRule(threshold),
+                                                   annotator == Annotator::Combined ? ConfidenceBlend::MeanWithGrid
+                                                                                    : ConfidenceBlend::ClassifierOnly);
     t.add(a.mask, AnnotationStore(drive / "annotations").readMask(tf.frame, bgr.size()), roi);
   }
   return t;

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "annotate/frame_annotator.h"
 #include "appearance/appearance_annotation.h"
 #include "appearance/appearance_model.h"
 #include "common/progress.h"

@@ -1,4 +1,4 @@
-#include "appearance/appearance_sweep.h"
+#include "eval/appearance_sweep.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "appearance/appearance_evaluation.h"
+#include "eval/appearance_evaluation.h"
 #include "eval/sweep_drives.h"
 
 namespace digihead {

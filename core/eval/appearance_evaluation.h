@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "annotate/frame_annotator.h"
 #include "appearance/appearance_annotation.h"
 #include "appearance/appearance_model.h"
 #include "appearance/appearance_training.h"

@@ -1,4 +1,4 @@
-#include "appearance/appearance_evaluation.h"
+#include "eval/appearance_evaluation.h"
 
 #include <algorithm>
 #include <chrono>

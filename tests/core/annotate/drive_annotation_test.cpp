@@ -1,4 +1,4 @@
-#include "pgrid/drive_annotation.h"
+#include "annotate/drive_annotation.h"
 
 #include <atomic>
 
@@ -29,11 +29,10 @@ struct Fixture {
 TEST(DriveAnnotation, MasksLoadAsADrivesAnnotations) {
   Fixture fx;
   DriveAnnotationOptions o;
-  o.cell = 2;
-  o.threshold = 0.9;
   o.confidence = true;
   o.overlay = true;
-  const DriveAnnotationResult r = annotateDrive(Drive::open(fx.dir.path()), fx.set, fx.shifts, fx.dir / "out", o);
+  const DriveAnnotationResult r =
+      annotateDrive(Drive::open(fx.dir.path()), *makeGridAnnotator(fx.set, {2, 0.9, {}}), fx.shifts, fx.dir / "out", o);
   EXPECT_EQ(r.frames, 40u);
   EXPECT_EQ(r.framesWithoutClass, 1u);
   EXPECT_EQ(r.framesPerClass.at(2), 19u);
@@ -50,7 +49,13 @@ TEST(DriveAnnotation, MasksLoadAsADrivesAnnotations) {
   // A set of another size is refused.
   PGridSet other;
   other.add(0, cv::Mat(4, 4, CV_8UC1, cv::Scalar(1)));
-  EXPECT_THROW(annotateDrive(Drive::open(fx.dir.path()), other, fx.shifts, fx.dir / "out2", o), std::invalid_argument);
+  try {
+    annotateDrive(Drive::open(fx.dir.path()), *makeGridAnnotator(other, {2, 0.9, {}}), fx.shifts, fx.dir / "out2", o);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "the grids are 4x4 but the drive's frames are 16x8");
+  }
+  EXPECT_FALSE(std::filesystem::exists(fx.dir / "out2"));  // refused before anything is written
 }
 
 TEST(DriveAnnotation, CancelledRunLeavesOnlyWholeFiles) {
@@ -63,9 +68,9 @@ TEST(DriveAnnotation, CancelledRunLeavesOnlyWholeFiles) {
     if (++calls == 5) stop.request_stop();
   };
   DriveAnnotationOptions o;
-  o.cell = 2;
   o.workers = 2;
-  EXPECT_THROW(annotateDrive(Drive::open(fx.dir.path()), fx.set, fx.shifts, fx.dir / "out", o, job), JobCancelled);
+  EXPECT_THROW(annotateDrive(Drive::open(fx.dir.path()), *makeGridAnnotator(fx.set, {2, 0.9, {}}), fx.shifts, fx.dir / "out", o, job),
+               JobCancelled);
   std::size_t files = 0;
   for (const auto& e : std::filesystem::directory_iterator(fx.dir / "out" / "regions")) {
     ++files;

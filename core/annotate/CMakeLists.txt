@@ -1,0 +1,4 @@
+digihead_stage(annotate STAGES appearance pgrid movement drive common SOURCES
+  drive_annotation.cpp
+  frame_annotator.cpp
+)

@@ -1,0 +1,98 @@
+#include "annotate/frame_annotator.h"
+
+#include <stdexcept>
+#include <vector>
+
+#include "appearance/appearance_annotation.h"
+
+namespace digihead {
+
+std::string annotatorName(Annotator a) {
+  switch (a) {
+    case Annotator::Grid: return "grid";
+    case Annotator::Classifier: return "classifier";
+    case Annotator::Combined: return "combined";
+  }
+  return "?";
+}
+
+Annotator annotatorFromName(const std::string& name) {
+  if (name == "grid") return Annotator::Grid;
+  if (name == "classifier") return Annotator::Classifier;
+  if (name == "combined") return Annotator::Combined;
+  throw std::invalid_argument("unknown annotator '" + name + "' (grid, classifier, combined)");
+}
+
+namespace {
+
+std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
+
+class GridAnnotator final : public FrameAnnotator {
+ public:
+  GridAnnotator(const PGridSet& set, const GridAnnotatorOptions& o) : m_classifier(set.classifier()), m_size(set.size()) {
+    if (set.empty()) throw std::invalid_argument("the grid set is empty: no hand-annotated frame with a class to build it from");
+    if (o.cell < 1 || o.cell > 255) throw std::invalid_argument("the cell size must be 1 to 255 pixels");
+    const ThresholdRule rule(o.threshold);
+    const CellLayout layout{m_size, o.cell};
+    for (int i = 0; i < m_classifier.classCount(); ++i) {
+      const auto cells = set.effectiveCells(m_classifier.fromIndex(i), o.cell);
+      m_byClass.push_back({expandCells(classifyCells(cells, layout, rule, o.weights), layout),
+                           expandCells(confidenceImage(cellValues(cells, layout, o.weights)), layout)});
+    }
+  }
+  Annotator kind() const override { return Annotator::Grid; }
+  const MovementClassifier& classifier() const override { return m_classifier; }
+  bool readsPixels() const override { return false; }
+  void checkFrameSize(cv::Size size) const override {
+    if (size != m_size)
+      throw std::invalid_argument("the grids are " + sizeText(m_size) + " but the drive's frames are " + sizeText(size));
+  }
+  FrameAnnotation annotate(const cv::Mat&, MovementClass cls, bool withConfidence) const override {
+    const FrameAnnotation& a = m_byClass[static_cast<std::size_t>(m_classifier.index(cls))];
+    return {a.mask, withConfidence ? a.confidence : cv::Mat()};  // shared pixels: a class's frames are alike
+  }
+
+ private:
+  MovementClassifier m_classifier;
+  cv::Size m_size;
+  std::vector<FrameAnnotation> m_byClass;  // by classifier index
+};
+
+class AppearanceAnnotator final : public FrameAnnotator {
+ public:
+  AppearanceAnnotator(AppearanceModel model, Annotator kind, double threshold)
+      : m_model(std::move(model)), m_kind(kind), m_rule(threshold) {
+    if (m_model.empty()) throw std::invalid_argument("the appearance model is not trained");
+    if (kind == Annotator::Grid) throw std::invalid_argument("the grid annotator is the grids', not the appearance model's");
+  }
+  Annotator kind() const override { return m_kind; }
+  const MovementClassifier& classifier() const override { return m_model.classifier(); }
+  bool readsPixels() const override { return true; }
+  void checkFrameSize(cv::Size size) const override {
+    if (m_model.hasPrior() && m_model.frameSize() != size)
+      throw std::invalid_argument("the model was trained on " + sizeText(m_model.frameSize()) + " frames but the drive's are " +
+                                  sizeText(size));
+  }
+  FrameAnnotation annotate(const cv::Mat& bgr, MovementClass cls, bool withConfidence) const override {
+    const ConfidenceBlend blend = m_kind == Annotator::Combined ? ConfidenceBlend::MeanWithGrid : ConfidenceBlend::ClassifierOnly;
+    AppearanceFrameAnnotation a = annotateFrame(m_model, bgr, cls, m_rule, blend, {}, withConfidence);
+    return {std::move(a.mask), std::move(a.confidenceImage)};
+  }
+
+ private:
+  AppearanceModel m_model;
+  Annotator m_kind;
+  ThresholdRule m_rule;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameAnnotator> makeGridAnnotator(const PGridSet& set, const GridAnnotatorOptions& options) {
+  return std::make_unique<GridAnnotator>(set, options);
+}
+
+std::unique_ptr<FrameAnnotator> makeAppearanceAnnotator(AppearanceModel model, Annotator kind, double threshold) {
+  return std::make_unique<AppearanceAnnotator>(std::move(model), kind, threshold);
+}
+
+}  // namespace digihead
