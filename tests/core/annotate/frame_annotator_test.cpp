@@ -120,6 +120,8 @@ TEST(FrameAnnotator, AnUnreadableFrameIsSkippedByTheModelNotByTheGrids) {
 
 TEST(FrameAnnotator, AModelOfAnotherFrameSizeIsRefusedNamingBoth) {
   cv::Mat bgr(20, 40, CV_8UC3, cv::Scalar(10, 10, 10)), mask(20, 40, CV_8UC1, cv::Scalar(kSafe));
+  bgr(cv::Rect(20, 0, 20, 20)).setTo(cv::Scalar(200, 200, 200));
+  mask(cv::Rect(20, 0, 20, 20)).setTo(kUnsafe);
   AppearanceOptions o;
   o.block = 5;
   o.forest.trees = 2;

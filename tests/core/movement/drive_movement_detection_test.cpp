@@ -120,7 +120,7 @@ TEST(DriveMovementDetection, RangeListProgressAndCancel) {
     last = std::max<std::size_t>(last, d);
     total = t;
   };
-  const auto r = detectDriveMovement(drive, "klt", {}, FrameRange{5, 8}, job);
+  const auto r = detectDriveMovement(drive, "klt", {}, FrameRange{5, 9}, job);  // frames 5 … 8
   ASSERT_EQ(r.size(), 4u);
   EXPECT_EQ(r.front().frame, 5);
   EXPECT_EQ(last.load(), 4u);

@@ -27,7 +27,13 @@ TEST(CliPgrid, BuildGridsAnnotateSweep) {
   makeDrive(dir / "d");
   const std::string cli = DIGIHEAD_CLI;
   const std::string d = (dir / "d").string();
-  auto r = test::runCommand(cli + " build-grids " + d + " --classes truth --grid-mode thesis --out " + (dir / "g.pgrids").string() + " --json");
+  // A class source the drive does not have is an error, not an empty result.
+  auto r = test::runCommand(cli + " build-grids " + d + " --classes truth --out " + (dir / "g.pgrids").string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("truth/movement.csv: the drive has no truth movement dots to class its frames by"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "g.pgrids"));
+  r = test::runCommand(cli + " build-grids " + d + " --classes annotations --grid-mode thesis --out " + (dir / "g.pgrids").string() +
+                       " --json");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 3);
   EXPECT_EQ(PGridSet::load(dir / "g.pgrids").grid(0).annotations(), 3u);
