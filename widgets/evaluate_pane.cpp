@@ -22,6 +22,8 @@
 #include <QPointer>
 #include <QPushButton>
 #include <QSaveFile>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSlider>
 #include <QSpinBox>
 #include <QSplitter>
@@ -268,7 +270,7 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
     chart->setMargins(QMargins(4, 4, 4, 4));
     auto* view = new QChartView(chart);
     view->setRenderHint(QPainter::Antialiasing);
-    view->setMinimumSize(320, 220);
+    view->setMinimumSize(260, 200);  // two side by side still leave the controls their width at 1024 px
     return view;
   };
   m_thresholdChartView =
@@ -363,8 +365,18 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(exportCsv);
   buttons->addWidget(exportCharts);
   rv->addLayout(buttons);
+  // The controls scroll rather than shrink: on a short window (1024×700 with
+  // the accelerometer open) the layout would squeeze them below their minimum
+  // size, down to nothing. The scroll area is never narrower than they need.
+  auto* leftScroll = new QScrollArea;
+  leftScroll->setObjectName("evalControlsScroll");
+  leftScroll->setWidget(left);
+  leftScroll->setWidgetResizable(true);
+  leftScroll->setFrameShape(QFrame::NoFrame);
+  leftScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  leftScroll->setMinimumWidth(left->minimumSizeHint().width() + leftScroll->verticalScrollBar()->sizeHint().width());
   auto* split = new QSplitter(Qt::Horizontal);
-  split->addWidget(left);
+  split->addWidget(leftScroll);
   split->addWidget(right);
   split->setStretchFactor(0, 2);
   split->setStretchFactor(1, 3);

@@ -10,7 +10,7 @@
 namespace digihead {
 
 FrameView::FrameView(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(160, 120);
+  setMinimumSize(160, 90);  // the Grids pane stacks two: they must fit a 700 px window with the accelerometer open
   setAttribute(Qt::WA_OpaquePaintEvent);
 }
 

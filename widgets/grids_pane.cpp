@@ -156,7 +156,9 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
   split->setStretchFactor(0, 1);
   split->setStretchFactor(1, 1);
   // Room for a row of four class images; the frame views take the rest.
-  scroll->setMinimumWidth(kThumbsPerRow * (kThumbWidth + 14) + 40);
+  // Room for three thumbnails (the fourth column scrolls): with four the pane
+  // alone was wider than a 1024 px window.
+  scroll->setMinimumWidth((kThumbsPerRow - 1) * (kThumbWidth + 14) + 40);
 
   auto* top = new QVBoxLayout(this);
   top->setContentsMargins(4, 4, 4, 4);

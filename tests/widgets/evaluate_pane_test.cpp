@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <QChartView>
+#include <QDockWidget>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
 #include <QElapsedTimer>
 #include <QDoubleSpinBox>
 #include <QFile>
@@ -21,9 +25,11 @@
 #include "frame_view.h"
 #include "image_convert.h"
 #include "job_runner.h"
+#include "main_window.h"
 #include "overlay_colors.h"
 #include "test_support.h"
 #include "widget_test_support.h"
+#include "workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;
@@ -398,4 +404,37 @@ TEST(EvaluatePane, ScoresTheMovementDetectorsAgainstTheGoldDots) {
   EXPECT_EQ(t->item(2, 1)->text(), "klt-cal");
   EXPECT_EQ(t->item(2, 4)->text(), QStringLiteral("%1%").arg(100 * kltCal.errorExact, 0, 'f', 2));
   EXPECT_EQ(t->item(2, 5)->text(), QStringLiteral("%1").arg(kltCal.maePx, 0, 'f', 2));
+}
+
+TEST(EvaluatePane, EveryControlKeepsAClickableSizeAt1024x700WithTheAccelerometerOpen) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  MainWindow w(&settings);
+  w.resize(1024, 700);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  w.showPane(MainWindow::kEvaluatePane);
+  for (int i = 0; i < 3; ++i) {  // the pane's layouts settle once it is shown
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    QCoreApplication::processEvents();
+  }
+  ASSERT_EQ(w.size(), QSize(1024, 700));
+  auto* dock = w.findChild<QDockWidget*>("accelDock");
+  ASSERT_NE(dock, nullptr);
+  ASSERT_TRUE(dock->isVisible());
+  for (const char* name : {"evalTrainDrive", "evalTestDrive", "evalTrainMasks", "evalTrainClasses", "evalGold",
+                           "evalTestFrames", "evalTestClasses", "evalCell", "evalRepeats", "evalLoad"}) {
+    auto* c = w.evaluatePane()->findChild<QWidget*>(name);
+    ASSERT_NE(c, nullptr) << name;
+    EXPECT_TRUE(c->isVisible()) << name;
+    // Its full width, and tall enough for its text; all of it on screen, nothing clipped.
+    EXPECT_GE(c->width(), c->minimumSizeHint().expandedTo(c->minimumSize()).width()) << name;
+    EXPECT_GE(c->height(), c->fontMetrics().height() + 4) << name;
+    EXPECT_EQ(c->visibleRegion().boundingRect(), c->rect()) << name;
+    const QPoint centre = c->rect().center();
+    EXPECT_EQ(w.childAt(c->mapTo(&w, centre)), c->childAt(centre) ? c->childAt(centre) : c) << name;
+  }
+  auto* load = w.evaluatePane()->findChild<QPushButton*>("evalLoad");
+  QSignalSpy clicked(load, &QPushButton::clicked);
+  QTest::mouseClick(load, Qt::LeftButton, {}, load->rect().center());
+  EXPECT_EQ(clicked.count(), 1);
 }
