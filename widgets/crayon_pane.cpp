@@ -41,7 +41,11 @@ CrayonPane::CrayonPane(QWidget* parent) : QWidget(parent) {
   m_opacity->setFixedWidth(120);
   m_opacity->setFocusPolicy(Qt::NoFocus);
   m_opacity->setToolTip(tr("Fill opacity; region outlines stay visible"));
+  // The mask's status goes on a line of its own under the canvas: in the tool
+  // row its changing width ("no mask yet" / "unsaved changes" / "mask saved")
+  // moved the tools and pushed some into the toolbar's » overflow.
   m_info = new QLabel(this);
+  m_info->setObjectName("crayonStatus");
 
   auto* strip = new QHBoxLayout;
   strip->addWidget(m_toolBar);
@@ -51,12 +55,12 @@ CrayonPane::CrayonPane(QWidget* parent) : QWidget(parent) {
   strip->addWidget(new QLabel(tr("Opacity"), this));
   strip->addWidget(m_opacity);
   strip->addStretch(1);
-  strip->addWidget(m_info);
 
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   layout->addLayout(strip);
   layout->addWidget(m_canvas, 1);
+  layout->addWidget(m_info);
 
   m_recoveryTimer = new QTimer(this);
   m_recoveryTimer->setInterval(kRecoveryIntervalMs);

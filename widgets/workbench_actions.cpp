@@ -72,12 +72,14 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   fillClosedStrokes->setCheckable(true);
   fillClosedStrokes->setStatusTip(tr("Close each stroke and fill its inside"));
   hideOverlay = make("actionHideOverlay", tr("Hide Overlay"), Qt::Key_H, ":/icons/hide.svg");
+  hideOverlay->setIconText(tr("Hide"));  // short toolbar labels: every tool fits at 1024 px
   hideOverlay->setCheckable(true);
   brushSmaller = make("actionBrushSmaller", tr("Smaller Brush"), Qt::Key_BracketLeft);
   brushLarger = make("actionBrushLarger", tr("Larger Brush"), Qt::Key_BracketRight);
   copyPreviousMask = make("actionCopyPreviousMask", tr("Copy Previous Mask"), Qt::Key_P, ":/icons/copy.svg");
+  copyPreviousMask->setIconText(tr("Copy"));
   carryMask = make("actionCarryMask", tr("Carry Previous Mask (Shifted by Movement)"), Qt::Key_C);
-  carryMask->setIconText(tr("Carry Mask"));
+  carryMask->setIconText(tr("Carry"));
   carryMask->setStatusTip(tr("The nearest earlier mask, shifted sideways by the detected movement since its frame"));
   startFromGrid = make("actionStartFromGrid", tr("Start From Grid Suggestion"), Qt::Key_G);
   startFromGrid->setIconText(tr("From Grid"));

@@ -1,13 +1,19 @@
 #include <gtest/gtest.h>
 
+#include <QAction>
+#include <QCoreApplication>
+#include <QSlider>
 #include <QTabWidget>
+#include <QToolBar>
 #include <QUndoStack>
 
+#include "appearance_assistant.h"
 #include "crayon_pane.h"
 #include "drive/annotation_store.h"
 #include "main_window.h"
 #include "test_support.h"
 #include "widget_test_support.h"
+#include "workbench_actions.h"
 #include "workbench_settings.h"
 
 using namespace digihead;
@@ -207,4 +213,59 @@ TEST(CrayonPane, ToolKeysBrushKeysAndHideKeyWorkInTheWindow) {
   EXPECT_TRUE(c->overlayVisible());
   QTest::keyClick(&w, Qt::Key_F);
   EXPECT_TRUE(c->fillClosedStrokes());
+}
+
+namespace {
+
+/// Lets posted layout requests land (a label's new text relayouts its row).
+void settleLayouts() {
+  for (int i = 0; i < 3; ++i) {
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    QCoreApplication::processEvents();
+  }
+}
+
+/// Where each crayon tool sits in the window.
+std::vector<int> toolPositions(MainWindow& w) {
+  std::vector<int> xs;
+  QToolBar* bar = w.crayonPane()->toolBar();
+  for (QAction* a : bar->actions()) {
+    QWidget* b = bar->widgetForAction(a);
+    xs.push_back(b && b->isVisible() ? b->mapTo(&w, QPoint(0, 0)).x() : -1);
+  }
+  xs.push_back(w.crayonPane()->opacitySlider()->mapTo(&w, QPoint(0, 0)).x());
+  return xs;
+}
+
+}  // namespace
+
+TEST(CrayonPane, TheToolBarStaysPutWhileTheMaskStatusChangesAndFitsAt1024px) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "d", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  w.resize(1024, 700);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_EQ(w.width(), 1024);
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.showPane(MainWindow::kRegionsPane);
+  settleLayouts();
+  const std::vector<int> noMask = toolPositions(w);  // "no mask yet"
+  // Every tool is on the bar, none in the » overflow.
+  QToolBar* bar = w.crayonPane()->toolBar();
+  for (QAction* a : bar->actions()) {
+    QWidget* b = bar->widgetForAction(a);
+    ASSERT_NE(b, nullptr) << a->objectName().toStdString();
+    EXPECT_TRUE(b->isVisible()) << a->objectName().toStdString();
+    EXPECT_LE(b->mapTo(bar, QPoint(b->width(), 0)).x(), bar->width()) << a->objectName().toStdString();
+  }
+  w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
+  w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
+  ASSERT_TRUE(w.crayonPane()->hasUnsavedChanges());
+  settleLayouts();
+  EXPECT_EQ(toolPositions(w), noMask);  // "unsaved changes"
+  ASSERT_TRUE(w.crayonPane()->save());
+  settleLayouts();
+  EXPECT_EQ(toolPositions(w), noMask);  // "mask saved"
 }
