@@ -518,7 +518,8 @@ void MainWindow::refreshFrames() {
   const QImage current = m_loader->cached(frame);
   const QImage previous = before >= src.firstFrame() ? m_loader->cached(before) : QImage();
   m_shownFrame = frame;
-  m_movement->setFrames(frame, previous, current);
+  m_movement->setFrames(frame, previous, current, before >= src.firstFrame() ? m_loader->error(before) : QString(),
+                        m_loader->error(frame));
   m_crayon->setFrame(frame, current);
   m_shownImage = current;
   updateSidePanes();
@@ -608,6 +609,11 @@ int MainWindow::detectMovement(const std::string& method) {
   const Drive drive = *m_drive;
   CalibratedMethodOptions options;
   options.detection.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
+  // As the CLI does: an unreadable frame is skipped (no estimate) and
+  // reported, instead of failing the whole drive.
+  auto unreadable = std::make_shared<UnreadableFrames>(UnreadableFramePolicy::Skip);
+  options.detection.unreadable = unreadable.get();
+  m_skippedNote.clear();
   auto out = std::make_shared<std::vector<MovementEstimate>>();
   const std::filesystem::path dir = m_drive->dir();
   // A calibrated method runs its base detector; the gains are fitted
@@ -616,15 +622,16 @@ int MainWindow::detectMovement(const std::string& method) {
   const std::string detector = detectorOfVisualMethod(method);
   m_detectJob = m_jobs->start(
       tr("Detecting movement"),
-      [drive, detector, options, out](const JobControl& job) {
+      [drive, detector, options, out, unreadable](const JobControl& job) {
         *out = visualMethodEstimates(drive, detector, FrameRange{}, options, job);
         return QVariant(static_cast<qulonglong>(out->size()));
       },
-      [this, out, dir, method, calibrated](const JobResult& r) {
+      [this, out, dir, method, calibrated, unreadable](const JobResult& r) {
         m_detectJob = 0;
         if (!m_drive || m_drive->dir() != dir) return;  // another drive was opened meanwhile
         if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
         if (r.outcome != JobResult::Outcome::Finished) return;
+        m_skippedNote = skippedFramesNote(*unreadable);
         m_detectionCalibration.reset();
         m_detectedBase.reset();
         if (calibrated) {
@@ -634,9 +641,21 @@ int MainWindow::detectMovement(const std::string& method) {
         }
         setDetectedMovement(*out);
         statusBar()->showMessage(
-            tr("Movement detected on %1 frames (%2).").arg(out->size()).arg(QString::fromStdString(method)), 5000);
+            tr("Movement detected on %1 frames (%2).").arg(out->size()).arg(QString::fromStdString(method)) + m_skippedNote,
+            m_skippedNote.isEmpty() ? 5000 : 15000);
       });
   return m_detectJob;
+}
+
+QString MainWindow::skippedFramesNote(const UnreadableFrames& unreadable) {
+  const std::vector<SkippedFrame> skipped = unreadable.skipped();
+  if (skipped.empty()) return {};
+  constexpr std::size_t kListed = 10;
+  QStringList frames;
+  for (std::size_t i = 0; i < skipped.size() && i < kListed; ++i) frames << QString::number(skipped[i].frame);
+  if (skipped.size() > kListed) frames << QStringLiteral("…");
+  if (skipped.size() == 1) return tr(" — skipped 1 unreadable frame: %1").arg(frames.join(", "));
+  return tr(" — skipped %1 unreadable frames: %2").arg(skipped.size()).arg(frames.join(", "));
 }
 
 void MainWindow::recalibrateDetection() {
@@ -671,8 +690,9 @@ void MainWindow::recalibrateDetection() {
                                      .arg(QString::fromStdString(m_detectMethod))
                                      .arg(c.rotationGain(), 0, 'f', 3)
                                      .arg(c.parallaxGain(), 0, 'f', 3)
-                                     .arg(c.dots()),
-                                 5000);
+                                     .arg(c.dots()) +
+                                     m_skippedNote,
+                                 m_skippedNote.isEmpty() ? 5000 : 15000);
       });
 }
 

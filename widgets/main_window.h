@@ -13,6 +13,7 @@
 #include "drive/drive.h"
 #include "drive/drive_lock.h"
 #include "drive/frame_cache.h"
+#include "drive/unreadable_frames.h"
 #include "movement/annotation_schedule.h"
 #include "movement/movement_calibration.h"
 #include "movement/movement_classifier.h"
@@ -210,6 +211,9 @@ class MainWindow : public QMainWindow {
   int m_recalibrateJob = 0;
   int m_recalibrations = 0;
   void recalibrateDetection();
+  /// " — skipped 2 unreadable frames: 12, 40" for the status bar; empty if none was skipped.
+  static QString skippedFramesNote(const UnreadableFrames& unreadable);
+  QString m_skippedNote;  // the last detection's skipped frames, shown with each refit
   void requestSuggestion();
   void applySuggestion(int frame, const MovementSuggestion& s);
 };

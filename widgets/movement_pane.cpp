@@ -70,13 +70,17 @@ void MovementPane::setStore(std::optional<AnnotationStore> store, QSize frameSiz
   emit dotsChanged();
 }
 
-void MovementPane::setFrames(int frame, const QImage& previous, const QImage& current) {
+void MovementPane::setFrames(int frame, const QImage& previous, const QImage& current, const QString& previousError,
+                             const QString& currentError) {
   m_frame = frame;
+  m_previousError = previous.isNull() ? previousError : QString();
+  m_currentError = current.isNull() ? currentError : QString();
   m_previous->setImage(previous);
   m_current->setImage(current);
-  m_previous->setCaption(previous.isNull() ? tr("t − %1: not in the drive").arg(m_lag)
-                                           : tr("t − %1 = frame %2").arg(m_lag).arg(frame - m_lag));
-  m_current->setCaption(tr("t = frame %1").arg(frame));
+  m_previous->setCaption(!m_previousError.isEmpty() ? tr("t − %1 = frame %2: cannot be read").arg(m_lag).arg(frame - m_lag)
+                         : previous.isNull()        ? tr("t − %1: not in the drive").arg(m_lag)
+                                                    : tr("t − %1 = frame %2").arg(m_lag).arg(frame - m_lag));
+  m_current->setCaption(m_currentError.isEmpty() ? tr("t = frame %1").arg(frame) : tr("t = frame %1: cannot be read").arg(frame));
   refresh();
 }
 
@@ -183,6 +187,14 @@ void MovementPane::refresh() {
   auto it = m_suggestions.find(m_frame);
   m_current->setSuggestion(it == m_suggestions.end() ? std::nullopt : std::optional<MovementSuggestion>(it->second));
   QString text;
+  if (!m_currentError.isEmpty() || !m_previousError.isEmpty()) {
+    // A blank view says why: the frame is listed but cannot be decoded.
+    const bool current = !m_currentError.isEmpty();
+    m_info->setText(tr("Frame %1 cannot be read (%2); no dot can be placed here.")
+                        .arg(current ? m_frame : m_frame - m_lag)
+                        .arg(current ? m_currentError : m_previousError));
+    return;
+  }
   if (!m_store) {
     text = tr("Open a drive to annotate movement.");
   } else if (d && m_frameSize.width() > 0) {

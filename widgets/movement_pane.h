@@ -29,7 +29,10 @@ class MovementPane : public QWidget {
   /// Loads the drive's dots. @throws InputError if movement.csv is malformed.
   void setStore(std::optional<AnnotationStore> store, QSize frameSize, int lag);
   /// Shows frame t and frame t−lag (a null image when t−lag is not in the drive).
-  void setFrames(int frame, const QImage& previous, const QImage& current);
+  /// A non-empty error says why a listed frame is blank (it cannot be decoded);
+  /// the pane names it instead of showing an empty view.
+  void setFrames(int frame, const QImage& previous, const QImage& current, const QString& previousError = {},
+                 const QString& currentError = {});
   void setClassifier(const MovementClassifier& c);
 
   int frame() const { return m_frame; }
@@ -80,6 +83,7 @@ class MovementPane : public QWidget {
   QSize m_frameSize;
   int m_lag = 10;
   int m_frame = 0;
+  QString m_previousError, m_currentError;  // why frame t − lag / t is blank (unreadable)
   std::map<int, MovementSuggestion> m_suggestions;
   MovementFrameView* m_previous;
   MovementFrameView* m_current;

@@ -5,7 +5,9 @@
 #include <QAction>
 #include <QFileInfo>
 #include <QLabel>
+#include <QStatusBar>
 #include <QTabWidget>
+#include <QUndoStack>
 
 #include "crayon_pane.h"
 #include "drive/annotation_store.h"
@@ -17,7 +19,10 @@
 #include "../core/movement/movement_test_images.h"
 #include "main_window.h"
 #include "movement/calibrated_drive_movement.h"
+#include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
+#include "movement_frame_view.h"
+#include "frame_loader.h"
 #include "movement_pane.h"
 #include "suggestion_loader.h"
 #include "test_support.h"
@@ -354,4 +359,56 @@ TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDot
   w.jobs()->waitForAll();
   EXPECT_EQ(w.recalibrations(), refits);
   EXPECT_EQ(w.detectedMovement().at(klt[5].frame).shiftX, klt[5].shiftX);
+}
+
+namespace {
+
+/// Replaces frame `frame` of an image drive with bytes no decoder reads.
+void corruptFrame(const std::filesystem::path& drive, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06d.png", frame);
+  digihead::test::writeText(drive / "frames" / name, "not a png");
+}
+
+/// Every label of `w`'s text joined (what the pane says, wherever it says it).
+QString labelsOf(const QWidget* w) {
+  QStringList texts;
+  for (const QLabel* l : w->findChildren<QLabel*>()) texts << l->text();
+  return texts.join('\n');
+}
+
+}  // namespace
+
+TEST(WorkbenchGuidance, AnUnreadableFrameIsNamedOnTheMovementPaneAndTheDetectionSkipsIt) {
+  Fixture f;
+  writePanDrive(f.drive, 24);
+  corruptFrame(f.drive, 12);
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  // Frame 11 prefetches 12, which fails before it is shown: stepping onto it must still say why it is blank.
+  w.showFrame(11);
+  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.frameLoader()->error(12).isEmpty(); }, 5000));
+  w.showFrame(12);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_TRUE(labelsOf(w.movementPane()).contains("Frame 12 cannot be read")) << labelsOf(w.movementPane()).toStdString();
+  // Its partner t + lag shows the same on the left.
+  w.showFrame(14);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_TRUE(labelsOf(w.movementPane()).contains("Frame 12 cannot be read")) << labelsOf(w.movementPane()).toStdString();
+  w.showFrame(16);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_FALSE(labelsOf(w.movementPane()).contains("cannot be read"));
+
+  // Ctrl+D detects the rest of the drive and reports what it skipped.
+  w.jobs()->waitForAll();
+  ASSERT_GT(w.detectMovement("klt"), 0);
+  w.jobs()->waitForAll();
+  EXPECT_TRUE(w.lastError().isEmpty()) << w.lastError().toStdString();
+  ASSERT_EQ(w.detectedMovement().size(), 24u);
+  EXPECT_TRUE(w.detectedMovement().at(10).valid());
+  EXPECT_FALSE(w.detectedMovement().at(12).valid());
+  const QString status = w.statusBar()->currentMessage();
+  EXPECT_TRUE(status.contains("skipped 1 unreadable frame: 12")) << status.toStdString();
 }
