@@ -284,6 +284,7 @@ void MainWindow::wireActions() {
     if (m_detectedBase) m_recalibrateTimer->start();
   });
   connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
+  connect(m_movement, &MovementPane::dotRefused, this, [this](const QString& why) { statusBar()->showMessage(why, 5000); });
   connect(m_movement, &MovementPane::showSuggestionChanged, this, [this] { requestSuggestion(); });
 
   CrayonCanvas* canvas = m_crayon->canvas();
@@ -707,10 +708,17 @@ std::vector<int> MainWindow::framesDue(bool regions) const {
   if (regions) {
     const std::vector<int> masks = AnnotationStore(m_drive->annotationsDir()).maskFrames();
     done.insert(masks.begin(), masks.end());
-  } else {
-    for (const auto& [f, d] : m_movement->dots().dots()) done.insert(f);
+    return AnnotationSchedule::remaining(due, done);
   }
-  return AnnotationSchedule::remaining(due, done);
+  // A dot needs frame t − lag: where it is not in the drive (the first lag
+  // frames, a gap) no dot can be placed, so none is due.
+  const FrameSource& src = m_cache->source();
+  const int lag = m_drive->movementLag();
+  std::vector<int> placeable;
+  for (int f : due)
+    if (f - lag >= src.firstFrame() && src.has(f - lag)) placeable.push_back(f);
+  for (const auto& [f, d] : m_movement->dots().dots()) done.insert(f);
+  return AnnotationSchedule::remaining(placeable, done);
 }
 
 bool MainWindow::goToNextDue() {

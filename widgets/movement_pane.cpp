@@ -129,8 +129,12 @@ bool MovementPane::showBands() const { return m_bandsBox->isChecked(); }
 
 bool MovementPane::showSuggestion() const { return m_suggestionBox->isChecked(); }
 
-void MovementPane::placeDot(QPointF dot) {
-  if (!m_store || m_current->image().isNull()) return;
+bool MovementPane::placeDot(QPointF dot) {
+  if (!m_store || m_current->image().isNull()) return false;
+  if (m_previous->image().isNull()) {
+    emit dotRefused(tr("No dot on frame %1: frame t − %2 is not in the drive.").arg(m_frame).arg(m_lag));
+    return false;
+  }
   MovementDot d;
   d.frame = m_frame;
   d.x = roundCentipixel(dot.x());
@@ -143,6 +147,7 @@ void MovementPane::placeDot(QPointF dot) {
   d.extras.resize(m_dots.extraColumns().size(), 0.0);
   m_undo->push(new MovementDotCommand([this](int f, const std::optional<MovementDot>& v) { apply(f, v); }, m_frame,
                                       before, d, before ? tr("Move dot") : tr("Place dot")));
+  return true;
 }
 
 bool MovementPane::deleteDot() {
@@ -158,8 +163,9 @@ bool MovementPane::acceptSuggestion() {
   const MovementEstimate& e = m_suggestions.at(m_frame).estimate;
   const cv::Point2d c = imageCentre(cv::Size(m_frameSize.width(), m_frameSize.height()));
   const double sy = e.shiftY == e.shiftY ? e.shiftY : 0.0;
-  placeDot(QPointF(std::clamp(c.x + e.shiftX, 0.0, m_frameSize.width() - 1.0),
-                   std::clamp(c.y + sy, 0.0, m_frameSize.height() - 1.0)));
+  if (!placeDot(QPointF(std::clamp(c.x + e.shiftX, 0.0, m_frameSize.width() - 1.0),
+                        std::clamp(c.y + sy, 0.0, m_frameSize.height() - 1.0))))
+    return false;
   emit advanceRequested();
   return true;
 }
@@ -205,6 +211,8 @@ void MovementPane::refresh() {
                .arg(d->y, 0, 'f', 1)
                .arg(shift >= 0 ? "+" + QString::number(shift, 'f', 1) : QString::number(shift, 'f', 1))
                .arg(QString::fromStdString(m_classifier.name(cls)));
+  } else if (m_previous->image().isNull() && !m_current->image().isNull()) {
+    text = tr("No dot here: frame t − %1 is not in the drive.").arg(m_lag);
   } else {
     text = tr("Click frame t where the centre of frame t − %1 is now seen.").arg(m_lag);
   }

@@ -56,7 +56,10 @@ class MovementPane : public QWidget {
   bool showSuggestion() const;
 
   /// Places the dot of the current frame (image coordinates), as a click does.
-  void placeDot(QPointF dot);
+  /// Refused (false, dotRefused()) where frame t − lag is not shown: not in
+  /// the drive (t < first frame + lag, a gap) or unreadable, so there is no
+  /// centre to find.
+  bool placeDot(QPointF dot);
   /// Removes the current frame's dot; false if it had none.
   bool deleteDot();
   /// Takes the suggestion as the dot and asks to move on; false if there is none.
@@ -71,6 +74,8 @@ class MovementPane : public QWidget {
   void advanceRequested();
   /// Saving failed; the message names the file.
   void saveFailed(const QString& message);
+  /// A dot was not placed; the message says why.
+  void dotRefused(const QString& message);
 
  private:
   void apply(int frame, const std::optional<MovementDot>& dot);

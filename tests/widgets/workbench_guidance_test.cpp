@@ -412,3 +412,30 @@ TEST(WorkbenchGuidance, AnUnreadableFrameIsNamedOnTheMovementPaneAndTheDetection
   const QString status = w.statusBar()->currentMessage();
   EXPECT_TRUE(status.contains("skipped 1 unreadable frame: 12")) << status.toStdString();
 }
+
+TEST(WorkbenchGuidance, AFrameWithoutItsPartnerTMinusLagIsNotDueAndRefusesADot) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 250, cv::Size(kW, kH));  // lag 10
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(w.framesDue(false), (std::vector<int>{100, 200}));  // frame 0 has no frame −10
+  EXPECT_EQ(w.framesDue(true), (std::vector<int>{0, 100, 200}));  // a mask needs no partner
+  EXPECT_EQ(w.currentFrame(), 0);
+  QTest::keyClick(&w, Qt::Key_N);
+  EXPECT_EQ(w.currentFrame(), 100);
+  w.showFrame(3);
+  ASSERT_TRUE(w.waitForFrame());
+  MovementFrameView* view = w.movementPane()->currentView();
+  QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
+  EXPECT_EQ(w.movementPane()->dots().size(), 0u);
+  EXPECT_EQ(AnnotationStore(f.drive / "annotations").readMovement().size(), 0u);
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("frame t − 10 is not in the drive"))
+      << w.statusBar()->currentMessage().toStdString();
+  // From frame 10 on, the partner exists and the dot is taken.
+  w.showFrame(10);
+  ASSERT_TRUE(w.waitForFrame());
+  QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
+  EXPECT_EQ(w.movementPane()->dots().size(), 1u);
+}
