@@ -355,12 +355,6 @@ void MainWindow::chooseDrive() {
 }
 
 bool MainWindow::openDrive(const QString& dir, bool quiet) {
-  if (!m_crayon->saveIfModified() && !quiet) {
-    if (QMessageBox::question(this, tr("Region mask not saved"),
-                              tr("The current region mask could not be saved. Open another drive anyway?")) !=
-        QMessageBox::Yes)
-      return false;
-  }
   std::optional<Drive> drive;
   std::unique_ptr<FrameCache> cache;
   try {
@@ -398,6 +392,14 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
     } catch (const std::exception& e) {  // a read-only folder: open it unlocked
       statusBar()->showMessage(tr("Opened without a lock: %1").arg(QString::fromLocal8Bit(e.what())), 10000);
     }
+  }
+  // Unsaved painting is asked about as on closing (Save / Discard / Cancel),
+  // once the new drive is known to open. Quiet with no prompt set (the
+  // command line, grabs): saved without asking.
+  if (!quiet || m_unsavedPrompt) {
+    if (!resolveUnsaved()) return false;
+  } else {
+    m_crayon->saveIfModified();
   }
   const cv::Size size = cache->source().frameSize();
   const QSize qsize(size.width, size.height);

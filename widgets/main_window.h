@@ -61,7 +61,9 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   /// Opens a drive; on failure shows an error dialog (unless `quiet`) and returns false,
-  /// leaving the previous drive open.
+  /// leaving the previous drive open. Unsaved region painting is asked about
+  /// as on closing (the unsaved prompt; Cancel keeps the drive open and
+  /// returns false); quiet without a prompt set saves it.
   bool openDrive(const QString& dir, bool quiet = false);
   int currentFrame() const { return m_frame; }
   /// Makes `frame` current. Frames are decoded off the GUI thread: the panes

@@ -269,3 +269,50 @@ TEST(CrayonPane, TheToolBarStaysPutWhileTheMaskStatusChangesAndFitsAt1024px) {
   settleLayouts();
   EXPECT_EQ(toolPositions(w), noMask);  // "mask saved"
 }
+
+TEST(CrayonPane, OpeningAnotherDriveAsksAboutUnsavedChangesAsClosingDoes) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "a", 0, 5, cv::Size(64, 48));
+  digihead::test::writeImageDrive(tmp / "b", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  w.show();
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.showPane(MainWindow::kRegionsPane);
+  auto paint = [&] {
+    w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
+    w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
+  };
+  paint();
+  QMessageBox::StandardButton answer = QMessageBox::Cancel;
+  int asked = 0;
+  w.setUnsavedPrompt([&](const QString&) {
+    ++asked;
+    return answer;
+  });
+  const AnnotationStore a(tmp / "a" / "annotations");
+  // Cancel: the drive and its painting stay.
+  EXPECT_FALSE(w.openDrive(qpath(tmp / "b"), true));
+  EXPECT_EQ(asked, 1);
+  EXPECT_EQ(w.drive()->name(), "a");
+  EXPECT_TRUE(w.crayonPane()->hasUnsavedChanges());
+  EXPECT_TRUE(a.maskFrames().empty());
+  // Discard: nothing is written.
+  answer = QMessageBox::Discard;
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  EXPECT_EQ(asked, 2);
+  EXPECT_EQ(w.drive()->name(), "b");
+  EXPECT_TRUE(a.maskFrames().empty());
+  // Save: written before the other drive opens.
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  paint();
+  answer = QMessageBox::Save;
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  EXPECT_EQ(asked, 3);
+  EXPECT_EQ(a.maskFrames(), std::vector<int>{0});
+  // Nothing unsaved: nothing asked.
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  EXPECT_EQ(asked, 3);
+}
