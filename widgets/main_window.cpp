@@ -411,6 +411,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
     reportError(QString::fromLocal8Bit(e.what()));
   }
   m_crayon->setStore(store, AnnotationStore(drive->annotationsDir() / "recovery"), qsize);
+  resetCrayonModes();
   m_lastError.clear();
   m_drive = std::move(drive);
   m_cache = std::move(cache);
@@ -470,6 +471,18 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
     }
   }
   return true;
+}
+
+void MainWindow::resetCrayonModes() {
+  // A mode left on from the last drive would surprise the first stroke on this
+  // one (erasing instead of painting, a hidden overlay, a classifier trained on
+  // another drive). Brush size and opacity are preferences and stay (settings).
+  // setChecked, not trigger(): the crayon actions are disabled off the Regions tab.
+  m_actions->toolSafe->setChecked(true);
+  m_crayon->canvas()->setLabel(kSafe);
+  m_actions->fillClosedStrokes->setChecked(false);
+  m_actions->hideOverlay->setChecked(false);
+  m_actions->classifierAssist->setChecked(false);
 }
 
 void MainWindow::loadAccelerometer() {

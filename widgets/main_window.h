@@ -160,6 +160,8 @@ class MainWindow : public QMainWindow {
   void updateMarkers();
   void updateStatus();
   void loadAccelerometer();
+  /// The crayon's modes back to their defaults (safe label; fill, hidden overlay and Assist off).
+  void resetCrayonModes();
   void refreshFrames();
   void updateSidePanes();
   void updateGuidance();

@@ -316,3 +316,40 @@ TEST(CrayonPane, OpeningAnotherDriveAsksAboutUnsavedChangesAsClosingDoes) {
   ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
   EXPECT_EQ(asked, 3);
 }
+
+TEST(CrayonPane, ANewDriveStartsWithTheDefaultToolsAndKeepsBrushAndOpacity) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "a", 0, 5, cv::Size(64, 48));
+  digihead::test::writeImageDrive(tmp / "b", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.showPane(MainWindow::kRegionsPane);
+  CrayonCanvas* c = w.crayonPane()->canvas();
+  QTest::keyClick(&w, Qt::Key_E);
+  QTest::keyClick(&w, Qt::Key_F);
+  QTest::keyClick(&w, Qt::Key_H);
+  QTest::keyClick(&w, Qt::Key_I);
+  c->setBrushSize(30);
+  w.crayonPane()->setOverlayOpacity(0.3);
+  ASSERT_EQ(c->label(), kUnannotated);
+  ASSERT_TRUE(w.appearanceAssistant()->isEnabled());
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  // Modes reset: a new drive never opens erasing, filling, hidden or assisted.
+  EXPECT_EQ(c->label(), kSafe);
+  EXPECT_TRUE(w.actions()->toolSafe->isChecked());
+  EXPECT_FALSE(w.actions()->toolEraser->isChecked());
+  EXPECT_FALSE(c->fillClosedStrokes());
+  EXPECT_FALSE(w.actions()->fillClosedStrokes->isChecked());
+  EXPECT_TRUE(c->overlayVisible());
+  EXPECT_FALSE(w.actions()->hideOverlay->isChecked());
+  EXPECT_FALSE(w.appearanceAssistant()->isEnabled());
+  EXPECT_FALSE(w.actions()->classifierAssist->isChecked());
+  // Brush size and opacity are the user's preferences: kept (and saved in the settings).
+  EXPECT_EQ(c->brushSize(), 30);
+  EXPECT_EQ(w.crayonPane()->opacitySlider()->value(), 30);
+  EXPECT_EQ(settings.brushSize(), 30);
+}
