@@ -241,7 +241,12 @@ void MainWindow::wireActions() {
     if (!goToNextDue()) statusBar()->showMessage(tr("No frame due: the sampling schedule is complete."), 5000);
   });
   connect(a->carryMask, &QAction::triggered, this, [this] {
-    if (!m_crayon->carryPreviousMask([this](int from, int to) { return shiftBetween(from, to); }))
+    // Without a detection there is no movement to shift by: carrying would be
+    // a plain copy that looks like a carry.
+    if (m_detected.empty())
+      statusBar()->showMessage(
+          tr("No detected movement to carry the mask by: detect movement (Ctrl+D) first, or copy it unshifted (P)."), 5000);
+    else if (!m_crayon->carryPreviousMask([this](int from, int to) { return shiftBetween(from, to); }))
       statusBar()->showMessage(tr("No earlier region mask to carry."), 5000);
   });
   connect(a->startFromGrid, &QAction::triggered, this, [this] {
@@ -297,7 +302,10 @@ void MainWindow::wireActions() {
           [canvas] { canvas->setBrushSize(canvas->brushSize() - std::max(1, canvas->brushSize() / 8)); });
   connect(a->brushLarger, &QAction::triggered, this,
           [canvas] { canvas->setBrushSize(canvas->brushSize() + std::max(1, canvas->brushSize() / 8)); });
-  connect(a->copyPreviousMask, &QAction::triggered, m_crayon, &CrayonPane::copyPreviousMask);
+  connect(a->copyPreviousMask, &QAction::triggered, this, [this] {
+    if (m_crayon->previousMaskFrame() < 0) statusBar()->showMessage(tr("No earlier region mask to copy."), 5000);
+    else m_crayon->copyPreviousMask();
+  });
   connect(m_crayon, &CrayonPane::masksChanged, this, [this] {
     updateMarkers();
     updateGuidance();

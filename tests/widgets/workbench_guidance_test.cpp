@@ -439,3 +439,27 @@ TEST(WorkbenchGuidance, AFrameWithoutItsPartnerTMinusLagIsNotDueAndRefusesADot) 
   QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
   EXPECT_EQ(w.movementPane()->dots().size(), 1u);
 }
+
+TEST(WorkbenchGuidance, CopyWithoutAnEarlierMaskAndCarryWithoutADetectionSayWhy) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(8);
+  ASSERT_TRUE(w.waitForFrame());
+  w.statusBar()->clearMessage();
+  QTest::keyClick(&w, Qt::Key_P);
+  EXPECT_EQ(w.statusBar()->currentMessage(), "No earlier region mask to copy.");
+  EXPECT_EQ(w.crayonPane()->undoStack()->count(), 0);
+  // With an earlier mask but no detection, C has no movement to shift it by.
+  AnnotationStore(f.drive / "annotations").writeMask(5, cv::Mat::ones(kH, kW, CV_8UC1));
+  w.statusBar()->clearMessage();
+  QTest::keyClick(&w, Qt::Key_C);
+  EXPECT_EQ(w.statusBar()->currentMessage(),
+            "No detected movement to carry the mask by: detect movement (Ctrl+D) first, or copy it unshifted (P).");
+  EXPECT_EQ(w.crayonPane()->undoStack()->count(), 0);
+  QTest::keyClick(&w, Qt::Key_P);
+  EXPECT_EQ(w.crayonPane()->undoStack()->count(), 1);
+}
