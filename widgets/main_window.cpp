@@ -4,7 +4,9 @@
 #include <QCloseEvent>
 #include <QCoreApplication>
 #include <QDir>
+#include <QDialog>
 #include <QDockWidget>
+#include <QHeaderView>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QEventLoop>
@@ -16,6 +18,7 @@
 #include <QMimeData>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTableWidget>
 #include <QThread>
 #include <QToolBar>
 #include <QUndoGroup>
@@ -23,6 +26,7 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <filesystem>
+#include <opencv2/core/version.hpp>
 
 #include "accel_pane.h"
 #include "appearance_assistant.h"
@@ -197,6 +201,11 @@ void MainWindow::createMenus() {
   crayon->addAction(a->classifierAssist);
   crayon->addAction(a->acceptPrediction);
 
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(a->shortcutSheet);
+  help->addSeparator();
+  help->addAction(a->about);
+
   QToolBar* tools = m_crayon->toolBar();
   for (QAction* x : {a->toolSafe, a->toolUnsafe, a->toolEraser, a->fillClosedStrokes, a->hideOverlay, a->copyPreviousMask,
                      a->carryMask, a->startFromGrid, a->classifierAssist, a->acceptPrediction})
@@ -237,6 +246,14 @@ void MainWindow::wireActions() {
   connect(a->showEvaluatePane, &QAction::triggered, this, [this] { showPane(kEvaluatePane); });
   connect(a->detectMovement, &QAction::triggered, this, [this] { detectMovement(); });
   connect(a->cancelJobs, &QAction::triggered, m_jobs, &JobRunner::cancelAll);
+  connect(a->shortcutSheet, &QAction::triggered, this, &MainWindow::showShortcutSheet);
+  connect(a->about, &QAction::triggered, this, [this] {
+    QMessageBox::about(this, tr("About DigiHead Workbench"),
+                       tr("<b>DigiHead Workbench</b><p>Annotates driving video with safe and unsafe regions by "
+                          "demonstration: movement dots, crayon regions, Probability Grids and their evaluation, "
+                          "after the DigiHead thesis.</p><p>Qt %1 · OpenCV %2</p>")
+                           .arg(QString::fromLatin1(qVersion()), QStringLiteral(CV_VERSION)));
+  });
   connect(a->nextDue, &QAction::triggered, this, [this] {
     if (!goToNextDue()) statusBar()->showMessage(tr("No frame due: the sampling schedule is complete."), 5000);
   });
@@ -342,6 +359,50 @@ void MainWindow::showPane(int index) {
   updateGuidance();
   requestSuggestion();
   if (regions && m_cache && m_assistant->isEnabled()) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
+}
+
+void MainWindow::showShortcutSheet() {
+  if (!m_shortcutSheet) {
+    m_shortcutSheet = new QDialog(this);
+    m_shortcutSheet->setObjectName("shortcutSheet");
+    m_shortcutSheet->setWindowTitle(tr("Keyboard Shortcuts"));
+    auto* table = new QTableWidget(0, 3, m_shortcutSheet);
+    table->setObjectName("shortcutTable");
+    table->setHorizontalHeaderLabels({tr("Keys"), tr("Action"), tr("Where")});
+    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    table->setSelectionMode(QAbstractItemView::NoSelection);
+    table->verticalHeader()->hide();
+    table->horizontalHeader()->setStretchLastSection(true);
+    auto* layout = new QVBoxLayout(m_shortcutSheet);
+    layout->addWidget(table);
+    layout->addWidget(new QLabel(tr("Mouse: wheel zooms about the cursor, middle-drag or Alt+drag pans, "
+                                    "Ctrl+wheel changes the brush size."),
+                                 m_shortcutSheet));
+    m_shortcutSheet->resize(620, 640);
+  }
+  // Generated from the window's actions, so the sheet lists exactly the keys
+  // that work, including any changed since the last time it was shown.
+  const QList<QAction*> movement = m_actions->movementActions();
+  const QList<QAction*> crayon = m_actions->crayonActions();
+  auto* table = m_shortcutSheet->findChild<QTableWidget*>("shortcutTable");
+  table->setRowCount(0);
+  for (QAction* x : findChildren<QAction*>()) {
+    if (x->shortcuts().isEmpty()) continue;
+    QStringList keys;
+    for (const QKeySequence& k : x->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+    const QString where = movement.contains(x) ? tr("Movement tab") : crayon.contains(x) ? tr("Regions tab") : tr("Everywhere");
+    const int row = table->rowCount();
+    table->insertRow(row);
+    table->setItem(row, 0, new QTableWidgetItem(keys.join(", ")));
+    auto* name = new QTableWidgetItem(QString(x->text()).remove('&'));
+    name->setToolTip(x->statusTip());
+    table->setItem(row, 1, name);
+    table->setItem(row, 2, new QTableWidgetItem(where));
+  }
+  table->resizeColumnsToContents();
+  m_shortcutSheet->show();
+  m_shortcutSheet->raise();
+  m_shortcutSheet->activateWindow();
 }
 
 void MainWindow::rebuildRecentMenu() {

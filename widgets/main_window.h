@@ -21,6 +21,7 @@
 
 class QLabel;
 class QTabWidget;
+class QDialog;
 class QDockWidget;
 class QUndoGroup;
 class QMenu;
@@ -151,6 +152,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void createMenus();
+  /// The Keyboard Shortcuts sheet (F1), filled from the window's actions each time it is shown.
+  void showShortcutSheet();
   void wireActions();
   void chooseDrive();
   void rebuildRecentMenu();
@@ -188,6 +191,7 @@ class MainWindow : public QMainWindow {
   EvaluatePane* m_evaluate = nullptr;
   QLabel* m_dueLabel = nullptr;
   RecordDialog* m_record = nullptr;
+  QDialog* m_shortcutSheet = nullptr;
   std::map<int, MovementEstimate> m_detected;
   AnnotationSchedule m_schedule;
   int m_detectJob = 0;

@@ -98,6 +98,11 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   detectMovement = make("actionDetectMovement", tr("&Detect Movement"), Qt::CTRL | Qt::Key_D);
   detectMovement->setStatusTip(tr("Run the movement detector over the whole drive (background job)"));
   cancelJobs = make("actionCancelJobs", tr("&Cancel Jobs"), Qt::Key_Escape, ":/icons/cancel.svg");
+
+  shortcutSheet = make("actionShortcutSheet", tr("&Keyboard Shortcuts"), QKeySequence::HelpContents);
+  shortcutSheet->setStatusTip(tr("Every key of the workbench, read from its actions"));
+  about = make("actionAbout", tr("&About DigiHead Workbench"), {});
+  about->setMenuRole(QAction::AboutRole);
 }
 
 QList<QAction*> WorkbenchActions::all() const { return m_all; }

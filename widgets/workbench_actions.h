@@ -62,6 +62,9 @@ class WorkbenchActions : public QObject {
   QAction* nextDue;
   QAction* detectMovement;
   QAction* cancelJobs;
+  // Help
+  QAction* shortcutSheet;  ///< every shortcut, generated from the actions themselves
+  QAction* about;
 
   QList<QAction*> all() const;
   QList<QAction*> movementActions() const;

@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <QAction>
+#include <QDialog>
 #include <QDropEvent>
 #include <QElapsedTimer>
 #include <QMenu>
+#include <QMenuBar>
 #include <QMimeData>
 #include <QTabWidget>
+#include <QTableWidget>
 #include <QUrl>
 
 #include "crayon_pane.h"
@@ -254,4 +257,39 @@ TEST(MainWindow, ADriveOpenInAnotherWorkbenchIsRefusedUntilItCloses) {
   EXPECT_FALSE(std::filesystem::exists(f.drive / "drive.lock"));  // released with the window
   MainWindow third(&f.settings);
   EXPECT_TRUE(third.openDrive(qpath(f.drive), true));
+}
+
+TEST(MainWindow, HelpMenuShowsEveryShortcutOfTheRealActionsAndAbout) {
+  WindowFixture f;
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  QMenu* help = nullptr;
+  for (QAction* m : w.menuBar()->actions())
+    if (m->menu() && QString(m->text()).remove('&') == "Help") help = m->menu();
+  ASSERT_NE(help, nullptr);
+  QStringList items;
+  for (QAction* a : help->actions()) items << QString(a->text()).remove('&');
+  EXPECT_TRUE(items.contains("Keyboard Shortcuts")) << items.join(", ").toStdString();
+  EXPECT_TRUE(items.contains("About DigiHead Workbench")) << items.join(", ").toStdString();
+
+  QTest::keyClick(&w, Qt::Key_F1);
+  auto* sheet = w.findChild<QDialog*>("shortcutSheet");
+  ASSERT_NE(sheet, nullptr);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return sheet->isVisible(); }, 2000));
+  auto* table = sheet->findChild<QTableWidget*>("shortcutTable");
+  ASSERT_NE(table, nullptr);
+  std::map<QString, QString> keysOf;  // action → its keys, as the sheet lists them
+  for (int r = 0; r < table->rowCount(); ++r) keysOf[table->item(r, 1)->text()] = table->item(r, 0)->text();
+  int withKeys = 0;
+  for (QAction* a : w.findChildren<QAction*>()) {
+    if (a->shortcuts().isEmpty()) continue;
+    ++withKeys;
+    QStringList keys;
+    for (const QKeySequence& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+    const QString name = QString(a->text()).remove('&');
+    ASSERT_TRUE(keysOf.count(name)) << name.toStdString();
+    EXPECT_EQ(keysOf[name], keys.join(", ")) << name.toStdString();
+  }
+  EXPECT_EQ(table->rowCount(), withKeys);
+  EXPECT_EQ(keysOf["Keyboard Shortcuts"], QKeySequence(QKeySequence::HelpContents).toString(QKeySequence::NativeText));
 }
