@@ -64,11 +64,8 @@ QString percent(const SweepStat& s) {
   return t;
 }
 
-/// Colour scale of the tables: red (the table's lowest) → yellow → green (highest).
-QColor scaleColor(double v, double lo, double hi) {
-  const double t = hi > lo ? std::clamp((v - lo) / (hi - lo), 0.0, 1.0) : 1.0;
-  return QColor::fromHsvF(static_cast<float>(t / 3.0), 0.55f, 1.0f);
-}
+/// "1 frame" / "2 frames" (tr's %n plural needs a translator loaded; there is none).
+QString counted(qsizetype n, const QString& one, const QString& many) { return (n == 1 ? one : many).arg(n); }
 
 QComboBox* sourceBox(const QStringList& items, const QString& current, const QString& name) {
   auto* b = new QComboBox;
@@ -79,6 +76,17 @@ QComboBox* sourceBox(const QStringList& items, const QString& current, const QSt
 }
 
 }  // namespace
+
+QColor EvaluatePane::scoreColor(double v) {
+  // Fixed anchors, not the table's own lowest and highest: scaled to its
+  // range, a table of 99.2–99.9 % painted 99.61 % red. Half the cells right
+  // (a coin) is red, 80 % yellow, 95 % and above green, linear in between,
+  // so a colour means the same in every table, drive and sweep.
+  constexpr double kRed = 0.5, kYellow = 0.8, kGreen = 0.95;
+  const double t = v <= kYellow ? 0.5 * std::clamp((v - kRed) / (kYellow - kRed), 0.0, 1.0)
+                                : 0.5 + 0.5 * std::clamp((v - kYellow) / (kGreen - kYellow), 0.0, 1.0);
+  return QColor::fromHsvF(static_cast<float>(t / 3.0), 0.55f, 1.0f);  // hue 0 (red) … 1/3 (green)
+}
 
 const std::vector<double>& EvaluatePane::tableThresholds() {
   static const std::vector<double> v{0.5, 0.6, 0.7, 0.8, 0.9, 0.98};
@@ -257,7 +265,12 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
     x->setTitleText(xTitle);
     x->setLabelFormat("%.2f");
     auto* y = new QValueAxis;
-    y->setRange(0, 100);
+    // Padded beyond 0–100 so a line at 100 % (or 0 %) is drawn inside the
+    // plot, not on its border; the ticks stay at 0, 20, … 100.
+    y->setRange(-4, 104);
+    y->setTickType(QValueAxis::TicksDynamic);
+    y->setTickAnchor(0);
+    y->setTickInterval(20);
     y->setTitleText(QObject::tr("%"));
     y->setLabelFormat("%.0f");
     chart->addAxis(x, Qt::AlignBottom);
@@ -482,12 +495,13 @@ int EvaluatePane::load() {
         m_options = options;
         m_data = *out;
         m_points = std::make_unique<SweepPointEvaluator>(*m_data, m_options);
-        m_dataInfo->setText(tr("%1 training frames, %2 test frames%3 — cell %4 px, %5 draws per point.")
-                                .arg(m_data->trainFrames().size())
-                                .arg(m_data->testFrames().size())
-                                .arg(m_data->overlap() ? tr(" (the same frames: the thesis protocol)") : QString())
-                                .arg(m_options.cell)
-                                .arg(m_options.repeats));
+        m_dataInfo->setText(
+            tr("%1, %2%3 — cell %4 px, %5 per point.")
+                .arg(counted(m_data->trainFrames().size(), tr("%1 training frame"), tr("%1 training frames")),
+                     counted(m_data->testFrames().size(), tr("%1 test frame"), tr("%1 test frames")),
+                     m_data->overlap() ? tr(" (the same frames: the thesis protocol)") : QString())
+                .arg(m_options.cell)
+                .arg(counted(m_options.repeats, tr("%1 draw"), tr("%1 draws"))));
         updatePoint();
         fillTables();
         emit loaded();
@@ -721,15 +735,10 @@ void EvaluatePane::fillTables() {
       if (s.n == 0) continue;
       cells.emplace_back(static_cast<int>(r - rows.begin()), static_cast<int>(c - cols.begin()), s.mean);
     }
-    double lo = 1, hi = 0;
-    for (const auto& [r, c, v] : cells) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
     for (const auto& [r, c, v] : cells) {
       auto* item = new QTableWidgetItem(QStringLiteral("%1%").arg(100 * v, 0, 'f', 2));
       item->setData(Qt::UserRole, v);
-      item->setBackground(scaleColor(v, lo, hi));
+      item->setBackground(scoreColor(v));
       item->setForeground(Qt::black);
       item->setTextAlignment(Qt::AlignCenter);
       t->setItem(r, c, item);

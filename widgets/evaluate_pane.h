@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QColor>
 #include <QFutureWatcher>
 #include <QImage>
 #include <QPointF>
@@ -46,6 +47,9 @@ class EvaluatePane : public QWidget {
  public:
   /// Thresholds (columns) and sub-sample rates (rows) of the Figure 44/46 tables.
   static const std::vector<double>& tableThresholds();
+  /// The tables' colour of an accuracy or completeness `v` (0–1): red at ≤ 0.5,
+  /// yellow at 0.8, green at ≥ 0.95, linear in between; the same in every table.
+  static QColor scoreColor(double v);
   static const std::vector<double>& tableSubsamples();
   /// Sub-sample rates of the chart against the sub-sample rate.
   static const std::vector<double>& chartSubsamples();

@@ -210,7 +210,7 @@ TEST(EvaluatePane, TablesChartsAndExportsFollowTheSweep) {
         lr = r;
         lc = c;
       }
-  EXPECT_NEAR(comp->item(lr, lc)->background().color().hueF(), 0.0, 0.01);
+  EXPECT_EQ(comp->item(lr, lc)->background().color(), EvaluatePane::scoreColor(lowest));
 
   // The chart against the threshold has a point per threshold 0.50 … 0.99; against the rate one per rate.
   auto series = [](QChartView* v, int i) { return static_cast<QLineSeries*>(v->chart()->series().at(i)); };
@@ -437,4 +437,65 @@ TEST(EvaluatePane, EveryControlKeepsAClickableSizeAt1024x700WithTheAccelerometer
   QSignalSpy clicked(load, &QPushButton::clicked);
   QTest::mouseClick(load, Qt::LeftButton, {}, load->rect().center());
   EXPECT_EQ(clicked.count(), 1);
+}
+
+TEST(EvaluatePane, AHundredPercentLineIsInsideTheChartAndNearPerfectCellsAreGreen) {
+  LoadedPane t(1);
+  // The y axis is padded: a line at 100 % is drawn inside the plot, not on its border.
+  for (QChartView* v : {t.pane.thresholdChart(), t.pane.subsampleChart()}) {
+    QChart* chart = v->chart();
+    auto* series = static_cast<QLineSeries*>(chart->series().at(0));
+    const QRectF plot = chart->plotArea();
+    ASSERT_GT(plot.height(), 50);
+    const double y100 = chart->mapToPosition(QPointF(0.6, 100), series).y();
+    const double y0 = chart->mapToPosition(QPointF(0.6, 0), series).y();
+    EXPECT_GT(y100, plot.top() + 3);
+    EXPECT_LT(y0, plot.bottom() - 3);
+  }
+  ASSERT_TRUE(t.load());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return t.pane.tableResult().has_value(); }, 20000));
+  // The colour says how good a value is, not where it ranks in its table: across both
+  // tables a higher value is never redder, and a near-perfect one is green.
+  std::vector<std::pair<double, double>> cells;  // value, hue
+  for (QTableWidget* table : {t.pane.accuracyTable(), t.pane.completenessTable()})
+    for (int r = 0; r < table->rowCount(); ++r)
+      for (int c = 0; c < table->columnCount(); ++c)
+        cells.emplace_back(table->item(r, c)->data(Qt::UserRole).toDouble(), table->item(r, c)->background().color().hueF());
+  std::sort(cells.begin(), cells.end());
+  ASSERT_EQ(cells.size(), 96u);
+  EXPECT_LT(cells.front().first, 0.99);
+  for (std::size_t i = 1; i < cells.size(); ++i) EXPECT_GE(cells[i].second, cells[i - 1].second - 1e-6) << cells[i].first;
+  for (const auto& [v, hue] : cells) {
+    if (v >= 0.99) {
+      EXPECT_GT(hue, 0.3) << v;
+    }
+  }
+}
+
+TEST(EvaluatePane, OneFrameIsOneFrame) {
+  digihead::test::TempDir tmp;
+  const std::filesystem::path drive = tmp / "drive";
+  digihead::test::writeImageDrive(drive, 0, 12, cv::Size(kW, kH));
+  AnnotationStore store(drive / "annotations");
+  cv::Mat m(kH, kW, CV_8UC1, cv::Scalar(1));
+  m.colRange(40, kW).setTo(2);
+  store.writeMask(0, m);
+  MovementDots dots;
+  dots.set({0, 31.5, 20, {}});
+  store.writeMovement(dots);
+  JobRunner jobs;
+  EvaluatePane pane;
+  pane.setJobRunner(&jobs);
+  SweepSources s;
+  s.trainClasses = s.testClasses = "annotations";
+  pane.setSources(s);
+  pane.setRepeats(1);
+  pane.setTrainDrive(qpath(drive));
+  pane.setTestDrive(qpath(drive));
+  ASSERT_GT(pane.load(), 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isLoaded(); }, 10000));
+  const QString info = pane.findChild<QLabel*>("evalDataInfo")->text();
+  EXPECT_TRUE(info.startsWith("1 training frame, 1 test frame (")) << info.toStdString();
+  EXPECT_TRUE(info.contains("1 draw per point")) << info.toStdString();
+  jobs.waitForAll();
 }
