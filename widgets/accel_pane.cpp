@@ -21,9 +21,19 @@ AccelPane::AccelPane(QWidget* parent) : QWidget(parent) {
   setFocusPolicy(Qt::NoFocus);
   setAttribute(Qt::WA_OpaquePaintEvent);
   setToolTip(tr("Lateral acceleration around the current frame. Click to go to a frame; wheel to zoom."));
+  m_message = tr("No drive open.");
+}
+
+void AccelPane::clear(const QString& message) {
+  m_frames.clear();
+  m_raw.clear();
+  m_smooth.clear();
+  m_message = message;
+  update();
 }
 
 void AccelPane::setStream(const AccelStream& stream) {
+  m_message = stream.samples().empty() ? tr("This drive has no accelerometer data (accel.csv).") : QString();
   m_frames.clear();
   m_raw.clear();
   m_smooth.clear();
@@ -93,6 +103,12 @@ void AccelPane::paintEvent(QPaintEvent*) {
     p.drawText(QPointF(r.left() - 6 - fm.horizontalAdvance(label), y + fm.ascent() / 2.0 - 1), label);
   }
 
+  if (m_frames.empty()) {
+    // Only the message: a zero line would strike it through, and there is nothing to compare with it.
+    p.setPen(QColor(220, 220, 220));
+    p.drawText(r, Qt::AlignCenter, m_message);
+    return;
+  }
   p.setClipRect(r);
   // The zero baseline (thesis Figure 14: white).
   p.setPen(QPen(kBaselineColor, 1.5));
@@ -132,12 +148,8 @@ void AccelPane::paintEvent(QPaintEvent*) {
   p.setClipping(false);
 
   p.setPen(QColor(220, 220, 220));
-  if (m_frames.empty()) {
-    p.drawText(r, Qt::AlignCenter, tr("This drive has no accelerometer data (accel.csv)."));
-  } else {
-    const QString legend = tr("lateral m/s² · dots raw · line smoothed (%1 samples) · frame %2").arg(kSmoothingWindow).arg(m_current);
-    p.drawText(QPointF(r.left() + 6, r.top() + fm.ascent() + 2), legend);
-  }
+  const QString legend = tr("lateral m/s² · dots raw · line smoothed (%1 samples) · frame %2").arg(kSmoothingWindow).arg(m_current);
+  p.drawText(QPointF(r.left() + 6, r.top() + fm.ascent() + 2), legend);
 }
 
 void AccelPane::mousePressEvent(QMouseEvent* e) {

@@ -21,8 +21,12 @@ class AccelPane : public QWidget {
 
   explicit AccelPane(QWidget* parent = nullptr);
 
-  /// `stream` may be empty (a drive without accel.csv).
+  /// `stream` may be empty (a drive without accel.csv: message() says so).
   void setStream(const AccelStream& stream);
+  /// No samples; `message` is shown instead (no drive open, loading, an error).
+  void clear(const QString& message);
+  /// What the pane says instead of a plot; empty while it shows samples.
+  QString message() const { return m_message; }
   void setCurrent(int frame);
   int current() const { return m_current; }
   /// Frames shown either side of the current frame.
@@ -52,6 +56,7 @@ class AccelPane : public QWidget {
   std::vector<int> m_frames;
   std::vector<double> m_raw;
   std::vector<double> m_smooth;
+  QString m_message;  // shown while there are no samples
   double m_range = 1.0;  // |value| at the plot's top/bottom edge
   int m_current = 0;
   int m_half = 150;

@@ -12,7 +12,11 @@
 #include <QEventLoop>
 #include <QTimer>
 #include <QFileDialog>
+#include <QFile>
 #include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSaveFile>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMimeData>
@@ -36,6 +40,7 @@
 #include "evaluate_pane.h"
 #include "grids_pane.h"
 #include "movement/calibrated_drive_movement.h"
+#include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
 #include "frame_loader.h"
 #include "frame_view.h"
@@ -56,6 +61,49 @@ constexpr std::size_t kCacheFrames = 64;  // ~60 MB of 640×480 colour frames
 /// Accepting a suggestion moves on by the thesis's sampling step while turning.
 constexpr int kAcceptStep = 10;
 constexpr int kGrabWidth = 960;
+
+/// Where a drive-wide detection is kept between sessions: the drive's cache/
+/// (outside annotations/ and truth/), in `digihead-cli detect --out`'s format,
+/// beside a key saying what it was detected from.
+std::filesystem::path keptDetectionPath(const Drive& drive, const std::string& detector) {
+  return drive.dir() / "cache" / ("detection_" + detector + ".csv");
+}
+std::filesystem::path keptDetectionKeyPath(std::filesystem::path csv) { return csv.replace_extension(".json"); }
+
+/// What a kept detection must match to be used again: the detector and the
+/// frames it saw (lag, first and last frame, how many, their size).
+QJsonObject detectionKey(const Drive& drive, const FrameSource& src, const std::string& detector) {
+  const cv::Size size = src.frameSize();
+  return QJsonObject{{"version", 1},
+                     {"detector", QString::fromStdString(detector)},
+                     {"lag", drive.movementLag()},
+                     {"first_frame", src.firstFrame()},
+                     {"last_frame", src.lastFrame()},
+                     {"frames", static_cast<qint64>(src.presentFrames().size())},
+                     {"width", size.width},
+                     {"height", size.height}};
+}
+
+/// Writes the detection and then its key, each atomically (a key never
+/// describes a half-written file). @throws std::exception on failure
+void keepDetection(const std::filesystem::path& csv, const std::vector<MovementEstimate>& estimates, int width,
+                   const QJsonObject& key) {
+  std::filesystem::create_directories(csv.parent_path());
+  writeDetections(csv, estimates, width);
+  QSaveFile file(QString::fromStdString(keptDetectionKeyPath(csv).string()));
+  if (!file.open(QIODevice::WriteOnly) || file.write(QJsonDocument(key).toJson()) < 0 || !file.commit())
+    throw std::runtime_error("cannot write " + keptDetectionKeyPath(csv).string() + ": " + file.errorString().toStdString());
+}
+
+/// The kept detection if its key matches `key`; none otherwise (or if unreadable).
+std::optional<std::vector<MovementEstimate>> keptDetection(const std::filesystem::path& csv, const QJsonObject& key) {
+  QFile file(QString::fromStdString(keptDetectionKeyPath(csv).string()));
+  if (!std::filesystem::exists(csv) || !file.open(QIODevice::ReadOnly)) return std::nullopt;
+  if (QJsonDocument::fromJson(file.readAll()).object() != key) return std::nullopt;
+  std::vector<MovementEstimate> estimates;
+  for (const DetectionRow& row : readDetections(csv)) estimates.push_back(row.estimate);
+  return estimates;
+}
 }  // namespace
 
 MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
@@ -503,6 +551,8 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   m_recalibrateJob = 0;
   m_movement->clearSuggestions();
   m_timeline->setDetectedClasses({}, m_classifier.bandsPerSide());
+  m_skippedNote.clear();
+  loadKeptDetection();
   m_grids->setDrive(QString::fromStdString(m_drive->dir().string()));
   for (const QString& d : m_settings->recentDrives()) m_evaluate->addDriveChoice(d);
   m_evaluate->setTrainDrive(QString::fromStdString(m_drive->dir().string()));
@@ -510,7 +560,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   setWindowTitle(tr("DigiHead Workbench — %1").arg(QString::fromStdString(m_drive->name())));
   const FrameSource& src = m_cache->source();
   m_timeline->setRange(src.firstFrame(), src.lastFrame());
-  m_accel->setStream(AccelStream{});
+  m_accel->clear(tr("Loading the accelerometer (accel.csv)…"));
   loadAccelerometer();
   m_frame = m_shownFrame = src.firstFrame() - 1;  // force a full refresh
   showFrame(src.firstFrame());
@@ -557,7 +607,10 @@ void MainWindow::resetCrayonModes() {
 void MainWindow::loadAccelerometer() {
   const int generation = ++m_accelJob;
   const std::filesystem::path path = m_drive->accelPath();
-  if (!std::filesystem::exists(path)) return;
+  if (!std::filesystem::exists(path)) {
+    m_accel->setStream(AccelStream{});  // says the drive has none
+    return;
+  }
   // accel.csv can hold hundreds of thousands of rows: parse it off the GUI thread.
   auto stream = std::make_shared<AccelStream>();
   m_jobs->start(
@@ -569,7 +622,8 @@ void MainWindow::loadAccelerometer() {
       [this, generation, stream](const JobResult& r) {
         if (generation != m_accelJob) return;  // another drive was opened meanwhile
         if (r.outcome == JobResult::Outcome::Finished) m_accel->setStream(*stream);
-        else if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
+        else m_accel->clear(r.outcome == JobResult::Outcome::Failed ? tr("accel.csv cannot be read.") : tr("Not loaded."));
+        if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
       });
 }
 
@@ -699,6 +753,11 @@ int MainWindow::detectMovement(const std::string& method) {
   auto unreadable = std::make_shared<UnreadableFrames>(UnreadableFramePolicy::Skip);
   options.detection.unreadable = unreadable.get();
   m_skippedNote.clear();
+  // Kept in the drive's cache/ for the next session (openDrive reloads it while its key matches).
+  const std::filesystem::path kept = keptDetectionPath(*m_drive, detectorOfVisualMethod(method));
+  const QJsonObject key = detectionKey(*m_drive, m_cache->source(), detectorOfVisualMethod(method));
+  const int width = m_cache->source().frameSize().width;
+  auto keepError = std::make_shared<QString>();
   auto out = std::make_shared<std::vector<MovementEstimate>>();
   const std::filesystem::path dir = m_drive->dir();
   // A calibrated method runs its base detector; the gains are fitted
@@ -707,16 +766,22 @@ int MainWindow::detectMovement(const std::string& method) {
   const std::string detector = detectorOfVisualMethod(method);
   m_detectJob = m_jobs->start(
       tr("Detecting movement"),
-      [drive, detector, options, out, unreadable](const JobControl& job) {
+      [drive, detector, options, out, unreadable, kept, key, width, keepError](const JobControl& job) {
         *out = visualMethodEstimates(drive, detector, FrameRange{}, options, job);
+        try {
+          keepDetection(kept, *out, width, key);
+        } catch (const std::exception& e) {  // the detection stands; only the next session detects again
+          *keepError = QString::fromLocal8Bit(e.what());
+        }
         return QVariant(static_cast<qulonglong>(out->size()));
       },
-      [this, out, dir, method, calibrated, unreadable](const JobResult& r) {
+      [this, out, dir, method, calibrated, unreadable, keepError](const JobResult& r) {
         m_detectJob = 0;
         if (!m_drive || m_drive->dir() != dir) return;  // another drive was opened meanwhile
         if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
         if (r.outcome != JobResult::Outcome::Finished) return;
         m_skippedNote = skippedFramesNote(*unreadable);
+        if (!keepError->isEmpty()) m_skippedNote += tr(" — not kept for the next session: %1").arg(*keepError);
         m_detectionCalibration.reset();
         m_detectedBase.reset();
         if (calibrated) {
@@ -741,6 +806,38 @@ QString MainWindow::skippedFramesNote(const UnreadableFrames& unreadable) {
   if (skipped.size() > kListed) frames << QStringLiteral("…");
   if (skipped.size() == 1) return tr(" — skipped 1 unreadable frame: %1").arg(frames.join(", "));
   return tr(" — skipped %1 unreadable frames: %2").arg(skipped.size()).arg(frames.join(", "));
+}
+
+void MainWindow::loadKeptDetection() {
+  const std::string detector = detectorOfVisualMethod(m_detectMethod);
+  const std::filesystem::path csv = keptDetectionPath(*m_drive, detector);
+  if (!std::filesystem::exists(csv)) return;
+  const QJsonObject key = detectionKey(*m_drive, m_cache->source(), detector);
+  auto out = std::make_shared<std::optional<std::vector<MovementEstimate>>>();
+  const std::filesystem::path dir = m_drive->dir();
+  const std::string method = m_detectMethod;
+  m_jobs->start(
+      tr("Loading the kept detection"),
+      [csv, key, out](const JobControl&) {
+        *out = keptDetection(csv, key);
+        return QVariant(static_cast<qulonglong>(*out ? (*out)->size() : 0));
+      },
+      [this, out, dir, method, csv](const JobResult& r) {
+        // Not if another drive was opened, a detection started or the method changed meanwhile.
+        if (!m_drive || m_drive->dir() != dir || m_detectJob || method != m_detectMethod || !m_detected.empty()) return;
+        if (r.outcome == JobResult::Outcome::Failed) {  // a damaged file: detect again
+          statusBar()->showMessage(tr("The kept detection cannot be read (%1): detect movement again.").arg(r.error), 10000);
+          return;
+        }
+        if (r.outcome != JobResult::Outcome::Finished || !*out) return;
+        if (isCalibratedMethod(method)) {
+          m_detectedBase = std::make_shared<const std::vector<MovementEstimate>>(std::move(**out));
+          recalibrateDetection();
+          return;
+        }
+        setDetectedMovement(**out);
+        statusBar()->showMessage(tr("Movement detection of the last session (%1).").arg(QString::fromStdString(csv.string())), 5000);
+      });
 }
 
 void MainWindow::recalibrateDetection() {

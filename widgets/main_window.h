@@ -114,6 +114,9 @@ class MainWindow : public QMainWindow {
   /// each dot placed sharpens the suggestions without detecting again. The
   /// shown frame's point vectors always come from the base detector.
   int detectMovement(const std::string& method = "klt-cal");
+  /// The detection is also kept in the drive's cache/ (detection_DETECTOR.csv,
+  /// `digihead-cli detect --out`'s format, with a key of the frames it saw)
+  /// and reloaded when the drive opens again while that key still matches.
   /// Detected movement per frame (after detectMovement()).
   const std::map<int, MovementEstimate>& detectedMovement() const { return m_detected; }
   /// The gains behind the detection of a calibrated method (fitted on all the
@@ -219,6 +222,9 @@ class MainWindow : public QMainWindow {
   int m_recalibrateJob = 0;
   int m_recalibrations = 0;
   void recalibrateDetection();
+  /// Reloads the detection kept in the drive's cache/ by an earlier
+  /// detectMovement(), in a job, if it is still valid for the drive's frames and the method.
+  void loadKeptDetection();
   /// " — skipped 2 unreadable frames: 12, 40" for the status bar; empty if none was skipped.
   static QString skippedFramesNote(const UnreadableFrames& unreadable);
   QString m_skippedNote;  // the last detection's skipped frames, shown with each refit

@@ -63,3 +63,29 @@ TEST(AccelPane, ClickRequestsTheFrameUnderTheCursor) {
   QTest::mouseClick(&pane, Qt::LeftButton, {}, QPoint(static_cast<int>(std::round(pane.xOfFrame(300))), 100));
   EXPECT_EQ(requested, 300);
 }
+
+TEST(AccelPane, SaysWhyItIsEmptyWithoutAZeroLineThroughTheMessage) {
+  AccelPane pane;
+  pane.resize(600, 220);
+  pane.show();
+  // No drive open: nothing to say about accelerometer data yet.
+  EXPECT_EQ(pane.message(), "No drive open.");
+  auto whiteOnBaseline = [&] {
+    const QImage img = pane.grab().toImage();
+    const int y0 = static_cast<int>(std::floor(pane.yOfValue(0)));
+    int white = 0;
+    for (int x = 0; x < img.width(); ++x)
+      for (int y = y0 - 1; y <= y0 + 1; ++y) white += img.pixel(x, y) == kBaselineColor.rgb();
+    return white;
+  };
+  EXPECT_EQ(whiteOnBaseline(), 0);
+  pane.setStream(AccelStream{});  // a drive without accel.csv
+  EXPECT_EQ(pane.message(), "This drive has no accelerometer data (accel.csv).");
+  EXPECT_EQ(whiteOnBaseline(), 0);
+  pane.setStream(stream(30, [](int) { return 0.0; }));
+  EXPECT_TRUE(pane.message().isEmpty());
+  EXPECT_GT(whiteOnBaseline(), 100);  // with data the zero line is back
+  pane.clear("Loading accel.csv…");
+  EXPECT_EQ(pane.message(), "Loading accel.csv…");
+  EXPECT_EQ(whiteOnBaseline(), 0);
+}

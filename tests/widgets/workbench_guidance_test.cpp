@@ -463,3 +463,51 @@ TEST(WorkbenchGuidance, CopyWithoutAnEarlierMaskAndCarryWithoutADetectionSayWhy)
   QTest::keyClick(&w, Qt::Key_P);
   EXPECT_EQ(w.crayonPane()->undoStack()->count(), 1);
 }
+
+TEST(WorkbenchGuidance, TheDetectionIsKeptInTheDrivesCacheAndReloadedWhileStillValid) {
+  Fixture f;
+  writePanDrive(f.drive, 12);
+  const std::filesystem::path file = f.drive / "cache" / "detection_klt.csv";
+  std::map<int, MovementEstimate> detected;
+  {
+    MainWindow w(&f.settings);
+    ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+    w.jobs()->waitForAll();
+    ASSERT_GT(w.detectMovement(), 0);  // klt-cal: its base, klt, is what is kept
+    w.jobs()->waitForAll();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectionCalibration().has_value(); }, 5000));
+    w.jobs()->waitForAll();
+    detected = w.detectedMovement();
+    ASSERT_EQ(detected.size(), 12u);
+  }
+  // In the format `digihead-cli detect --out` writes, outside annotations/ and truth/.
+  ASSERT_TRUE(std::filesystem::exists(file));
+  const std::vector<DetectionRow> rows = readDetections(file);
+  ASSERT_EQ(rows.size(), 12u);
+  EXPECT_EQ(rows[6].estimate.shiftX, detected.at(6).shiftX);  // no dots: klt-cal is klt
+  {
+    MainWindow w(&f.settings);
+    ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectedMovement().size() == 12u; }, 5000));
+    w.jobs()->waitForAll();
+    for (const auto& [frame, e] : detected) {
+      const MovementEstimate& got = w.detectedMovement().at(frame);
+      EXPECT_EQ(got.valid(), e.valid()) << frame;
+      if (e.valid()) {
+        EXPECT_EQ(got.shiftX, e.shiftX) << frame;
+      }
+      EXPECT_EQ(got.flags, e.flags) << frame;
+    }
+    EXPECT_TRUE(w.detectionCalibration().has_value());  // refitted on the dots, as after Ctrl+D
+    EXPECT_EQ(w.timeline()->detectedClasses().size(), 10u);
+  }
+  // Frames added since: the kept detection no longer covers the drive and is not used.
+  cv::imwrite((f.drive / "frames" / "000012.png").string(), cv::imread((f.drive / "frames" / "000011.png").string()));
+  {
+    MainWindow w(&f.settings);
+    ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+    w.jobs()->waitForAll();
+    QCoreApplication::processEvents();
+    EXPECT_TRUE(w.detectedMovement().empty());
+  }
+}
