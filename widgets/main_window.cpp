@@ -4,18 +4,25 @@
 #include <QCloseEvent>
 #include <QCoreApplication>
 #include <QDir>
+#include <QDialog>
 #include <QDockWidget>
+#include <QHeaderView>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QEventLoop>
 #include <QTimer>
 #include <QFileDialog>
+#include <QFile>
 #include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSaveFile>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMimeData>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTableWidget>
 #include <QThread>
 #include <QToolBar>
 #include <QUndoGroup>
@@ -23,6 +30,7 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <filesystem>
+#include <opencv2/core/version.hpp>
 
 #include "accel_pane.h"
 #include "appearance_assistant.h"
@@ -32,6 +40,7 @@
 #include "evaluate_pane.h"
 #include "grids_pane.h"
 #include "movement/calibrated_drive_movement.h"
+#include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
 #include "frame_loader.h"
 #include "frame_view.h"
@@ -52,6 +61,49 @@ constexpr std::size_t kCacheFrames = 64;  // ~60 MB of 640×480 colour frames
 /// Accepting a suggestion moves on by the thesis's sampling step while turning.
 constexpr int kAcceptStep = 10;
 constexpr int kGrabWidth = 960;
+
+/// Where a drive-wide detection is kept between sessions: the drive's cache/
+/// (outside annotations/ and truth/), in `digihead-cli detect --out`'s format,
+/// beside a key saying what it was detected from.
+std::filesystem::path keptDetectionPath(const Drive& drive, const std::string& detector) {
+  return drive.dir() / "cache" / ("detection_" + detector + ".csv");
+}
+std::filesystem::path keptDetectionKeyPath(std::filesystem::path csv) { return csv.replace_extension(".json"); }
+
+/// What a kept detection must match to be used again: the detector and the
+/// frames it saw (lag, first and last frame, how many, their size).
+QJsonObject detectionKey(const Drive& drive, const FrameSource& src, const std::string& detector) {
+  const cv::Size size = src.frameSize();
+  return QJsonObject{{"version", 1},
+                     {"detector", QString::fromStdString(detector)},
+                     {"lag", drive.movementLag()},
+                     {"first_frame", src.firstFrame()},
+                     {"last_frame", src.lastFrame()},
+                     {"frames", static_cast<qint64>(src.presentFrames().size())},
+                     {"width", size.width},
+                     {"height", size.height}};
+}
+
+/// Writes the detection and then its key, each atomically (a key never
+/// describes a half-written file). @throws std::exception on failure
+void keepDetection(const std::filesystem::path& csv, const std::vector<MovementEstimate>& estimates, int width,
+                   const QJsonObject& key) {
+  std::filesystem::create_directories(csv.parent_path());
+  writeDetections(csv, estimates, width);
+  QSaveFile file(QString::fromStdString(keptDetectionKeyPath(csv).string()));
+  if (!file.open(QIODevice::WriteOnly) || file.write(QJsonDocument(key).toJson()) < 0 || !file.commit())
+    throw std::runtime_error("cannot write " + keptDetectionKeyPath(csv).string() + ": " + file.errorString().toStdString());
+}
+
+/// The kept detection if its key matches `key`; none otherwise (or if unreadable).
+std::optional<std::vector<MovementEstimate>> keptDetection(const std::filesystem::path& csv, const QJsonObject& key) {
+  QFile file(QString::fromStdString(keptDetectionKeyPath(csv).string()));
+  if (!std::filesystem::exists(csv) || !file.open(QIODevice::ReadOnly)) return std::nullopt;
+  if (QJsonDocument::fromJson(file.readAll()).object() != key) return std::nullopt;
+  std::vector<MovementEstimate> estimates;
+  for (const DetectionRow& row : readDetections(csv)) estimates.push_back(row.estimate);
+  return estimates;
+}
 }  // namespace
 
 MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
@@ -197,6 +249,11 @@ void MainWindow::createMenus() {
   crayon->addAction(a->classifierAssist);
   crayon->addAction(a->acceptPrediction);
 
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(a->shortcutSheet);
+  help->addSeparator();
+  help->addAction(a->about);
+
   QToolBar* tools = m_crayon->toolBar();
   for (QAction* x : {a->toolSafe, a->toolUnsafe, a->toolEraser, a->fillClosedStrokes, a->hideOverlay, a->copyPreviousMask,
                      a->carryMask, a->startFromGrid, a->classifierAssist, a->acceptPrediction})
@@ -237,11 +294,24 @@ void MainWindow::wireActions() {
   connect(a->showEvaluatePane, &QAction::triggered, this, [this] { showPane(kEvaluatePane); });
   connect(a->detectMovement, &QAction::triggered, this, [this] { detectMovement(); });
   connect(a->cancelJobs, &QAction::triggered, m_jobs, &JobRunner::cancelAll);
+  connect(a->shortcutSheet, &QAction::triggered, this, &MainWindow::showShortcutSheet);
+  connect(a->about, &QAction::triggered, this, [this] {
+    QMessageBox::about(this, tr("About DigiHead Workbench"),
+                       tr("<b>DigiHead Workbench</b><p>Annotates driving video with safe and unsafe regions by "
+                          "demonstration: movement dots, crayon regions, Probability Grids and their evaluation, "
+                          "after the DigiHead thesis.</p><p>Qt %1 · OpenCV %2</p>")
+                           .arg(QString::fromLatin1(qVersion()), QStringLiteral(CV_VERSION)));
+  });
   connect(a->nextDue, &QAction::triggered, this, [this] {
     if (!goToNextDue()) statusBar()->showMessage(tr("No frame due: the sampling schedule is complete."), 5000);
   });
   connect(a->carryMask, &QAction::triggered, this, [this] {
-    if (!m_crayon->carryPreviousMask([this](int from, int to) { return shiftBetween(from, to); }))
+    // Without a detection there is no movement to shift by: carrying would be
+    // a plain copy that looks like a carry.
+    if (m_detected.empty())
+      statusBar()->showMessage(
+          tr("No detected movement to carry the mask by: detect movement (Ctrl+D) first, or copy it unshifted (P)."), 5000);
+    else if (!m_crayon->carryPreviousMask([this](int from, int to) { return shiftBetween(from, to); }))
       statusBar()->showMessage(tr("No earlier region mask to carry."), 5000);
   });
   connect(a->startFromGrid, &QAction::triggered, this, [this] {
@@ -284,6 +354,7 @@ void MainWindow::wireActions() {
     if (m_detectedBase) m_recalibrateTimer->start();
   });
   connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
+  connect(m_movement, &MovementPane::dotRefused, this, [this](const QString& why) { statusBar()->showMessage(why, 5000); });
   connect(m_movement, &MovementPane::showSuggestionChanged, this, [this] { requestSuggestion(); });
 
   CrayonCanvas* canvas = m_crayon->canvas();
@@ -296,7 +367,10 @@ void MainWindow::wireActions() {
           [canvas] { canvas->setBrushSize(canvas->brushSize() - std::max(1, canvas->brushSize() / 8)); });
   connect(a->brushLarger, &QAction::triggered, this,
           [canvas] { canvas->setBrushSize(canvas->brushSize() + std::max(1, canvas->brushSize() / 8)); });
-  connect(a->copyPreviousMask, &QAction::triggered, m_crayon, &CrayonPane::copyPreviousMask);
+  connect(a->copyPreviousMask, &QAction::triggered, this, [this] {
+    if (m_crayon->previousMaskFrame() < 0) statusBar()->showMessage(tr("No earlier region mask to copy."), 5000);
+    else m_crayon->copyPreviousMask();
+  });
   connect(m_crayon, &CrayonPane::masksChanged, this, [this] {
     updateMarkers();
     updateGuidance();
@@ -335,6 +409,50 @@ void MainWindow::showPane(int index) {
   if (regions && m_cache && m_assistant->isEnabled()) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
 }
 
+void MainWindow::showShortcutSheet() {
+  if (!m_shortcutSheet) {
+    m_shortcutSheet = new QDialog(this);
+    m_shortcutSheet->setObjectName("shortcutSheet");
+    m_shortcutSheet->setWindowTitle(tr("Keyboard Shortcuts"));
+    auto* table = new QTableWidget(0, 3, m_shortcutSheet);
+    table->setObjectName("shortcutTable");
+    table->setHorizontalHeaderLabels({tr("Keys"), tr("Action"), tr("Where")});
+    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    table->setSelectionMode(QAbstractItemView::NoSelection);
+    table->verticalHeader()->hide();
+    table->horizontalHeader()->setStretchLastSection(true);
+    auto* layout = new QVBoxLayout(m_shortcutSheet);
+    layout->addWidget(table);
+    layout->addWidget(new QLabel(tr("Mouse: wheel zooms about the cursor, middle-drag or Alt+drag pans, "
+                                    "Ctrl+wheel changes the brush size."),
+                                 m_shortcutSheet));
+    m_shortcutSheet->resize(620, 640);
+  }
+  // Generated from the window's actions, so the sheet lists exactly the keys
+  // that work, including any changed since the last time it was shown.
+  const QList<QAction*> movement = m_actions->movementActions();
+  const QList<QAction*> crayon = m_actions->crayonActions();
+  auto* table = m_shortcutSheet->findChild<QTableWidget*>("shortcutTable");
+  table->setRowCount(0);
+  for (QAction* x : findChildren<QAction*>()) {
+    if (x->shortcuts().isEmpty()) continue;
+    QStringList keys;
+    for (const QKeySequence& k : x->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+    const QString where = movement.contains(x) ? tr("Movement tab") : crayon.contains(x) ? tr("Regions tab") : tr("Everywhere");
+    const int row = table->rowCount();
+    table->insertRow(row);
+    table->setItem(row, 0, new QTableWidgetItem(keys.join(", ")));
+    auto* name = new QTableWidgetItem(QString(x->text()).remove('&'));
+    name->setToolTip(x->statusTip());
+    table->setItem(row, 1, name);
+    table->setItem(row, 2, new QTableWidgetItem(where));
+  }
+  table->resizeColumnsToContents();
+  m_shortcutSheet->show();
+  m_shortcutSheet->raise();
+  m_shortcutSheet->activateWindow();
+}
+
 void MainWindow::rebuildRecentMenu() {
   m_recentMenu->clear();
   const QStringList recent = m_settings->recentDrives();
@@ -354,12 +472,6 @@ void MainWindow::chooseDrive() {
 }
 
 bool MainWindow::openDrive(const QString& dir, bool quiet) {
-  if (!m_crayon->saveIfModified() && !quiet) {
-    if (QMessageBox::question(this, tr("Region mask not saved"),
-                              tr("The current region mask could not be saved. Open another drive anyway?")) !=
-        QMessageBox::Yes)
-      return false;
-  }
   std::optional<Drive> drive;
   std::unique_ptr<FrameCache> cache;
   try {
@@ -398,6 +510,14 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
       statusBar()->showMessage(tr("Opened without a lock: %1").arg(QString::fromLocal8Bit(e.what())), 10000);
     }
   }
+  // Unsaved painting is asked about as on closing (Save / Discard / Cancel),
+  // once the new drive is known to open. Quiet with no prompt set (the
+  // command line, grabs): saved without asking.
+  if (!quiet || m_unsavedPrompt) {
+    if (!resolveUnsaved()) return false;
+  } else {
+    m_crayon->saveIfModified();
+  }
   const cv::Size size = cache->source().frameSize();
   const QSize qsize(size.width, size.height);
   const AnnotationStore store(drive->annotationsDir());
@@ -408,6 +528,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
     reportError(QString::fromLocal8Bit(e.what()));
   }
   m_crayon->setStore(store, AnnotationStore(drive->annotationsDir() / "recovery"), qsize);
+  resetCrayonModes();
   m_lastError.clear();
   m_drive = std::move(drive);
   m_cache = std::move(cache);
@@ -430,6 +551,8 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   m_recalibrateJob = 0;
   m_movement->clearSuggestions();
   m_timeline->setDetectedClasses({}, m_classifier.bandsPerSide());
+  m_skippedNote.clear();
+  loadKeptDetection();
   m_grids->setDrive(QString::fromStdString(m_drive->dir().string()));
   for (const QString& d : m_settings->recentDrives()) m_evaluate->addDriveChoice(d);
   m_evaluate->setTrainDrive(QString::fromStdString(m_drive->dir().string()));
@@ -437,7 +560,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   setWindowTitle(tr("DigiHead Workbench — %1").arg(QString::fromStdString(m_drive->name())));
   const FrameSource& src = m_cache->source();
   m_timeline->setRange(src.firstFrame(), src.lastFrame());
-  m_accel->setStream(AccelStream{});
+  m_accel->clear(tr("Loading the accelerometer (accel.csv)…"));
   loadAccelerometer();
   m_frame = m_shownFrame = src.firstFrame() - 1;  // force a full refresh
   showFrame(src.firstFrame());
@@ -469,10 +592,25 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   return true;
 }
 
+void MainWindow::resetCrayonModes() {
+  // A mode left on from the last drive would surprise the first stroke on this
+  // one (erasing instead of painting, a hidden overlay, a classifier trained on
+  // another drive). Brush size and opacity are preferences and stay (settings).
+  // setChecked, not trigger(): the crayon actions are disabled off the Regions tab.
+  m_actions->toolSafe->setChecked(true);
+  m_crayon->canvas()->setLabel(kSafe);
+  m_actions->fillClosedStrokes->setChecked(false);
+  m_actions->hideOverlay->setChecked(false);
+  m_actions->classifierAssist->setChecked(false);
+}
+
 void MainWindow::loadAccelerometer() {
   const int generation = ++m_accelJob;
   const std::filesystem::path path = m_drive->accelPath();
-  if (!std::filesystem::exists(path)) return;
+  if (!std::filesystem::exists(path)) {
+    m_accel->setStream(AccelStream{});  // says the drive has none
+    return;
+  }
   // accel.csv can hold hundreds of thousands of rows: parse it off the GUI thread.
   auto stream = std::make_shared<AccelStream>();
   m_jobs->start(
@@ -484,7 +622,8 @@ void MainWindow::loadAccelerometer() {
       [this, generation, stream](const JobResult& r) {
         if (generation != m_accelJob) return;  // another drive was opened meanwhile
         if (r.outcome == JobResult::Outcome::Finished) m_accel->setStream(*stream);
-        else if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
+        else m_accel->clear(r.outcome == JobResult::Outcome::Failed ? tr("accel.csv cannot be read.") : tr("Not loaded."));
+        if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
       });
 }
 
@@ -518,7 +657,8 @@ void MainWindow::refreshFrames() {
   const QImage current = m_loader->cached(frame);
   const QImage previous = before >= src.firstFrame() ? m_loader->cached(before) : QImage();
   m_shownFrame = frame;
-  m_movement->setFrames(frame, previous, current);
+  m_movement->setFrames(frame, previous, current, before >= src.firstFrame() ? m_loader->error(before) : QString(),
+                        m_loader->error(frame));
   m_crayon->setFrame(frame, current);
   m_shownImage = current;
   updateSidePanes();
@@ -608,6 +748,16 @@ int MainWindow::detectMovement(const std::string& method) {
   const Drive drive = *m_drive;
   CalibratedMethodOptions options;
   options.detection.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
+  // As the CLI does: an unreadable frame is skipped (no estimate) and
+  // reported, instead of failing the whole drive.
+  auto unreadable = std::make_shared<UnreadableFrames>(UnreadableFramePolicy::Skip);
+  options.detection.unreadable = unreadable.get();
+  m_skippedNote.clear();
+  // Kept in the drive's cache/ for the next session (openDrive reloads it while its key matches).
+  const std::filesystem::path kept = keptDetectionPath(*m_drive, detectorOfVisualMethod(method));
+  const QJsonObject key = detectionKey(*m_drive, m_cache->source(), detectorOfVisualMethod(method));
+  const int width = m_cache->source().frameSize().width;
+  auto keepError = std::make_shared<QString>();
   auto out = std::make_shared<std::vector<MovementEstimate>>();
   const std::filesystem::path dir = m_drive->dir();
   // A calibrated method runs its base detector; the gains are fitted
@@ -616,15 +766,22 @@ int MainWindow::detectMovement(const std::string& method) {
   const std::string detector = detectorOfVisualMethod(method);
   m_detectJob = m_jobs->start(
       tr("Detecting movement"),
-      [drive, detector, options, out](const JobControl& job) {
+      [drive, detector, options, out, unreadable, kept, key, width, keepError](const JobControl& job) {
         *out = visualMethodEstimates(drive, detector, FrameRange{}, options, job);
+        try {
+          keepDetection(kept, *out, width, key);
+        } catch (const std::exception& e) {  // the detection stands; only the next session detects again
+          *keepError = QString::fromLocal8Bit(e.what());
+        }
         return QVariant(static_cast<qulonglong>(out->size()));
       },
-      [this, out, dir, method, calibrated](const JobResult& r) {
+      [this, out, dir, method, calibrated, unreadable, keepError](const JobResult& r) {
         m_detectJob = 0;
         if (!m_drive || m_drive->dir() != dir) return;  // another drive was opened meanwhile
         if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
         if (r.outcome != JobResult::Outcome::Finished) return;
+        m_skippedNote = skippedFramesNote(*unreadable);
+        if (!keepError->isEmpty()) m_skippedNote += tr(" — not kept for the next session: %1").arg(*keepError);
         m_detectionCalibration.reset();
         m_detectedBase.reset();
         if (calibrated) {
@@ -634,9 +791,53 @@ int MainWindow::detectMovement(const std::string& method) {
         }
         setDetectedMovement(*out);
         statusBar()->showMessage(
-            tr("Movement detected on %1 frames (%2).").arg(out->size()).arg(QString::fromStdString(method)), 5000);
+            tr("Movement detected on %1 frames (%2).").arg(out->size()).arg(QString::fromStdString(method)) + m_skippedNote,
+            m_skippedNote.isEmpty() ? 5000 : 15000);
       });
   return m_detectJob;
+}
+
+QString MainWindow::skippedFramesNote(const UnreadableFrames& unreadable) {
+  const std::vector<SkippedFrame> skipped = unreadable.skipped();
+  if (skipped.empty()) return {};
+  constexpr std::size_t kListed = 10;
+  QStringList frames;
+  for (std::size_t i = 0; i < skipped.size() && i < kListed; ++i) frames << QString::number(skipped[i].frame);
+  if (skipped.size() > kListed) frames << QStringLiteral("…");
+  if (skipped.size() == 1) return tr(" — skipped 1 unreadable frame: %1").arg(frames.join(", "));
+  return tr(" — skipped %1 unreadable frames: %2").arg(skipped.size()).arg(frames.join(", "));
+}
+
+void MainWindow::loadKeptDetection() {
+  const std::string detector = detectorOfVisualMethod(m_detectMethod);
+  const std::filesystem::path csv = keptDetectionPath(*m_drive, detector);
+  if (!std::filesystem::exists(csv)) return;
+  const QJsonObject key = detectionKey(*m_drive, m_cache->source(), detector);
+  auto out = std::make_shared<std::optional<std::vector<MovementEstimate>>>();
+  const std::filesystem::path dir = m_drive->dir();
+  const std::string method = m_detectMethod;
+  m_jobs->start(
+      tr("Loading the kept detection"),
+      [csv, key, out](const JobControl&) {
+        *out = keptDetection(csv, key);
+        return QVariant(static_cast<qulonglong>(*out ? (*out)->size() : 0));
+      },
+      [this, out, dir, method, csv](const JobResult& r) {
+        // Not if another drive was opened, a detection started or the method changed meanwhile.
+        if (!m_drive || m_drive->dir() != dir || m_detectJob || method != m_detectMethod || !m_detected.empty()) return;
+        if (r.outcome == JobResult::Outcome::Failed) {  // a damaged file: detect again
+          statusBar()->showMessage(tr("The kept detection cannot be read (%1): detect movement again.").arg(r.error), 10000);
+          return;
+        }
+        if (r.outcome != JobResult::Outcome::Finished || !*out) return;
+        if (isCalibratedMethod(method)) {
+          m_detectedBase = std::make_shared<const std::vector<MovementEstimate>>(std::move(**out));
+          recalibrateDetection();
+          return;
+        }
+        setDetectedMovement(**out);
+        statusBar()->showMessage(tr("Movement detection of the last session (%1).").arg(QString::fromStdString(csv.string())), 5000);
+      });
 }
 
 void MainWindow::recalibrateDetection() {
@@ -671,8 +872,9 @@ void MainWindow::recalibrateDetection() {
                                      .arg(QString::fromStdString(m_detectMethod))
                                      .arg(c.rotationGain(), 0, 'f', 3)
                                      .arg(c.parallaxGain(), 0, 'f', 3)
-                                     .arg(c.dots()),
-                                 5000);
+                                     .arg(c.dots()) +
+                                     m_skippedNote,
+                                 m_skippedNote.isEmpty() ? 5000 : 15000);
       });
 }
 
@@ -687,10 +889,17 @@ std::vector<int> MainWindow::framesDue(bool regions) const {
   if (regions) {
     const std::vector<int> masks = AnnotationStore(m_drive->annotationsDir()).maskFrames();
     done.insert(masks.begin(), masks.end());
-  } else {
-    for (const auto& [f, d] : m_movement->dots().dots()) done.insert(f);
+    return AnnotationSchedule::remaining(due, done);
   }
-  return AnnotationSchedule::remaining(due, done);
+  // A dot needs frame t − lag: where it is not in the drive (the first lag
+  // frames, a gap) no dot can be placed, so none is due.
+  const FrameSource& src = m_cache->source();
+  const int lag = m_drive->movementLag();
+  std::vector<int> placeable;
+  for (int f : due)
+    if (f - lag >= src.firstFrame() && src.has(f - lag)) placeable.push_back(f);
+  for (const auto& [f, d] : m_movement->dots().dots()) done.insert(f);
+  return AnnotationSchedule::remaining(placeable, done);
 }
 
 bool MainWindow::goToNextDue() {

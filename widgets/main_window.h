@@ -13,6 +13,7 @@
 #include "drive/drive.h"
 #include "drive/drive_lock.h"
 #include "drive/frame_cache.h"
+#include "drive/unreadable_frames.h"
 #include "movement/annotation_schedule.h"
 #include "movement/movement_calibration.h"
 #include "movement/movement_classifier.h"
@@ -20,6 +21,7 @@
 
 class QLabel;
 class QTabWidget;
+class QDialog;
 class QDockWidget;
 class QUndoGroup;
 class QMenu;
@@ -60,7 +62,9 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   /// Opens a drive; on failure shows an error dialog (unless `quiet`) and returns false,
-  /// leaving the previous drive open.
+  /// leaving the previous drive open. Unsaved region painting is asked about
+  /// as on closing (the unsaved prompt; Cancel keeps the drive open and
+  /// returns false); quiet without a prompt set saves it.
   bool openDrive(const QString& dir, bool quiet = false);
   int currentFrame() const { return m_frame; }
   /// Makes `frame` current. Frames are decoded off the GUI thread: the panes
@@ -110,6 +114,9 @@ class MainWindow : public QMainWindow {
   /// each dot placed sharpens the suggestions without detecting again. The
   /// shown frame's point vectors always come from the base detector.
   int detectMovement(const std::string& method = "klt-cal");
+  /// The detection is also kept in the drive's cache/ (detection_DETECTOR.csv,
+  /// `digihead-cli detect --out`'s format, with a key of the frames it saw)
+  /// and reloaded when the drive opens again while that key still matches.
   /// Detected movement per frame (after detectMovement()).
   const std::map<int, MovementEstimate>& detectedMovement() const { return m_detected; }
   /// The gains behind the detection of a calibrated method (fitted on all the
@@ -148,6 +155,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void createMenus();
+  /// The Keyboard Shortcuts sheet (F1), filled from the window's actions each time it is shown.
+  void showShortcutSheet();
   void wireActions();
   void chooseDrive();
   void rebuildRecentMenu();
@@ -157,6 +166,8 @@ class MainWindow : public QMainWindow {
   void updateMarkers();
   void updateStatus();
   void loadAccelerometer();
+  /// The crayon's modes back to their defaults (safe label; fill, hidden overlay and Assist off).
+  void resetCrayonModes();
   void refreshFrames();
   void updateSidePanes();
   void updateGuidance();
@@ -183,6 +194,7 @@ class MainWindow : public QMainWindow {
   EvaluatePane* m_evaluate = nullptr;
   QLabel* m_dueLabel = nullptr;
   RecordDialog* m_record = nullptr;
+  QDialog* m_shortcutSheet = nullptr;
   std::map<int, MovementEstimate> m_detected;
   AnnotationSchedule m_schedule;
   int m_detectJob = 0;
@@ -210,6 +222,12 @@ class MainWindow : public QMainWindow {
   int m_recalibrateJob = 0;
   int m_recalibrations = 0;
   void recalibrateDetection();
+  /// Reloads the detection kept in the drive's cache/ by an earlier
+  /// detectMovement(), in a job, if it is still valid for the drive's frames and the method.
+  void loadKeptDetection();
+  /// " — skipped 2 unreadable frames: 12, 40" for the status bar; empty if none was skipped.
+  static QString skippedFramesNote(const UnreadableFrames& unreadable);
+  QString m_skippedNote;  // the last detection's skipped frames, shown with each refit
   void requestSuggestion();
   void applySuggestion(int frame, const MovementSuggestion& s);
 };

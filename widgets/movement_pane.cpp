@@ -70,13 +70,17 @@ void MovementPane::setStore(std::optional<AnnotationStore> store, QSize frameSiz
   emit dotsChanged();
 }
 
-void MovementPane::setFrames(int frame, const QImage& previous, const QImage& current) {
+void MovementPane::setFrames(int frame, const QImage& previous, const QImage& current, const QString& previousError,
+                             const QString& currentError) {
   m_frame = frame;
+  m_previousError = previous.isNull() ? previousError : QString();
+  m_currentError = current.isNull() ? currentError : QString();
   m_previous->setImage(previous);
   m_current->setImage(current);
-  m_previous->setCaption(previous.isNull() ? tr("t − %1: not in the drive").arg(m_lag)
-                                           : tr("t − %1 = frame %2").arg(m_lag).arg(frame - m_lag));
-  m_current->setCaption(tr("t = frame %1").arg(frame));
+  m_previous->setCaption(!m_previousError.isEmpty() ? tr("t − %1 = frame %2: cannot be read").arg(m_lag).arg(frame - m_lag)
+                         : previous.isNull()        ? tr("t − %1: not in the drive").arg(m_lag)
+                                                    : tr("t − %1 = frame %2").arg(m_lag).arg(frame - m_lag));
+  m_current->setCaption(m_currentError.isEmpty() ? tr("t = frame %1").arg(frame) : tr("t = frame %1: cannot be read").arg(frame));
   refresh();
 }
 
@@ -125,8 +129,12 @@ bool MovementPane::showBands() const { return m_bandsBox->isChecked(); }
 
 bool MovementPane::showSuggestion() const { return m_suggestionBox->isChecked(); }
 
-void MovementPane::placeDot(QPointF dot) {
-  if (!m_store || m_current->image().isNull()) return;
+bool MovementPane::placeDot(QPointF dot) {
+  if (!m_store || m_current->image().isNull()) return false;
+  if (m_previous->image().isNull()) {
+    emit dotRefused(tr("No dot on frame %1: frame t − %2 is not in the drive.").arg(m_frame).arg(m_lag));
+    return false;
+  }
   MovementDot d;
   d.frame = m_frame;
   d.x = roundCentipixel(dot.x());
@@ -139,6 +147,7 @@ void MovementPane::placeDot(QPointF dot) {
   d.extras.resize(m_dots.extraColumns().size(), 0.0);
   m_undo->push(new MovementDotCommand([this](int f, const std::optional<MovementDot>& v) { apply(f, v); }, m_frame,
                                       before, d, before ? tr("Move dot") : tr("Place dot")));
+  return true;
 }
 
 bool MovementPane::deleteDot() {
@@ -154,8 +163,9 @@ bool MovementPane::acceptSuggestion() {
   const MovementEstimate& e = m_suggestions.at(m_frame).estimate;
   const cv::Point2d c = imageCentre(cv::Size(m_frameSize.width(), m_frameSize.height()));
   const double sy = e.shiftY == e.shiftY ? e.shiftY : 0.0;
-  placeDot(QPointF(std::clamp(c.x + e.shiftX, 0.0, m_frameSize.width() - 1.0),
-                   std::clamp(c.y + sy, 0.0, m_frameSize.height() - 1.0)));
+  if (!placeDot(QPointF(std::clamp(c.x + e.shiftX, 0.0, m_frameSize.width() - 1.0),
+                        std::clamp(c.y + sy, 0.0, m_frameSize.height() - 1.0))))
+    return false;
   emit advanceRequested();
   return true;
 }
@@ -183,6 +193,14 @@ void MovementPane::refresh() {
   auto it = m_suggestions.find(m_frame);
   m_current->setSuggestion(it == m_suggestions.end() ? std::nullopt : std::optional<MovementSuggestion>(it->second));
   QString text;
+  if (!m_currentError.isEmpty() || !m_previousError.isEmpty()) {
+    // A blank view says why: the frame is listed but cannot be decoded.
+    const bool current = !m_currentError.isEmpty();
+    m_info->setText(tr("Frame %1 cannot be read (%2); no dot can be placed here.")
+                        .arg(current ? m_frame : m_frame - m_lag)
+                        .arg(current ? m_currentError : m_previousError));
+    return;
+  }
   if (!m_store) {
     text = tr("Open a drive to annotate movement.");
   } else if (d && m_frameSize.width() > 0) {
@@ -193,6 +211,8 @@ void MovementPane::refresh() {
                .arg(d->y, 0, 'f', 1)
                .arg(shift >= 0 ? "+" + QString::number(shift, 'f', 1) : QString::number(shift, 'f', 1))
                .arg(QString::fromStdString(m_classifier.name(cls)));
+  } else if (m_previous->image().isNull() && !m_current->image().isNull()) {
+    text = tr("No dot here: frame t − %1 is not in the drive.").arg(m_lag);
   } else {
     text = tr("Click frame t where the centre of frame t − %1 is now seen.").arg(m_lag);
   }

@@ -29,7 +29,10 @@ class MovementPane : public QWidget {
   /// Loads the drive's dots. @throws InputError if movement.csv is malformed.
   void setStore(std::optional<AnnotationStore> store, QSize frameSize, int lag);
   /// Shows frame t and frame t−lag (a null image when t−lag is not in the drive).
-  void setFrames(int frame, const QImage& previous, const QImage& current);
+  /// A non-empty error says why a listed frame is blank (it cannot be decoded);
+  /// the pane names it instead of showing an empty view.
+  void setFrames(int frame, const QImage& previous, const QImage& current, const QString& previousError = {},
+                 const QString& currentError = {});
   void setClassifier(const MovementClassifier& c);
 
   int frame() const { return m_frame; }
@@ -53,7 +56,10 @@ class MovementPane : public QWidget {
   bool showSuggestion() const;
 
   /// Places the dot of the current frame (image coordinates), as a click does.
-  void placeDot(QPointF dot);
+  /// Refused (false, dotRefused()) where frame t − lag is not shown: not in
+  /// the drive (t < first frame + lag, a gap) or unreadable, so there is no
+  /// centre to find.
+  bool placeDot(QPointF dot);
   /// Removes the current frame's dot; false if it had none.
   bool deleteDot();
   /// Takes the suggestion as the dot and asks to move on; false if there is none.
@@ -68,6 +74,8 @@ class MovementPane : public QWidget {
   void advanceRequested();
   /// Saving failed; the message names the file.
   void saveFailed(const QString& message);
+  /// A dot was not placed; the message says why.
+  void dotRefused(const QString& message);
 
  private:
   void apply(int frame, const std::optional<MovementDot>& dot);
@@ -80,6 +88,7 @@ class MovementPane : public QWidget {
   QSize m_frameSize;
   int m_lag = 10;
   int m_frame = 0;
+  QString m_previousError, m_currentError;  // why frame t − lag / t is blank (unreadable)
   std::map<int, MovementSuggestion> m_suggestions;
   MovementFrameView* m_previous;
   MovementFrameView* m_current;

@@ -1,13 +1,19 @@
 #include <gtest/gtest.h>
 
+#include <QAction>
+#include <QCoreApplication>
+#include <QSlider>
 #include <QTabWidget>
+#include <QToolBar>
 #include <QUndoStack>
 
+#include "appearance_assistant.h"
 #include "crayon_pane.h"
 #include "drive/annotation_store.h"
 #include "main_window.h"
 #include "test_support.h"
 #include "widget_test_support.h"
+#include "workbench_actions.h"
 #include "workbench_settings.h"
 
 using namespace digihead;
@@ -207,4 +213,143 @@ TEST(CrayonPane, ToolKeysBrushKeysAndHideKeyWorkInTheWindow) {
   EXPECT_TRUE(c->overlayVisible());
   QTest::keyClick(&w, Qt::Key_F);
   EXPECT_TRUE(c->fillClosedStrokes());
+}
+
+namespace {
+
+/// Lets posted layout requests land (a label's new text relayouts its row).
+void settleLayouts() {
+  for (int i = 0; i < 3; ++i) {
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    QCoreApplication::processEvents();
+  }
+}
+
+/// Where each crayon tool sits in the window.
+std::vector<int> toolPositions(MainWindow& w) {
+  std::vector<int> xs;
+  QToolBar* bar = w.crayonPane()->toolBar();
+  for (QAction* a : bar->actions()) {
+    QWidget* b = bar->widgetForAction(a);
+    xs.push_back(b && b->isVisible() ? b->mapTo(&w, QPoint(0, 0)).x() : -1);
+  }
+  xs.push_back(w.crayonPane()->opacitySlider()->mapTo(&w, QPoint(0, 0)).x());
+  return xs;
+}
+
+}  // namespace
+
+TEST(CrayonPane, TheToolBarStaysPutWhileTheMaskStatusChangesAndFitsAt1024px) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "d", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  w.resize(1024, 700);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_EQ(w.width(), 1024);
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.showPane(MainWindow::kRegionsPane);
+  settleLayouts();
+  const std::vector<int> noMask = toolPositions(w);  // "no mask yet"
+  // Every tool is on the bar, none in the » overflow.
+  QToolBar* bar = w.crayonPane()->toolBar();
+  for (QAction* a : bar->actions()) {
+    QWidget* b = bar->widgetForAction(a);
+    ASSERT_NE(b, nullptr) << a->objectName().toStdString();
+    EXPECT_TRUE(b->isVisible()) << a->objectName().toStdString();
+    EXPECT_LE(b->mapTo(bar, QPoint(b->width(), 0)).x(), bar->width()) << a->objectName().toStdString();
+  }
+  w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
+  w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
+  ASSERT_TRUE(w.crayonPane()->hasUnsavedChanges());
+  settleLayouts();
+  EXPECT_EQ(toolPositions(w), noMask);  // "unsaved changes"
+  ASSERT_TRUE(w.crayonPane()->save());
+  settleLayouts();
+  EXPECT_EQ(toolPositions(w), noMask);  // "mask saved"
+}
+
+TEST(CrayonPane, OpeningAnotherDriveAsksAboutUnsavedChangesAsClosingDoes) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "a", 0, 5, cv::Size(64, 48));
+  digihead::test::writeImageDrive(tmp / "b", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  w.show();
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.showPane(MainWindow::kRegionsPane);
+  auto paint = [&] {
+    w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
+    w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
+  };
+  paint();
+  QMessageBox::StandardButton answer = QMessageBox::Cancel;
+  int asked = 0;
+  w.setUnsavedPrompt([&](const QString&) {
+    ++asked;
+    return answer;
+  });
+  const AnnotationStore a(tmp / "a" / "annotations");
+  // Cancel: the drive and its painting stay.
+  EXPECT_FALSE(w.openDrive(qpath(tmp / "b"), true));
+  EXPECT_EQ(asked, 1);
+  EXPECT_EQ(w.drive()->name(), "a");
+  EXPECT_TRUE(w.crayonPane()->hasUnsavedChanges());
+  EXPECT_TRUE(a.maskFrames().empty());
+  // Discard: nothing is written.
+  answer = QMessageBox::Discard;
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  EXPECT_EQ(asked, 2);
+  EXPECT_EQ(w.drive()->name(), "b");
+  EXPECT_TRUE(a.maskFrames().empty());
+  // Save: written before the other drive opens.
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  paint();
+  answer = QMessageBox::Save;
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  EXPECT_EQ(asked, 3);
+  EXPECT_EQ(a.maskFrames(), std::vector<int>{0});
+  // Nothing unsaved: nothing asked.
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  EXPECT_EQ(asked, 3);
+}
+
+TEST(CrayonPane, ANewDriveStartsWithTheDefaultToolsAndKeepsBrushAndOpacity) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  digihead::test::writeImageDrive(tmp / "a", 0, 5, cv::Size(64, 48));
+  digihead::test::writeImageDrive(tmp / "b", 0, 5, cv::Size(64, 48));
+  MainWindow w(&settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  w.showPane(MainWindow::kRegionsPane);
+  CrayonCanvas* c = w.crayonPane()->canvas();
+  QTest::keyClick(&w, Qt::Key_E);
+  QTest::keyClick(&w, Qt::Key_F);
+  QTest::keyClick(&w, Qt::Key_H);
+  QTest::keyClick(&w, Qt::Key_I);
+  c->setBrushSize(30);
+  w.crayonPane()->setOverlayOpacity(0.3);
+  ASSERT_EQ(c->label(), kUnannotated);
+  ASSERT_TRUE(w.appearanceAssistant()->isEnabled());
+  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  ASSERT_TRUE(w.waitForFrame());
+  // Modes reset: a new drive never opens erasing, filling, hidden or assisted.
+  EXPECT_EQ(c->label(), kSafe);
+  EXPECT_TRUE(w.actions()->toolSafe->isChecked());
+  EXPECT_FALSE(w.actions()->toolEraser->isChecked());
+  EXPECT_FALSE(c->fillClosedStrokes());
+  EXPECT_FALSE(w.actions()->fillClosedStrokes->isChecked());
+  EXPECT_TRUE(c->overlayVisible());
+  EXPECT_FALSE(w.actions()->hideOverlay->isChecked());
+  EXPECT_FALSE(w.appearanceAssistant()->isEnabled());
+  EXPECT_FALSE(w.actions()->classifierAssist->isChecked());
+  // Brush size and opacity are the user's preferences: kept (and saved in the settings).
+  EXPECT_EQ(c->brushSize(), 30);
+  EXPECT_EQ(w.crayonPane()->opacitySlider()->value(), 30);
+  EXPECT_EQ(settings.brushSize(), 30);
 }

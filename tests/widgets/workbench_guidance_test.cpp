@@ -5,7 +5,9 @@
 #include <QAction>
 #include <QFileInfo>
 #include <QLabel>
+#include <QStatusBar>
 #include <QTabWidget>
+#include <QUndoStack>
 
 #include "crayon_pane.h"
 #include "drive/annotation_store.h"
@@ -17,7 +19,10 @@
 #include "../core/movement/movement_test_images.h"
 #include "main_window.h"
 #include "movement/calibrated_drive_movement.h"
+#include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
+#include "movement_frame_view.h"
+#include "frame_loader.h"
 #include "movement_pane.h"
 #include "suggestion_loader.h"
 #include "test_support.h"
@@ -354,4 +359,155 @@ TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDot
   w.jobs()->waitForAll();
   EXPECT_EQ(w.recalibrations(), refits);
   EXPECT_EQ(w.detectedMovement().at(klt[5].frame).shiftX, klt[5].shiftX);
+}
+
+namespace {
+
+/// Replaces frame `frame` of an image drive with bytes no decoder reads.
+void corruptFrame(const std::filesystem::path& drive, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06d.png", frame);
+  digihead::test::writeText(drive / "frames" / name, "not a png");
+}
+
+/// Every label of `w`'s text joined (what the pane says, wherever it says it).
+QString labelsOf(const QWidget* w) {
+  QStringList texts;
+  for (const QLabel* l : w->findChildren<QLabel*>()) texts << l->text();
+  return texts.join('\n');
+}
+
+}  // namespace
+
+TEST(WorkbenchGuidance, AnUnreadableFrameIsNamedOnTheMovementPaneAndTheDetectionSkipsIt) {
+  Fixture f;
+  writePanDrive(f.drive, 24);
+  corruptFrame(f.drive, 12);
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  // Frame 11 prefetches 12, which fails before it is shown: stepping onto it must still say why it is blank.
+  w.showFrame(11);
+  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.frameLoader()->error(12).isEmpty(); }, 5000));
+  w.showFrame(12);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_TRUE(labelsOf(w.movementPane()).contains("Frame 12 cannot be read")) << labelsOf(w.movementPane()).toStdString();
+  // Its partner t + lag shows the same on the left.
+  w.showFrame(14);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_TRUE(labelsOf(w.movementPane()).contains("Frame 12 cannot be read")) << labelsOf(w.movementPane()).toStdString();
+  w.showFrame(16);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_FALSE(labelsOf(w.movementPane()).contains("cannot be read"));
+
+  // Ctrl+D detects the rest of the drive and reports what it skipped.
+  w.jobs()->waitForAll();
+  ASSERT_GT(w.detectMovement("klt"), 0);
+  w.jobs()->waitForAll();
+  EXPECT_TRUE(w.lastError().isEmpty()) << w.lastError().toStdString();
+  ASSERT_EQ(w.detectedMovement().size(), 24u);
+  EXPECT_TRUE(w.detectedMovement().at(10).valid());
+  EXPECT_FALSE(w.detectedMovement().at(12).valid());
+  const QString status = w.statusBar()->currentMessage();
+  EXPECT_TRUE(status.contains("skipped 1 unreadable frame: 12")) << status.toStdString();
+}
+
+TEST(WorkbenchGuidance, AFrameWithoutItsPartnerTMinusLagIsNotDueAndRefusesADot) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 250, cv::Size(kW, kH));  // lag 10
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(w.framesDue(false), (std::vector<int>{100, 200}));  // frame 0 has no frame −10
+  EXPECT_EQ(w.framesDue(true), (std::vector<int>{0, 100, 200}));  // a mask needs no partner
+  EXPECT_EQ(w.currentFrame(), 0);
+  QTest::keyClick(&w, Qt::Key_N);
+  EXPECT_EQ(w.currentFrame(), 100);
+  w.showFrame(3);
+  ASSERT_TRUE(w.waitForFrame());
+  MovementFrameView* view = w.movementPane()->currentView();
+  QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
+  EXPECT_EQ(w.movementPane()->dots().size(), 0u);
+  EXPECT_EQ(AnnotationStore(f.drive / "annotations").readMovement().size(), 0u);
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("frame t − 10 is not in the drive"))
+      << w.statusBar()->currentMessage().toStdString();
+  // From frame 10 on, the partner exists and the dot is taken.
+  w.showFrame(10);
+  ASSERT_TRUE(w.waitForFrame());
+  QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
+  EXPECT_EQ(w.movementPane()->dots().size(), 1u);
+}
+
+TEST(WorkbenchGuidance, CopyWithoutAnEarlierMaskAndCarryWithoutADetectionSayWhy) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(8);
+  ASSERT_TRUE(w.waitForFrame());
+  w.statusBar()->clearMessage();
+  QTest::keyClick(&w, Qt::Key_P);
+  EXPECT_EQ(w.statusBar()->currentMessage(), "No earlier region mask to copy.");
+  EXPECT_EQ(w.crayonPane()->undoStack()->count(), 0);
+  // With an earlier mask but no detection, C has no movement to shift it by.
+  AnnotationStore(f.drive / "annotations").writeMask(5, cv::Mat::ones(kH, kW, CV_8UC1));
+  w.statusBar()->clearMessage();
+  QTest::keyClick(&w, Qt::Key_C);
+  EXPECT_EQ(w.statusBar()->currentMessage(),
+            "No detected movement to carry the mask by: detect movement (Ctrl+D) first, or copy it unshifted (P).");
+  EXPECT_EQ(w.crayonPane()->undoStack()->count(), 0);
+  QTest::keyClick(&w, Qt::Key_P);
+  EXPECT_EQ(w.crayonPane()->undoStack()->count(), 1);
+}
+
+TEST(WorkbenchGuidance, TheDetectionIsKeptInTheDrivesCacheAndReloadedWhileStillValid) {
+  Fixture f;
+  writePanDrive(f.drive, 12);
+  const std::filesystem::path file = f.drive / "cache" / "detection_klt.csv";
+  std::map<int, MovementEstimate> detected;
+  {
+    MainWindow w(&f.settings);
+    ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+    w.jobs()->waitForAll();
+    ASSERT_GT(w.detectMovement(), 0);  // klt-cal: its base, klt, is what is kept
+    w.jobs()->waitForAll();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectionCalibration().has_value(); }, 5000));
+    w.jobs()->waitForAll();
+    detected = w.detectedMovement();
+    ASSERT_EQ(detected.size(), 12u);
+  }
+  // In the format `digihead-cli detect --out` writes, outside annotations/ and truth/.
+  ASSERT_TRUE(std::filesystem::exists(file));
+  const std::vector<DetectionRow> rows = readDetections(file);
+  ASSERT_EQ(rows.size(), 12u);
+  EXPECT_EQ(rows[6].estimate.shiftX, detected.at(6).shiftX);  // no dots: klt-cal is klt
+  {
+    MainWindow w(&f.settings);
+    ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectedMovement().size() == 12u; }, 5000));
+    w.jobs()->waitForAll();
+    for (const auto& [frame, e] : detected) {
+      const MovementEstimate& got = w.detectedMovement().at(frame);
+      EXPECT_EQ(got.valid(), e.valid()) << frame;
+      if (e.valid()) {
+        EXPECT_EQ(got.shiftX, e.shiftX) << frame;
+      }
+      EXPECT_EQ(got.flags, e.flags) << frame;
+    }
+    EXPECT_TRUE(w.detectionCalibration().has_value());  // refitted on the dots, as after Ctrl+D
+    EXPECT_EQ(w.timeline()->detectedClasses().size(), 10u);
+  }
+  // Frames added since: the kept detection no longer covers the drive and is not used.
+  cv::imwrite((f.drive / "frames" / "000012.png").string(), cv::imread((f.drive / "frames" / "000011.png").string()));
+  {
+    MainWindow w(&f.settings);
+    ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+    w.jobs()->waitForAll();
+    QCoreApplication::processEvents();
+    EXPECT_TRUE(w.detectedMovement().empty());
+  }
 }
