@@ -487,7 +487,7 @@ TEST(EvaluatePane, OneFrameIsOneFrame) {
   EvaluatePane pane;
   pane.setJobRunner(&jobs);
   SweepSources s;
-  s.trainClasses = s.testClasses = "annotations";
+  s.trainClasses = s.testClasses = HandDots{};
   pane.setSources(s);
   pane.setRepeats(1);
   pane.setTrainDrive(qpath(drive));
