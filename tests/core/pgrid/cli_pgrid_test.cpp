@@ -44,7 +44,7 @@ TEST(CliPgrid, BuildGridsAnnotateSweep) {
   EXPECT_EQ(out.maskFrames().size(), 30u);
   EXPECT_EQ(out.readMask(0, {16, 8}).at<unsigned char>(7, 0), 1);
   r = test::runCommand(cli + " sweep --train " + d + " --test " + d +
-                       " --test-classes annotations --train-classes truth --thresholds 0.5,0.9 --subsample 0.5,1 --repeats 2 --cell 2 --json");
+                       " --test-classes annotations --train-classes annotations --thresholds 0.5,0.9 --subsample 0.5,1 --repeats 2 --cell 2 --json");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_FALSE(j["points"].empty());
