@@ -68,6 +68,8 @@ if(DIGIHEAD_BUILD_GUI)
   target_link_libraries(digihead_crash_painter PRIVATE digihead_widgets Qt6::Test digihead_warnings)
   target_compile_definitions(digihead_widgets_tests PRIVATE DIGIHEAD_CRASH_PAINTER="$<TARGET_FILE:digihead_crash_painter>")
   add_dependencies(digihead_widgets_tests digihead_crash_painter)
-  gtest_discover_tests(digihead_widgets_tests DISCOVERY_TIMEOUT 60
+  # Tests named Figure_* are measurements (they print, and depend on the
+  # machine's load): run them by hand with --gtest_filter='*.Figure_*'.
+  gtest_discover_tests(digihead_widgets_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*.Figure_*"
     PROPERTIES LABELS widgets ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()

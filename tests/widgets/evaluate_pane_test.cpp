@@ -305,7 +305,7 @@ TEST(EvaluatePane, AMissingDriveFailsTheLoadWithAMessage) {
 // thread (evaluate the point, redraw the curve on a sub-sample move, re-annotate
 // the preview). DIGIHEAD_EVAL_DRIVE=path measures on a drive with truth masks
 // (train and test on its truth, as `--grab-sources truth` does).
-TEST(EvaluatePane, PrintsTheCostOfALiveSliderMove) {
+TEST(EvaluatePane, Figure_CostOfALiveSliderMove) {
   std::optional<EvalFixture> fx;
   JobRunner jobs;
   EvaluatePane pane;

@@ -157,7 +157,7 @@ TEST(FrameLoading, AnUndecodableFrameIsReportedAndShownBlank) {
 // A measurement, not a timed assertion: prints the longest event-loop stall
 // while stepping through uncached frames and while a detection job runs.
 // DIGIHEAD_STALL_DRIVE=path measures on a real drive instead of a generated one.
-TEST(FrameLoading, PrintsTheLongestEventLoopStall) {
+TEST(FrameLoading, Figure_LongestEventLoopStall) {
   Fixture f;
   QString dir = qgetenv("DIGIHEAD_STALL_DRIVE");
   if (dir.isEmpty()) {
@@ -247,7 +247,7 @@ TEST(FrameLoading, PrintsTheLongestEventLoopStall) {
 // every 50 ms on the movement pane (so the point-vector detection of each
 // shown frame runs too). On the bundled city drive (hand dots and masks);
 // DIGIHEAD_STALL_DRIVE=path measures another annotated drive.
-TEST(FrameLoading, PrintsTheLongestStallOfEveryWorkbenchJob) {
+TEST(FrameLoading, Figure_LongestStallOfEveryWorkbenchJob) {
   Fixture f;
   QString dir = qgetenv("DIGIHEAD_STALL_DRIVE");
   if (dir.isEmpty()) dir = QString(DIGIHEAD_SOURCE_DIR) + "/sample_drives/city";
