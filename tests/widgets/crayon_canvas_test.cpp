@@ -190,10 +190,12 @@ TEST(CrayonCanvas, OverlayShowsLabelColoursKeepsOutlinesAndHides) {
 
 TEST(CrayonCanvas, AStrokeRepaintsOnlyItsDirtyRectangle) {
   CanvasFixture f;
-  QTest::qWait(20);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&f.canvas));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !f.canvas.lastPaintRect().isEmpty(); }, 5000));  // the first, whole paint
   f.canvas.setBrushSize(5);
   f.stroke({QPoint(100, 100), QPoint(110, 100)});
-  QTest::qWait(20);  // let the pending update() run
+  // The stroke's pending update() runs: a paint that covers the stroke.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return f.canvas.lastPaintRect().contains(QPoint(105, 100)); }, 5000));
   const QRect painted = f.canvas.lastPaintRect();
   EXPECT_FALSE(painted.isEmpty());
   EXPECT_LE(painted.width() * painted.height(), 40 * 30) << painted.width() << "x" << painted.height();

@@ -84,11 +84,10 @@ TEST(JobRunner, CancelButtonStopsAJobWhileTheUiStaysResponsive) {
     longestGapMs = std::max(longestGapMs, gap.restart());
   });
   timer.start(5);
-  QTest::qWait(300);
-  EXPECT_TRUE(started);
-  EXPECT_GT(ticks, 5);
-  EXPECT_GT(status.progressBar()->maximum(), 0);  // progress reached the status bar
-  std::printf("[ figure ] event-loop ticks during 300 ms of job: %d, longest gap %lld ms\n", ticks,
+  // However long the machine takes to start the job, the loop ticks while it runs and its progress shows.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return started && ticks > 5 && status.progressBar()->maximum() > 0; }, 10000))
+      << "started " << started << ", ticks " << ticks;
+  std::printf("[ figure ] event-loop ticks before the job showed progress: %d, longest gap %lld ms\n", ticks,
               static_cast<long long>(longestGapMs));
 
   QTest::mouseClick(status.cancelButton(), Qt::LeftButton);
@@ -99,15 +98,16 @@ TEST(JobRunner, CancelButtonStopsAJobWhileTheUiStaysResponsive) {
 }
 
 TEST(JobRunner, DestructorCancelsAndWaits) {
-  std::atomic<bool> ended{false};
+  std::atomic<bool> started{false}, ended{false};
   {
     JobRunner runner;
-    runner.start("endless", [&ended](const JobControl& c) -> QVariant {
+    runner.start("endless", [&](const JobControl& c) -> QVariant {
+      started = true;
       while (!c.stopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       ended = true;
       throw JobCancelled{};
     });
-    QTest::qWait(20);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return started.load(); }, 10000));  // running, not just queued
   }
   EXPECT_TRUE(ended);
 }
