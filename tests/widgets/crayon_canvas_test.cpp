@@ -194,8 +194,9 @@ TEST(CrayonCanvas, AStrokeRepaintsOnlyItsDirtyRectangle) {
   ASSERT_TRUE(QTest::qWaitFor([&] { return !f.canvas.lastPaintRect().isEmpty(); }, 5000));  // the first, whole paint
   f.canvas.setBrushSize(5);
   f.stroke({QPoint(100, 100), QPoint(110, 100)});
-  // The stroke's pending update() runs: a paint that covers the stroke.
-  ASSERT_TRUE(QTest::qWaitFor([&] { return f.canvas.lastPaintRect().contains(QPoint(105, 100)); }, 5000));
+  // The stroke's pending update() runs: the next paint is not the whole canvas (a full repaint never ends the wait).
+  const QRect whole = f.canvas.rect();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return f.canvas.lastPaintRect() != whole; }, 5000)) << "only whole repaints";
   const QRect painted = f.canvas.lastPaintRect();
   EXPECT_FALSE(painted.isEmpty());
   EXPECT_LE(painted.width() * painted.height(), 40 * 30) << painted.width() << "x" << painted.height();
