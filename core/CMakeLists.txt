@@ -10,6 +10,7 @@ target_compile_features(digihead_core PUBLIC cxx_std_20)
 
 add_subdirectory(common)
 add_subdirectory(drive)
+add_subdirectory(interop)
 add_subdirectory(movement)
 add_subdirectory(synth)
 add_subdirectory(eval)

@@ -15,6 +15,8 @@ packages=(
   libqt6opengl6-dev  # Qt6Charts needs Qt6OpenGL's CMake files, only a Recommends of qt6-base-dev
   libopencv-dev libeigen3-dev libtbb-dev
   nlohmann-json3-dev libcli11-dev
+  libpng-dev  # palette PNGs (Pascal VOC labels), which OpenCV cannot write
+  python3 python3-jsonschema  # the test that exported COCO/labelme JSON matches tests/schemas/
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel  # the sharded-annotate test runs GNU parallel
 )

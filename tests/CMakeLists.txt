@@ -8,6 +8,7 @@ target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PR
 add_executable(digihead_core_tests)
 add_subdirectory(core/common)
 add_subdirectory(core/drive)
+add_subdirectory(core/interop)
 add_subdirectory(core/movement)
 add_subdirectory(core/synth)
 add_subdirectory(core/accel)

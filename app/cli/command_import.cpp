@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "output_checks.h"
 #include "common/error.h"
+#include "interop/image_folder_import.h"
 #include "record/drive_importer.h"
 
 namespace digihead::cli {
@@ -11,12 +12,16 @@ namespace digihead::cli {
 void addImportCommand(CLI::App& app) {
   struct Options {
     ImportParams p;
-    std::string video, imu, out, format = "auto", timeUnit = "auto", accelUnit = "auto";
+    std::string video, images, imu, out, format = "auto", timeUnit = "auto", accelUnit = "auto";
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("import", "Make a drive from a dash-cam/phone video and a phone's sensor log");
-  cmd->add_option("--video", opt->video, "Video file (kept as it is unless --extract)")->required();
+  CLI::App* cmd = app.add_subcommand("import", "Make a drive from a dash-cam/phone video and a phone's sensor log, or a folder of images");
+  auto* video = cmd->add_option("--video", opt->video, "Video file (kept as it is unless --extract)");
+  auto* images = cmd->add_option("--images", opt->images,
+                                 "Instead of --video: a folder of .jpg/.png images, any names, taken in natural order (img2 before "
+                                 "img10); OUT/frame_names.csv records which became which frame");
+  video->excludes(images);
   cmd->add_option("--imu", opt->imu, "Accelerometer log (CSV; see docs/formats.md for the layouts)");
   cmd->add_option("--imu-format", opt->format, "Log layout")
       ->capture_default_str()
@@ -42,6 +47,24 @@ void addImportCommand(CLI::App& app) {
   cmd->add_option("--name", opt->p.name, "Drive name (default: the folder's name)");
   cmd->add_flag("--json", opt->json, "Print what was imported as JSON on stdout");
   cmd->callback([opt] {
+    if (!opt->images.empty()) {
+      if (!opt->imu.empty()) throw std::invalid_argument("--images takes no --imu (the images carry no clock)");
+      refuseOutputsInDrives({opt->out}, {});
+      ImageFolderImportParams ip;
+      ip.images = opt->images;
+      ip.out = opt->out;
+      ip.name = opt->p.name;
+      ip.fps = opt->p.fps > 0 ? opt->p.fps : 30;
+      const ImageFolderImportResult r = importImageFolder(ip);
+      if (opt->json) {
+        std::cout << nlohmann::json{{"frames", r.frames}, {"storage", "images"}, {"names", r.namesCsv.string()}}.dump(2) << "\n";
+        return;
+      }
+      std::cout << "imported     " << ip.out.string() << " (images, " << r.frames << " frames at " << ip.fps
+                << " fps); frame names in " << r.namesCsv.string() << "\n";
+      return;
+    }
+    if (opt->video.empty()) throw std::invalid_argument("give --video FILE or --images DIR");
     ImportParams p = opt->p;
     p.video = opt->video;
     p.imu = opt->imu;

@@ -24,5 +24,7 @@ void addRecordCommand(CLI::App& app);
 void addImportCommand(CLI::App& app);
 void addTrainAppearanceCommand(CLI::App& app);
 void addEvaluateAppearanceCommand(CLI::App& app);
+void addExportCommand(CLI::App& app);
+void addImportLabelsCommand(CLI::App& app);
 
 }  // namespace digihead::cli

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   digihead::cli::addImportCommand(app);
   digihead::cli::addTrainAppearanceCommand(app);
   digihead::cli::addEvaluateAppearanceCommand(app);
+  digihead::cli::addExportCommand(app);
+  digihead::cli::addImportLabelsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

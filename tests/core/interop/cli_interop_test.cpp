@@ -1,0 +1,86 @@
+// digihead-cli export and import-labels end to end: exact round trips, the
+// refusals (outputs in a drive's annotations/, masks that exist), and
+// import --images.
+#include <map>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "drive/annotation_store.h"
+#include "interop_test_masks.h"
+#include "test_support.h"
+
+namespace digihead {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  if (!fs::exists(dir)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = test::readText(e.path());
+  return files;
+}
+
+class CliInterop : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test::writeImageDrive(drive, 0, 8, {48, 32});
+    for (int f : {1, 2, 6}) AnnotationStore(drive / "annotations").writeMask(f, test::interopTestMask({48, 32}, f));
+  }
+  test::CommandResult run(const std::string& args) const { return test::runCommand(cli + " " + args); }
+  test::TempDir tmp;
+  fs::path drive = tmp / "drive";
+  const std::string cli = DIGIHEAD_CLI;
+};
+
+TEST_F(CliInterop, ExportThenImportGivesTheSameBytes) {
+  for (const std::string format : {"coco", "cvat", "voc", "cityscapes"}) {
+    const fs::path out = tmp / ("x-" + format), back = tmp / ("y-" + format);
+    test::CommandResult r = run("export " + drive.string() + " --format " + format + " --quiet --out " + out.string());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out, "exported 3 masks as " + format + " into " + out.string() + r.out.substr(r.out.find(" (")));
+    const std::string from = format == "coco" ? (out / "instances.json").string() : out.string();
+    r = run("import-labels --format " + format + " --from " + from + " --quiet --out " + back.string());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(snapshot(back / "regions"), snapshot(drive / "annotations" / "regions")) << format;
+  }
+}
+
+TEST_F(CliInterop, RefusalsLeaveEverythingAsItWas) {
+  const auto before = snapshot(drive);
+  test::CommandResult r = run("export " + drive.string() + " --format coco --quiet --out " + (drive / "annotations" / "coco").string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err.rfind("error: " + (drive / "annotations" / "coco").string() + ": is inside the hand annotations of drive", 0), 0u)
+      << r.err;
+  // Importing a drive's own masks back over them: refused unless --overwrite.
+  ASSERT_EQ(run("export " + drive.string() + " --format voc --quiet --out " + (tmp / "voc").string()).exitCode, 0);
+  r = run("import-labels " + drive.string() + " --format voc --quiet --from " + (tmp / "voc").string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err, "error: " + (drive / "annotations" / "regions" / "000001.png").string() +
+                       ": already exists (and 3 more of the files this command would write): a command replaces no file it did "
+                       "not write in this run; give --overwrite to replace them, or choose another output folder\n");
+  EXPECT_EQ(snapshot(drive), before);
+  r = run("import-labels " + drive.string() + " --format voc --quiet --overwrite --from " + (tmp / "voc").string());
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(snapshot(drive / "annotations" / "regions"), [&] {
+    auto m = before;
+    std::map<std::string, std::string> regions;
+    for (auto& [k, v] : m)
+      if (k.rfind("annotations/regions/", 0) == 0) regions[k.substr(20)] = v;
+    return regions;
+  }());
+}
+
+TEST_F(CliInterop, ImportImagesMakesADrive) {
+  fs::create_directories(tmp / "pics");
+  for (const char* n : {"b10.jpg", "b9.jpg"}) cv::imwrite((tmp / "pics" / n).string(), test::numberedFrame(1, {16, 8}));
+  const test::CommandResult r = run("import --images " + (tmp / "pics").string() + " --out " + (tmp / "made").string());
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(test::readText(tmp / "made" / "frame_names.csv"), "source,frame\nb9.jpg,0\nb10.jpg,1\n");
+  EXPECT_TRUE(fs::exists(tmp / "made" / "frames" / "000001.jpg"));
+}
+
+}  // namespace
+}  // namespace digihead
