@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -65,9 +66,11 @@ int main(int argc, char** argv) {
   CLI::App app("Export speed and memory of the COCO and CVAT label exports");
   int frames = 1000, workers = 2;
   std::string sizeText = "640x480";
+  bool all = false;
   app.add_option("--frames", frames, "N (the second run has 4N)")->capture_default_str();
   app.add_option("--workers", workers, "Threads")->capture_default_str();
   app.add_option("--size", sizeText, "Frame size WxH")->capture_default_str();
+  app.add_flag("--all", all, "Also voc, cityscapes and labelme");
   CLI11_PARSE(app, argc, argv);
   cv::Size size;
   if (std::sscanf(sizeText.c_str(), "%dx%d", &size.width, &size.height) != 2) return 2;
@@ -76,7 +79,9 @@ int main(int argc, char** argv) {
   std::printf("format  frames  seconds  frames/s  peak MiB  (%dx%d, %d workers)\n", size.width, size.height, workers);
   for (int n : {frames, 4 * frames}) {
     makeDrive(root / "drive", n, size);
-    for (LabelFormat f : {LabelFormat::Coco, LabelFormat::Cvat}) {
+    std::vector<LabelFormat> formats = {LabelFormat::Coco, LabelFormat::Cvat};
+    if (all) formats.insert(formats.end(), {LabelFormat::Voc, LabelFormat::Cityscapes, LabelFormat::Labelme});
+    for (LabelFormat f : formats) {
       LabelExportParams p;
       p.drive = root / "drive";
       p.format = f;

@@ -82,14 +82,6 @@ std::vector<fs::path> setFiles(LabelFormat f, const SourceSet& s) {
   return files;
 }
 
-std::vector<unsigned char> encodePng(const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  // Fast compression: label images are flat, so level 1 costs little size
-  // and most of the time of an export at higher levels.
-  if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1})) throw std::runtime_error("PNG encoding failed");
-  return bytes;
-}
-
 // Bounding box [x, y, w, h] and area of the set pixels, from the runs alone.
 void boxAndArea(const CocoRle& rle, double box[4], std::uint64_t& area) {
   const std::uint64_t h = static_cast<std::uint64_t>(rle.height);
@@ -180,17 +172,13 @@ cv::Mat lookup(const cv::Mat& mask, const unsigned char values[3]) {
   return out;
 }
 
-cv::Mat cvatColours(const cv::Mat& mask) {
-  const std::vector<ColourClass>& classes = digiheadCvatClasses();  // background, safe, unsafe: values 0, 1, 2
-  cv::Mat lut(1, 256, CV_8UC3, cv::Scalar(0, 0, 0));
-  for (int v = 0; v < 3; ++v) {
-    const cv::Vec3b rgb = classes[static_cast<std::size_t>(v)].rgb;
-    lut.at<cv::Vec3b>(v) = cv::Vec3b(rgb[2], rgb[1], rgb[0]);
-  }
-  cv::Mat grey3, out;
-  cv::cvtColor(mask, grey3, cv::COLOR_GRAY2BGR);
-  cv::LUT(grey3, lut, out);
-  return out;
+// CVAT's colours as the palette of an indexed PNG: a reader that expands
+// palettes (OpenCV, PIL's convert("RGB"), CVAT's datumaro) sees the colours of
+// labelmap.txt, one that keeps indices sees labelmap.txt's order.
+std::vector<cv::Vec3b> cvatPalette() {
+  std::vector<cv::Vec3b> palette;
+  for (const ColourClass& c : digiheadCvatClasses()) palette.push_back(c.rgb);  // background, safe, unsafe: values 0, 1, 2
+  return palette;
 }
 
 // An output stream staged for commit; every write is checked.
@@ -280,7 +268,7 @@ LabelExportResult exportLabels(const LabelExportParams& p, const JobControl& job
     const fs::path imageRoot = framesDir.empty() ? fs::path() : fs::relative(fs::weakly_canonical(drive.dir() / framesDir),
                                                                              fs::weakly_canonical(jsonDir));
     bool firstAnnotation = true;
-    const std::vector<cv::Vec3b> voc = vocPalette();
+    const std::vector<cv::Vec3b> voc = vocPalette(), cvat = cvatPalette();
 
     for (std::size_t begin = 0; begin < s.frames.size(); begin += p.batch) {
       const std::size_t end = std::min(s.frames.size(), begin + p.batch);
@@ -303,7 +291,7 @@ LabelExportResult exportLabels(const LabelExportParams& p, const JobControl& job
             texts[i] = cocoAnnotations(mask, confidence, frame + 1, 2LL * static_cast<long long>(begin + i) + 1);
             break;
           }
-          case LabelFormat::Cvat: staged.write(s.prefix / perFrameFile(p.format, frame), encodePng(cvatColours(mask))); break;
+          case LabelFormat::Cvat: staged.write(s.prefix / perFrameFile(p.format, frame), encodePalettePng(mask, cvat)); break;
           case LabelFormat::Voc: {
             const unsigned char values[3] = {kVocVoid, kVocSafe, kVocUnsafe};
             staged.write(s.prefix / perFrameFile(p.format, frame), encodePalettePng(lookup(mask, values), voc));
@@ -311,7 +299,7 @@ LabelExportResult exportLabels(const LabelExportParams& p, const JobControl& job
           }
           case LabelFormat::Cityscapes: {
             const unsigned char values[3] = {kCityscapesUnlabeled, kCityscapesSafe, kCityscapesUnsafe};
-            staged.write(s.prefix / perFrameFile(p.format, frame), encodePng(lookup(mask, values)));
+            staged.write(s.prefix / perFrameFile(p.format, frame), encodeGreyPng(lookup(mask, values)));
             break;
           }
           case LabelFormat::Labelme: {

@@ -6,38 +6,12 @@
 #include <iterator>
 #include <stdexcept>
 
+#include <opencv2/core.hpp>
 #include <png.h>
 
 #include "common/error.h"
 
 namespace digihead {
-
-std::vector<unsigned char> encodePalettePng(const cv::Mat& indices, std::span<const cv::Vec3b> palette) {
-  if (indices.type() != CV_8UC1 || indices.empty()) throw std::invalid_argument("palette PNG: indices must be a non-empty 8-bit one-channel image");
-  if (palette.empty() || palette.size() > 256) throw std::invalid_argument("palette PNG: the palette must hold 1 to 256 colours");
-  // libpng's simplified API writes a colour-mapped image exactly: PLTE from
-  // the colour map, the indices unchanged.
-  png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
-  image.width = static_cast<png_uint_32>(indices.cols);
-  image.height = static_cast<png_uint_32>(indices.rows);
-  image.format = PNG_FORMAT_RGB_COLORMAP;
-  image.colormap_entries = static_cast<png_uint_32>(palette.size());
-  image.flags = PNG_IMAGE_FLAG_FAST;
-  std::vector<unsigned char> colormap;
-  colormap.reserve(palette.size() * 3);
-  for (const cv::Vec3b& c : palette) colormap.insert(colormap.end(), {c[0], c[1], c[2]});
-  const cv::Mat rows = indices.isContinuous() ? indices : indices.clone();
-  png_alloc_size_t size = 0;
-  if (!png_image_write_to_memory(&image, nullptr, &size, 0, rows.data, static_cast<png_int_32>(rows.step[0]), colormap.data()))
-    throw std::runtime_error(std::string("palette PNG: libpng: ") + image.message);
-  std::vector<unsigned char> bytes(size);
-  if (!png_image_write_to_memory(&image, bytes.data(), &size, 0, rows.data, static_cast<png_int_32>(rows.step[0]), colormap.data()))
-    throw std::runtime_error(std::string("palette PNG: libpng: ") + image.message);
-  bytes.resize(size);
-  return bytes;
-}
 
 namespace {
 
@@ -111,7 +85,83 @@ const char* decodeInto(ReadContext& ctx, PalettePng& out, std::string& failure) 
   return error;
 }
 
+struct WriteContext {
+  std::vector<unsigned char>* bytes = nullptr;
+  char message[256] = {};
+};
+
+void writeToMemory(png_structp png, png_bytep data, png_size_t length) {
+  auto* ctx = static_cast<WriteContext*>(png_get_io_ptr(png));
+  ctx->bytes->insert(ctx->bytes->end(), data, data + length);
+}
+
+void flushNothing(png_structp) {}
+
+void onWriteError(png_structp png, png_const_charp message) {
+  auto* ctx = static_cast<WriteContext*>(png_get_error_ptr(png));
+  std::strncpy(ctx->message, message, sizeof ctx->message - 1);
+  png_longjmp(png, 1);
+}
+
+// After setjmp is armed: header, palette, rows. Label images are flat, so
+// no row filter and zlib's run-length strategy at its fastest level give
+// small files at a fraction of the default's time.
+void writeBody(png_structp png, png_infop info, const cv::Mat& indices, const png_color* palette, int entries) {
+  png_set_IHDR(png, info, static_cast<png_uint_32>(indices.cols), static_cast<png_uint_32>(indices.rows), 8,
+               entries > 0 ? PNG_COLOR_TYPE_PALETTE : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  if (entries > 0) png_set_PLTE(png, info, palette, entries);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  png_set_compression_level(png, 1);
+  png_set_compression_strategy(png, 3);  // Z_RLE
+  png_write_info(png, info);
+  for (int y = 0; y < indices.rows; ++y) png_write_row(png, indices.ptr<unsigned char>(y));
+  png_write_end(png, nullptr);
+}
+
+const char* encodeInto(WriteContext& ctx, const cv::Mat& indices, const png_color* palette, int entries) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ctx, onWriteError, onWarning);
+  if (!png) return "libpng cannot start";
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return "libpng cannot start";
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return ctx.message;
+  }
+  png_set_write_fn(png, &ctx, writeToMemory, flushNothing);
+  writeBody(png, info, indices, palette, entries);
+  png_destroy_write_struct(&png, &info);
+  return nullptr;
+}
+
+std::vector<unsigned char> encode(const cv::Mat& indices, std::span<const cv::Vec3b> palette) {
+  if (indices.type() != CV_8UC1 || indices.empty()) throw std::invalid_argument("PNG: the image must be non-empty, 8-bit, one channel");
+  std::vector<png_color> plte;
+  for (const cv::Vec3b& c : palette) plte.push_back({c[0], c[1], c[2]});
+  std::vector<unsigned char> bytes;
+  bytes.reserve(static_cast<std::size_t>(indices.total()) / 8 + 1024);
+  WriteContext ctx;
+  ctx.bytes = &bytes;
+  if (const char* error = encodeInto(ctx, indices, plte.data(), static_cast<int>(plte.size())))
+    throw std::runtime_error(std::string("PNG: libpng: ") + error);
+  return bytes;
+}
+
 }  // namespace
+
+std::vector<unsigned char> encodePalettePng(const cv::Mat& indices, std::span<const cv::Vec3b> palette) {
+  if (palette.empty() || palette.size() > 256) throw std::invalid_argument("palette PNG: the palette must hold 1 to 256 colours");
+  double maxIndex = 0;
+  cv::minMaxLoc(indices, nullptr, &maxIndex);
+  if (maxIndex >= static_cast<double>(palette.size()))
+    throw std::invalid_argument("palette PNG: index " + std::to_string(static_cast<int>(maxIndex)) + " is beyond the palette");
+  return encode(indices, palette);
+}
+
+std::vector<unsigned char> encodeGreyPng(const cv::Mat& grey) { return encode(grey, {}); }
 
 PalettePng decodePalettePng(std::span<const unsigned char> bytes, const std::string& name) {
   ReadContext ctx;

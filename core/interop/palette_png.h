@@ -18,9 +18,14 @@ struct PalettePng {
 };
 
 /// Encodes `indices` (CV_8UC1) with `palette` (RGB, 1 to 256 entries; every
-/// index must be below its size) as an 8-bit palette PNG.
+/// index must be below its size) as an 8-bit palette PNG. Written for speed
+/// (label images are flat): no row filter, zlib's run-length strategy at level 1.
 /// @throws std::invalid_argument on a bad mask or palette, std::runtime_error if libpng fails
 std::vector<unsigned char> encodePalettePng(const cv::Mat& indices, std::span<const cv::Vec3b> palette);
+
+/// Encodes an 8-bit grey image (CV_8UC1) as a grey PNG, with the same fast
+/// settings (no row filter, zlib's run-length strategy, level 1).
+std::vector<unsigned char> encodeGreyPng(const cv::Mat& grey);
 
 /// Decodes a palette PNG (bit depths 1, 2, 4 and 8 are all expanded to one index a byte).
 /// @param name the file named in errors
