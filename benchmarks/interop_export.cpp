@@ -12,6 +12,7 @@
 #include <iostream>
 #include <string>
 #include <vector>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -30,6 +31,14 @@ namespace fs = std::filesystem;
 using namespace digihead;
 
 namespace {
+
+// CPU seconds of the process (all threads): frames per CPU-second does not
+// depend on what else the machine runs, frames/s does.
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 cv::Mat benchMask(cv::Size size, int k) {
   cv::Mat m(size, CV_8UC1, cv::Scalar(0));
@@ -76,7 +85,8 @@ int main(int argc, char** argv) {
   if (std::sscanf(sizeText.c_str(), "%dx%d", &size.width, &size.height) != 2) return 2;
 
   const fs::path root = fs::temp_directory_path() / ("digihead-interop-bench-" + std::to_string(::getpid()));
-  std::printf("format  frames  seconds  frames/s  peak MiB  (%dx%d, %d workers)\n", size.width, size.height, workers);
+  std::printf("%-10s  %6s  %7s  %8s  %11s  %8s  %8s   (%dx%d, %d workers)\n", "format", "frames", "seconds", "frames/s",
+              "frames/cpu-s", "base MiB", "peak MiB", size.width, size.height, workers);
   for (int n : {frames, 4 * frames}) {
     makeDrive(root / "drive", n, size);
     std::vector<LabelFormat> formats = {LabelFormat::Coco, LabelFormat::Cvat};
@@ -89,9 +99,11 @@ int main(int argc, char** argv) {
       p.workers = workers;
       fs::remove_all(p.out);
       PeakMemory::reset();
+      const double base = PeakMemory::currentMiB(), cpu0 = cpuSeconds();
       const LabelExportResult r = exportLabels(p);
-      std::printf("%-6s  %6zu  %7.2f  %8.0f  %8.1f\n", labelFormatName(f).c_str(), r.frames, r.seconds,
-                  static_cast<double>(r.frames) / r.seconds, PeakMemory::peakMiB());
+      const double cpu = cpuSeconds() - cpu0;
+      std::printf("%-10s  %6zu  %7.2f  %8.0f  %11.0f  %8.1f  %8.1f\n", labelFormatName(f).c_str(), r.frames, r.seconds,
+                  static_cast<double>(r.frames) / r.seconds, static_cast<double>(r.frames) / cpu, base, PeakMemory::peakMiB());
       fs::remove_all(p.out);
     }
   }
