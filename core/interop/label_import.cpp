@@ -21,6 +21,7 @@
 #include "drive/annotation_store.h"
 #include "drive/csv_table.h"
 #include "drive/drive.h"
+#include "drive/drive_lock.h"
 #include "drive/frame_file_name.h"
 #include "drive/output_guard.h"
 #include "interop/coco_rle.h"
@@ -368,8 +369,14 @@ LabelImportResult importLabels(const LabelImportParams& p, const JobControl& job
   cv::Size frameSize;
   std::vector<int> driveFrames;
   fs::path dest;  // holds regions/ and label_names.csv
+  std::optional<DriveLock> lock;
   if (!p.drive.empty()) {
     const Drive drive = Drive::open(p.drive);
+    // The drive's hand annotations change: not while a workbench edits them.
+    lock.emplace(DriveLock::acquire(drive.dir(), "digihead-cli import-labels"));
+    if (!lock->held())
+      throw InputError(drive.dir().string(), "", "is open in " + (lock->holder() ? lock->holder()->describe() : std::string("another program")) +
+                                                     ": close it there first (drive.lock)");
     const auto frames = drive.openFrames();
     frameSize = frames->frameSize();
     driveFrames = frames->presentFrames();

@@ -18,7 +18,9 @@ struct LabelImportParams {
   std::filesystem::path from;
   /// The drive whose frames the labels belong to: masks go into its
   /// annotations/regions/ (they are hand-made labels); each must have the
-  /// frame size and belong to a frame the drive has. Exactly one of drive / out.
+  /// frame size and belong to a frame the drive has. The drive is locked
+  /// (DriveLock) for the import: refused while a workbench has it open.
+  /// Exactly one of drive / out.
   std::filesystem::path drive;
   /// Instead of a drive: masks go into OUT/regions/ (no frame checks).
   std::filesystem::path out;

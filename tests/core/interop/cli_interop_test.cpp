@@ -64,13 +64,10 @@ TEST_F(CliInterop, RefusalsLeaveEverythingAsItWas) {
   EXPECT_EQ(snapshot(drive), before);
   r = run("import-labels " + drive.string() + " --format voc --quiet --overwrite --from " + (tmp / "voc").string());
   EXPECT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_EQ(snapshot(drive / "annotations" / "regions"), [&] {
-    auto m = before;
-    std::map<std::string, std::string> regions;
-    for (auto& [k, v] : m)
-      if (k.rfind("annotations/regions/", 0) == 0) regions[k.substr(20)] = v;
-    return regions;
-  }());
+  std::map<std::string, std::string> regionsBefore;
+  for (const auto& [name, bytes] : before)
+    if (name.rfind("annotations/regions/", 0) == 0) regionsBefore[name.substr(20)] = bytes;
+  EXPECT_EQ(snapshot(drive / "annotations" / "regions"), regionsBefore);
 }
 
 TEST_F(CliInterop, ImportImagesMakesADrive) {
