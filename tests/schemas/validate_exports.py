@@ -29,7 +29,8 @@ def main():
     work.mkdir(parents=True)
     drive = work / "drive"
     run(cli, "synth", "--style", "city", "--frames", "24", "--size", "96x64", "--quiet", "--out", drive)
-    shutil.copytree(drive / "truth" / "regions", drive / "annotations" / "regions")
+    # A short synthetic drive has (almost) no simulated hand masks: its exact ones stand in.
+    shutil.copytree(drive / "truth" / "regions", drive / "annotations" / "regions", dirs_exist_ok=True)
     run(cli, "annotate", drive, "--train", drive, "--classes", "truth", "--train-classes", "truth", "--cell", "4",
         "--confidence", "--quiet", "--out", work / "auto")
     exports = {
