@@ -59,7 +59,7 @@ TEST_F(CliInterop, RefusalsLeaveEverythingAsItWas) {
   r = run("import-labels " + drive.string() + " --format voc --quiet --from " + (tmp / "voc").string());
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_EQ(r.err, "error: " + (drive / "annotations" / "regions" / "000001.png").string() +
-                       ": already exists (and 3 more of the files this command would write): a command replaces no file it did "
+                       ": already exists (and 2 more of the files this command would write): a command replaces no file it did "
                        "not write in this run; give --overwrite to replace them, or choose another output folder\n");
   EXPECT_EQ(snapshot(drive), before);
   r = run("import-labels " + drive.string() + " --format voc --quiet --overwrite --from " + (tmp / "voc").string());
