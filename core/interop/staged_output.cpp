@@ -60,7 +60,6 @@ void StagedOutput::commit() {
     if (!ec) fs::rename(m_staging / relative, final, ec);
     if (ec) throw OutputError(final.string(), "cannot move the finished file into place: " + ec.message());
   }
-  m_committed = true;
   std::error_code ec;
   fs::remove_all(m_staging, ec);
   syncOutputs(m_root);

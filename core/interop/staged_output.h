@@ -47,7 +47,6 @@ class StagedOutput {
   std::filesystem::path m_staging;
   std::mutex m_mutex;
   std::vector<std::filesystem::path> m_files;
-  bool m_committed = false;
 };
 
 }  // namespace digihead
