@@ -59,6 +59,7 @@ if(DIGIHEAD_BUILD_GUI)
     widgets/record_dialog_test.cpp
     widgets/appearance_assist_test.cpp
     widgets/crash_recovery_test.cpp
+    widgets/label_interop_dialog_test.cpp
   )
   target_link_libraries(digihead_widgets_tests PRIVATE digihead_widgets digihead_test_support Qt6::Test GTest::gtest digihead_warnings)
   target_compile_definitions(digihead_widgets_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

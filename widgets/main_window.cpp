@@ -40,6 +40,7 @@
 #include "job_status_widget.h"
 #include "movement_pane.h"
 #include "record_dialog.h"
+#include "label_interop_dialog.h"
 #include "suggestion_loader.h"
 #include "timeline_widget.h"
 #include "workbench_actions.h"
@@ -149,6 +150,9 @@ void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(a->openDrive);
   file->addAction(a->recordDrive);
+  file->addSeparator();
+  file->addAction(a->exportLabels);
+  file->addAction(a->importLabels);
   m_recentMenu = file->addMenu(tr("Open &Recent"));
   m_recentMenu->setObjectName("menuRecentDrives");
   file->addSeparator();
@@ -213,6 +217,18 @@ void MainWindow::wireActions() {
   connect(a->quit, &QAction::triggered, this, &QWidget::close);
   connect(a->recordDrive, &QAction::triggered, this, [this] {
     RecordDialog* d = recordDialog();
+    d->show();
+    d->raise();
+  });
+  connect(a->exportLabels, &QAction::triggered, this, [this] {
+    if (!m_drive) return reportError(tr("Open a drive first: labels are exported from a drive."));
+    LabelExportDialog* d = labelExportDialog();
+    d->show();
+    d->raise();
+  });
+  connect(a->importLabels, &QAction::triggered, this, [this] {
+    if (!m_drive) return reportError(tr("Open a drive first: labels are imported into a drive."));
+    LabelImportDialog* d = labelImportDialog();
     d->show();
     d->raise();
   });
@@ -793,6 +809,72 @@ RecordDialog* MainWindow::recordDialog() {
     connect(m_record, &RecordDialog::recorded, this, [this](const QString& dir) { openDrive(dir); });
   }
   return m_record;
+}
+
+LabelExportDialog* MainWindow::labelExportDialog() {
+  if (!m_labelExport) {
+    m_labelExport = new LabelExportDialog(this);
+    connect(m_labelExport, &QDialog::accepted, this, [this] {
+      try {
+        startLabelExport(m_labelExport->params());
+      } catch (const std::exception& e) {
+        reportError(QString::fromStdString(e.what()));
+      }
+    });
+  }
+  if (m_drive) m_labelExport->setDrive(QString::fromStdString(m_drive->dir().string()));
+  return m_labelExport;
+}
+
+LabelImportDialog* MainWindow::labelImportDialog() {
+  if (!m_labelImport) {
+    m_labelImport = new LabelImportDialog(this);
+    connect(m_labelImport, &QDialog::accepted, this, [this] {
+      try {
+        startLabelImport(m_labelImport->params());
+      } catch (const std::exception& e) {
+        reportError(QString::fromStdString(e.what()));
+      }
+    });
+  }
+  if (m_drive) m_labelImport->setDrive(QString::fromStdString(m_drive->dir().string()));
+  return m_labelImport;
+}
+
+int MainWindow::startLabelExport(const LabelExportParams& params) {
+  LabelExportParams p = params;
+  p.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
+  const QString out = QString::fromStdString(p.out.string());
+  return m_jobs->start(
+      tr("Exporting labels"),
+      [p](const JobControl& job) { return QVariant(static_cast<qulonglong>(exportLabels(p, job).frames)); },
+      [this, out](const JobResult& r) {
+        if (r.outcome == JobResult::Outcome::Finished)
+          statusBar()->showMessage(tr("Exported %1 masks into %2").arg(r.value.toULongLong()).arg(out), 10000);
+        else if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
+      });
+}
+
+int MainWindow::startLabelImport(const LabelImportParams& params) {
+  if (!m_drive) return 0;
+  m_crayon->saveIfModified();  // the import may replace the current frame's mask (with overwrite)
+  LabelImportParams p = params;
+  p.drive = m_drive->dir();
+  p.out.clear();
+  p.lockDrive = false;  // this workbench holds the drive's lock
+  p.workers = m_jobs->maxWorkers();
+  return m_jobs->start(
+      tr("Importing labels"),
+      [p](const JobControl& job) { return QVariant(static_cast<qulonglong>(importLabels(p, job).masks)); },
+      [this](const JobResult& r) {
+        if (r.outcome == JobResult::Outcome::Finished) {
+          updateMarkers();
+          refreshFrames();  // the current mask was saved before: this reloads it from disk
+          statusBar()->showMessage(tr("Imported %1 masks").arg(r.value.toULongLong()), 10000);
+        } else if (r.outcome == JobResult::Outcome::Failed) {
+          reportError(r.error);
+        }
+      });
 }
 
 QString MainWindow::statusText() const { return m_frameLabel->text(); }

@@ -41,6 +41,10 @@ class JobRunner;
 class JobStatusWidget;
 class MovementPane;
 class RecordDialog;
+class LabelExportDialog;
+class LabelImportDialog;
+struct LabelExportParams;
+struct LabelImportParams;
 class TimelineWidget;
 class WorkbenchActions;
 class WorkbenchSettings;
@@ -92,6 +96,17 @@ class MainWindow : public QMainWindow {
   WorkbenchSettings* settings() const { return m_settings; }
   /// The Record dialog (created on first use); a finished recording is opened.
   RecordDialog* recordDialog();
+  /// File ▸ Export / Import Labels… dialogs (created on first use, for the open drive);
+  /// accepting one starts startLabelExport / startLabelImport.
+  LabelExportDialog* labelExportDialog();
+  LabelImportDialog* labelImportDialog();
+  /// Runs an export on the job runner (progress and cancel in the status bar).
+  /// Returns the job id.
+  int startLabelExport(const LabelExportParams& p);
+  /// Saves the current mask, then imports into the open drive on the job
+  /// runner (the workbench holds the drive's lock); the timeline's marks and
+  /// the current mask are reloaded when it ends. Returns the job id (0: no drive).
+  int startLabelImport(const LabelImportParams& p);
   QTabWidget* tabs() const { return m_tabs; }
   QString statusText() const;
 
@@ -183,6 +198,8 @@ class MainWindow : public QMainWindow {
   EvaluatePane* m_evaluate = nullptr;
   QLabel* m_dueLabel = nullptr;
   RecordDialog* m_record = nullptr;
+  LabelExportDialog* m_labelExport = nullptr;
+  LabelImportDialog* m_labelImport = nullptr;
   std::map<int, MovementEstimate> m_detected;
   AnnotationSchedule m_schedule;
   int m_detectJob = 0;

@@ -23,6 +23,10 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   openDrive = make("actionOpenDrive", tr("&Open Drive…"), QKeySequence::Open, ":/icons/open.svg");
   recordDrive = make("actionRecordDrive", tr("&Record Drive…"), Qt::CTRL | Qt::Key_R);
   recordDrive->setStatusTip(tr("Record a new drive from a camera and an accelerometer"));
+  exportLabels = make("actionExportLabels", tr("&Export Labels…"), QKeySequence());
+  exportLabels->setStatusTip(tr("Region masks as COCO, CVAT masks, Pascal VOC, Cityscapes or labelme labels"));
+  importLabels = make("actionImportLabels", tr("&Import Labels…"), QKeySequence());
+  importLabels->setStatusTip(tr("CamVid, Cityscapes, CVAT, Pascal VOC, COCO or labelme labels as this drive's region masks"));
   saveMask = make("actionSaveMask", tr("&Save Region Mask"), QKeySequence::Save, ":/icons/save.svg");
   quit = make("actionQuit", tr("&Quit"), QKeySequence::Quit);
 

@@ -19,6 +19,8 @@ class WorkbenchActions : public QObject {
   // File
   QAction* openDrive;
   QAction* recordDrive;
+  QAction* exportLabels;  ///< File ▸ Export Labels… (COCO, CVAT, VOC, Cityscapes, labelme)
+  QAction* importLabels;  ///< File ▸ Import Labels… (CamVid, Cityscapes, CVAT, VOC, COCO, labelme)
   QAction* saveMask;
   QAction* quit;
   // Edit

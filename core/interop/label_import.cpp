@@ -373,8 +373,8 @@ LabelImportResult importLabels(const LabelImportParams& p, const JobControl& job
   if (!p.drive.empty()) {
     const Drive drive = Drive::open(p.drive);
     // The drive's hand annotations change: not while a workbench edits them.
-    lock.emplace(DriveLock::acquire(drive.dir(), "digihead-cli import-labels"));
-    if (!lock->held())
+    if (p.lockDrive) lock.emplace(DriveLock::acquire(drive.dir(), "digihead-cli import-labels"));
+    if (lock && !lock->held())
       throw InputError(drive.dir().string(), "", "is open in " + (lock->holder() ? lock->holder()->describe() : std::string("another program")) +
                                                      ": close it there first (drive.lock)");
     const auto frames = drive.openFrames();

@@ -30,6 +30,9 @@ struct LabelImportParams {
   /// natural order take the drive's frames in order (0, 1, … for OUT).
   std::filesystem::path names;
   bool overwrite = false;  ///< replace existing masks (default: refuse, naming them)
+  /// Take the drive's lock for the import; false only for a caller that holds
+  /// it already (the workbench importing into the drive it has open).
+  bool lockDrive = true;
   int workers = 0;         ///< threads; 0 = all cores
   std::size_t batch = 256;  ///< label files in memory at once
 };
