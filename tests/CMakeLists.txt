@@ -26,7 +26,8 @@ gtest_discover_tests(digihead_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # The sanitizer subset CI runs (scripts/sanitize.sh --ci-subset): the loaders
 # and writers that read what users hand in — drive.json, frames, CSV, masks,
-# grid and model files, failing outputs — without the CLI and the slow
+# grid and model files, failing outputs, other tools' label files (COCO RLE,
+# palette PNGs through libpng, labelmaps, mapping files) — without the CLI and the slow
 # learners, so an ASan + UBSan build of it fits CI's budget (docs/reliability.md).
 option(DIGIHEAD_SANITIZER_SUBSET "Also build digihead_loader_tests (the CI sanitizer subset)" OFF)
 if(DIGIHEAD_SANITIZER_SUBSET)
@@ -36,7 +37,9 @@ if(DIGIHEAD_SANITIZER_SUBSET)
     core/drive/frame_source_test.cpp
     core/reliability/bad_files_test.cpp core/reliability/bad_frames_test.cpp core/reliability/output_failure_test.cpp
     core/pgrid/pgrid_set_test.cpp core/pgrid/probability_grid_test.cpp
-    core/appearance/appearance_model_test.cpp)
+    core/appearance/appearance_model_test.cpp
+    core/interop/coco_rle_test.cpp core/interop/palette_png_test.cpp core/interop/label_classes_test.cpp
+    core/interop/label_round_trip_test.cpp)
   target_link_libraries(digihead_loader_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
   target_compile_definitions(digihead_loader_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
