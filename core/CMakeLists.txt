@@ -19,6 +19,7 @@ endfunction()
 # In the order of the design: each stage after the stages it uses.
 add_subdirectory(common)
 add_subdirectory(drive)
+add_subdirectory(interop)
 add_subdirectory(movement)
 add_subdirectory(accel)
 add_subdirectory(synth)

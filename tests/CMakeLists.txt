@@ -8,6 +8,7 @@ target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PR
 add_executable(digihead_core_tests)
 add_subdirectory(core/common)
 add_subdirectory(core/drive)
+add_subdirectory(core/interop)
 add_subdirectory(core/movement)
 add_subdirectory(core/synth)
 add_subdirectory(core/accel)
@@ -27,7 +28,8 @@ gtest_discover_tests(digihead_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # The sanitizer subset CI runs (scripts/sanitize.sh --ci-subset): the loaders
 # and writers that read what users hand in — drive.json, frames, CSV, masks,
-# grid and model files, failing outputs — without the CLI and the slow
+# grid and model files, failing outputs, other tools' label files (COCO RLE,
+# palette PNGs through libpng, labelmaps, mapping files) — without the CLI and the slow
 # learners, so an ASan + UBSan build of it fits CI's budget (docs/reliability.md).
 option(DIGIHEAD_SANITIZER_SUBSET "Also build digihead_loader_tests (the CI sanitizer subset)" OFF)
 if(DIGIHEAD_SANITIZER_SUBSET)
@@ -37,7 +39,9 @@ if(DIGIHEAD_SANITIZER_SUBSET)
     core/drive/frame_source_test.cpp
     core/reliability/bad_files_test.cpp core/reliability/bad_frames_test.cpp core/reliability/output_failure_test.cpp
     core/pgrid/pgrid_set_test.cpp core/pgrid/probability_grid_test.cpp
-    core/appearance/appearance_model_test.cpp)
+    core/appearance/appearance_model_test.cpp
+    core/interop/coco_rle_test.cpp core/interop/palette_png_test.cpp core/interop/label_classes_test.cpp
+    core/interop/label_round_trip_test.cpp)
   target_link_libraries(digihead_loader_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
   target_compile_definitions(digihead_loader_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
@@ -60,6 +64,7 @@ if(DIGIHEAD_BUILD_GUI)
     widgets/record_dialog_test.cpp
     widgets/appearance_assist_test.cpp
     widgets/crash_recovery_test.cpp
+    widgets/label_interop_dialog_test.cpp
   )
   target_link_libraries(digihead_widgets_tests PRIVATE digihead_widgets digihead_test_support Qt6::Test GTest::gtest digihead_warnings)
   target_compile_definitions(digihead_widgets_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
