@@ -1,6 +1,7 @@
 #include "movement/calibrated_drive_movement.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -40,6 +41,7 @@ std::vector<std::string> visualMethodNames() {
     names.push_back(d + kSuffix);
   }
   std::rotate(names.begin(), std::find(names.begin(), names.end(), "klt"), names.end());  // the default first
+  names.push_back(kYawMethod);
   return names;
 }
 
@@ -54,7 +56,14 @@ std::string baseDetectorOf(const std::string& method) {
 }
 
 std::string detectorOfVisualMethod(const std::string& method) {
+  if (method == kYawMethod) return "klt";
   return isCalibratedMethod(method) ? baseDetectorOf(method) : method;
+}
+
+std::vector<MovementEstimate> yawOnly(std::vector<MovementEstimate> klt) {
+  for (MovementEstimate& e : klt)
+    if (e.valid() && std::isfinite(e.rotationShiftX)) e.shiftX = e.rotationShiftX;
+  return klt;
 }
 
 std::vector<MovementEstimate> calibratedMethodEstimates(const Drive& drive, const std::string& method,
@@ -106,6 +115,7 @@ std::vector<MovementEstimate> visualMethodEstimates(const Drive& drive, const st
                                                     const std::vector<int>& frames, const CalibratedMethodOptions& o,
                                                     const JobControl& job) {
   if (isCalibratedMethod(method)) return calibratedMethodEstimates(drive, method, frames, o, job);
+  if (method == kYawMethod) return yawOnly(detectDriveMovement(drive, "klt", o.detection, frames, job));
   return detectDriveMovement(drive, method, o.detection, frames, job);
 }
 

@@ -17,8 +17,19 @@ namespace digihead {
 bool isCalibratedMethod(const std::string& method);
 std::vector<std::string> calibratedMethodNames();
 /// Every visual method, the one list the CLI options and the workbench's
-/// choices read: each detector and its calibrated form, the default (klt) first.
+/// choices read: each detector and its calibrated form, the default (klt)
+/// first, then klt-yaw.
 std::vector<std::string> visualMethodNames();
+
+/// "klt-yaw": klt's shift without the centre's parallax — the rotation part
+/// alone (MovementEstimate::rotationShiftX), or klt's answer where it has no
+/// pose (its one-frame steps, yaw angles summed, already carry no parallax).
+/// It measures what a pose-based truth of the pure-yaw kind measures (e.g.
+/// KITTI's from survey poses); `klt` measures where the centre's content goes,
+/// as hand dots and the synthetic truth do (docs/movement.md).
+inline constexpr const char* kYawMethod = "klt-yaw";
+/// klt estimates → klt-yaw estimates.
+std::vector<MovementEstimate> yawOnly(std::vector<MovementEstimate> klt);
 /// "klt-cal" → "klt". @throws std::invalid_argument if `method` is not one
 std::string baseDetectorOf(const std::string& method);
 /// The detector behind any visual method: "klt-cal" → "klt", "klt" → "klt"

@@ -1,4 +1,5 @@
 target_sources(digihead_core_tests PRIVATE
+  yaw_method_test.cpp
   movement_classifier_test.cpp
   vector_composition_test.cpp
   movement_detector_test.cpp

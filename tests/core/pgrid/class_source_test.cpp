@@ -24,8 +24,9 @@ TEST(ClassSource, ParsesEachKindAndReadsBackTheSameName) {
 }
 
 TEST(ClassSource, OneListOfVisualMethodsDefaultFirst) {
-  EXPECT_EQ(visualMethodNames(), (std::vector<std::string>{"klt", "klt-cal", "thesis", "thesis-cal"}));
-  EXPECT_EQ(classSourceNames(), (std::vector<std::string>{"klt", "klt-cal", "thesis", "thesis-cal", "annotations", "truth"}));
+  EXPECT_EQ(visualMethodNames(), (std::vector<std::string>{"klt", "klt-cal", "thesis", "thesis-cal", "klt-yaw"}));
+  EXPECT_EQ(classSourceNames(),
+            (std::vector<std::string>{"klt", "klt-cal", "thesis", "thesis-cal", "klt-yaw", "annotations", "truth"}));
 }
 
 TEST(ClassSource, AnUnknownWordIsAnErrorListingTheChoices) {
@@ -34,7 +35,8 @@ TEST(ClassSource, AnUnknownWordIsAnErrorListingTheChoices) {
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
-              "unknown class source 'kl' (known: klt, klt-cal, thesis, thesis-cal, annotations, truth, or a detection CSV file)");
+              "unknown class source 'kl' (known: klt, klt-cal, thesis, thesis-cal, klt-yaw, annotations, truth, or a detection "
+              "CSV file)");
   }
 }
 
