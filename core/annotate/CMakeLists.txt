@@ -1,4 +1,5 @@
 digihead_stage(annotate STAGES appearance pgrid movement drive common SOURCES
   drive_annotation.cpp
   frame_annotator.cpp
+  review_order.cpp
 )
