@@ -58,6 +58,7 @@ if(DIGIHEAD_BUILD_GUI)
     widgets/grids_pane_test.cpp
     widgets/workbench_guidance_test.cpp
     widgets/record_dialog_test.cpp
+    widgets/review_loop_test.cpp
     widgets/appearance_assist_test.cpp
     widgets/crash_recovery_test.cpp
   )

@@ -10,6 +10,7 @@ qt_add_library(digihead_widgets STATIC
   workbench_settings.cpp workbench_settings.h
   workbench_actions.cpp workbench_actions.h
   thread_priority.cpp thread_priority.h
+  review_queue.cpp review_queue.h
   job_runner.cpp job_runner.h
   job_status_widget.cpp job_status_widget.h
   timeline_widget.cpp timeline_widget.h

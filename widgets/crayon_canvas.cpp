@@ -40,6 +40,7 @@ void CrayonCanvas::setFrame(const QImage& frame, const cv::Mat& mask) {
   m_overlay = frame.isNull() ? QImage() : QImage(frame.size(), QImage::Format_ARGB32_Premultiplied);
   m_prediction = cv::Mat();
   m_predictionImage = QImage();
+  m_autoImage = QImage();
   setImage(frame);
   refreshOverlay(m_overlay.rect());
   update();
@@ -165,6 +166,31 @@ void CrayonCanvas::setPrediction(const cv::Mat& labels) {
   update();
 }
 
+void CrayonCanvas::setAutoLayer(const cv::Mat& labels, const cv::Mat& confidence) {
+  if (labels.empty() || m_mask.empty() || labels.size() != m_mask.size() || labels.type() != CV_8UC1 ||
+      (!confidence.empty() && (confidence.size() != labels.size() || confidence.type() != CV_8UC1))) {
+    if (!m_autoImage.isNull()) update();
+    m_autoImage = QImage();
+    return;
+  }
+  m_autoImage = QImage(labels.cols, labels.rows, QImage::Format_ARGB32_Premultiplied);
+  for (int y = 0; y < labels.rows; ++y) {
+    const uchar* l = labels.ptr<uchar>(y);
+    const uchar* c = confidence.empty() ? nullptr : confidence.ptr<uchar>(y);
+    auto* out = reinterpret_cast<QRgb*>(m_autoImage.scanLine(y));
+    for (int x = 0; x < labels.cols; ++x) {
+      if (l[x] != kSafe && l[x] != kUnsafe) {
+        out[x] = 0;
+        continue;
+      }
+      const double sure = c ? std::abs(2.0 * c[x] / 255.0 - 1.0) : 1.0;
+      const QColor& k = l[x] == kSafe ? kAutoSafeColor : kAutoUnsafeColor;
+      out[x] = qPremultiply(qRgba(k.red(), k.green(), k.blue(), static_cast<int>(std::lround(40 + 160 * sure))));
+    }
+  }
+  update();
+}
+
 bool CrayonCanvas::acceptPrediction(const QString& text) {
   if (m_prediction.empty() || m_mask.empty()) return false;
   cv::Mat merged = m_mask.clone();
@@ -174,6 +200,10 @@ bool CrayonCanvas::acceptPrediction(const QString& text) {
 }
 
 void CrayonCanvas::paintOverlay(QPainter& p, const QRect& exposed) {
+  if (m_overlayVisible && !m_autoImage.isNull()) {
+    p.setRenderHint(QPainter::SmoothPixmapTransform, imageTransform().m11() < 1.0);
+    p.drawImage(QRectF(exposed).translated(-0.5, -0.5), m_autoImage, exposed);
+  }
   if (m_overlayVisible && !m_predictionImage.isNull()) {
     p.setRenderHint(QPainter::SmoothPixmapTransform, imageTransform().m11() < 1.0);
     p.drawImage(QRectF(exposed).translated(-0.5, -0.5), m_predictionImage, exposed);

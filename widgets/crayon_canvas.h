@@ -53,6 +53,16 @@ class CrayonCanvas : public FrameView {
   /// pixels are the user's and stay) as one undo step; false if there is none.
   bool acceptPrediction(const QString& text);
 
+  /// The frame's auto-annotation (issue 25) drawn under everything else:
+  /// `labels` CV_8UC1 RegionLabel and `confidence` CV_8UC1 (255 = safe) of
+  /// the frame size; safe teal, unsafe amber, each as opaque as it is sure
+  /// (alpha 40 + 160 · |2P − 1|), unsure pixels clear — unlike the hand
+  /// mask's blue and red. Empty clears it; cleared by setFrame().
+  void setAutoLayer(const cv::Mat& labels, const cv::Mat& confidence);
+  bool hasAutoLayer() const { return !m_autoImage.isNull(); }
+  /// The layer's colour at a frame pixel (tests, grabs).
+  QRgb autoLayerPixel(int x, int y) const { return m_autoImage.pixel(x, y); }
+
   /// Replaces the whole mask as one undoable action (copy previous, recovery).
   void replaceMask(const cv::Mat& mask, const QString& text);
 
@@ -84,6 +94,7 @@ class CrayonCanvas : public FrameView {
   QImage m_overlay;  // ARGB32 premultiplied, frame-sized
   cv::Mat m_prediction;
   QImage m_predictionImage;  // ARGB32 premultiplied, faint
+  QImage m_autoImage;        // ARGB32 premultiplied: the auto layer
   QUndoStack* m_undo;
   RegionLabel m_label = kSafe;
   int m_brush = 24;

@@ -7,6 +7,7 @@
 #include <QDialog>
 #include <QDockWidget>
 #include <QHeaderView>
+#include <QInputDialog>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QEventLoop>
@@ -49,6 +50,7 @@
 #include "job_status_widget.h"
 #include "movement_pane.h"
 #include "record_dialog.h"
+#include "review_queue.h"
 #include "suggestion_loader.h"
 #include "timeline_widget.h"
 #include "workbench_actions.h"
@@ -128,6 +130,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   });
 
   m_assistant = new AppearanceAssistant(m_jobs, this);
+  m_review = new ReviewQueue(m_jobs, this);
   m_suggester = new SuggestionLoader(this);
   // Dots come in bursts (accept, step, accept): refit once they pause.
   m_recalibrateTimer = new QTimer(this);
@@ -231,6 +234,11 @@ void MainWindow::createMenus() {
   jobs->addSeparator();
   jobs->addAction(a->cancelJobs);
 
+  QMenu* review = menuBar()->addMenu(tr("&Review"));
+  review->setObjectName("menuReview");
+  for (QAction* x : {a->annotateDrive, a->nextDoubtful, a->previousDoubtful, a->acceptAutoMask, a->showAutoLayer})
+    review->addAction(x);
+
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(a->showMovementPane);
   view->addAction(a->showRegionsPane);
@@ -257,7 +265,7 @@ void MainWindow::createMenus() {
   QToolBar* tools = m_crayon->toolBar();
   for (QAction* x : {a->toolSafe, a->toolUnsafe, a->toolEraser, a->fillClosedStrokes, a->hideOverlay, a->copyPreviousMask,
                      a->carryMask, a->startFromGrid, a->classifierAssist, a->acceptPrediction})
-    tools->addAction(x);
+    tools->addAction(x);  // the Review actions live in their menu and keys: the row must fit 1024 px
 
   // Menu-less actions still need a widget to be active as shortcuts.
   addActions(a->all());
@@ -336,6 +344,21 @@ void MainWindow::wireActions() {
     if (m_assistant->isEnabled()) m_assistant->paintingChanged(m_crayon->frame(), m_crayon->canvas()->mask());
   });
   connect(m_grids, &GridsPane::buildFailed, this, &MainWindow::reportError);
+  connect(a->annotateDrive, &QAction::triggered, this, &MainWindow::chooseAnnotator);
+  connect(a->nextDoubtful, &QAction::triggered, this, [this] { goToDoubtful(1); });
+  connect(a->previousDoubtful, &QAction::triggered, this, [this] { goToDoubtful(-1); });
+  connect(a->acceptAutoMask, &QAction::triggered, this, [this] { acceptAutoMask(); });
+  connect(a->showAutoLayer, &QAction::toggled, this, [this] { updateAutoLayer(); });
+  connect(m_review, &ReviewQueue::changed, this, [this] {
+    std::map<int, double> doubt;
+    for (const FrameDoubt& d : m_review->queue()) doubt.emplace(d.frame, d.score);
+    m_timeline->setDoubt(std::move(doubt));
+    updateAutoLayer();
+  });
+  connect(m_review, &ReviewQueue::annotateFinished, this, [this](const QString& message, bool ok) {
+    if (ok) statusBar()->showMessage(message, 10000);
+    else reportError(message);
+  });
   connect(m_evaluate, &EvaluatePane::loadFailed, this, &MainWindow::reportError);
   connect(a->resetZoom, &QAction::triggered, this, [this] {
     m_movement->previousView()->resetView();
@@ -540,6 +563,7 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
     const int width = m_cache ? m_cache->source().frameSize().width : 640;
     return m_classifier.classify(shiftOf(f).value_or(0.0), width);
   });
+  m_review->setDrive(*m_drive);
   m_settings->addRecentDrive(dir);
   m_detected.clear();
   m_detectedBase.reset();
@@ -660,6 +684,7 @@ void MainWindow::refreshFrames() {
   m_movement->setFrames(frame, previous, current, before >= src.firstFrame() ? m_loader->error(before) : QString(),
                         m_loader->error(frame));
   m_crayon->setFrame(frame, current);
+  updateAutoLayer();
   m_shownImage = current;
   updateSidePanes();
   requestSuggestion();
@@ -705,6 +730,10 @@ void MainWindow::setDetectedMovement(const std::vector<MovementEstimate>& estima
     m_movement->setSuggestion(e.frame, MovementSuggestion{e, {}});
   }
   m_timeline->setDetectedClasses(std::move(classes), m_classifier.bandsPerSide());
+  std::map<int, double> confidence;
+  for (const auto& [f, e] : m_detected)
+    if (e.valid()) confidence.emplace(f, e.confidence);
+  m_review->setMovementConfidence(std::move(confidence));
   updateGuidance();
   updateStatus();
   updateSidePanes();
@@ -972,8 +1001,128 @@ void MainWindow::updateMarkers() {
   std::set<int> dots;
   for (const auto& [f, d] : m_movement->dots().dots()) dots.insert(f);
   m_timeline->setMovementMarks(std::move(dots));
-  const std::vector<int> masks = AnnotationStore(m_drive->annotationsDir()).maskFrames();
+  std::vector<int> masks = AnnotationStore(m_drive->annotationsDir()).maskFrames();
   m_timeline->setRegionMarks(std::set<int>(masks.begin(), masks.end()));
+  m_review->setHandFrames(std::move(masks));
+}
+
+void MainWindow::updateAutoLayer() {
+  CrayonCanvas* canvas = m_crayon->canvas();
+  const int frame = m_crayon->frame();
+  // A hand mask always wins: where one is saved, the auto layer is not shown.
+  if (!m_drive || !m_actions->showAutoLayer->isChecked() || !m_review->hasAuto(frame) ||
+      std::filesystem::exists(AnnotationStore(m_drive->annotationsDir()).maskPath(frame))) {
+    canvas->setAutoLayer({}, {});
+    return;
+  }
+  canvas->setAutoLayer(m_review->autoMask(frame), m_review->autoConfidence(frame));
+}
+
+std::vector<Annotator> MainWindow::availableAnnotators() const {
+  std::vector<Annotator> out;
+  const std::optional<PGridSet>& set = m_grids->grids();
+  if (m_cache && set && !set->empty() && set->size() == m_cache->source().frameSize()) out.push_back(Annotator::Grid);
+  if (const AppearanceModel* model = m_assistant->model()) {
+    out.push_back(Annotator::Classifier);
+    if (model->hasPrior()) out.push_back(Annotator::Combined);
+  }
+  return out;
+}
+
+void MainWindow::chooseAnnotator() {
+  if (!m_drive) return;
+  const std::vector<Annotator> kinds = availableAnnotators();
+  if (kinds.empty()) {
+    statusBar()->showMessage(tr("Nothing to annotate with yet: build grids in the Grids tab, or paint with Classifier "
+                                "Assist (I) on the Regions tab."),
+                             8000);
+    return;
+  }
+  Annotator kind = kinds.front();
+  if (kinds.size() > 1) {
+    QStringList names;
+    for (Annotator k : kinds) names << QString::fromStdString(annotatorName(k));
+    bool ok = false;
+    const QString name = QInputDialog::getItem(this, tr("Annotate Drive"),
+                                               tr("Annotate every frame into auto/ with (hand masks are kept):"), names,
+                                               0, false, &ok);
+    if (!ok) return;
+    kind = annotatorFromName(name.toStdString());
+  }
+  annotateDrive(kind);
+}
+
+int MainWindow::annotateDrive(Annotator kind) {
+  if (!m_drive || !m_cache) return 0;
+  const std::vector<Annotator> kinds = availableAnnotators();
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+    statusBar()->showMessage(kind == Annotator::Grid
+                                 ? tr("No grids of this frame size yet: build them in the Grids tab.")
+                                 : tr("No classifier model yet: paint with Classifier Assist (I) on the Regions tab."),
+                             8000);
+    return 0;
+  }
+  if (m_review->running()) {
+    statusBar()->showMessage(tr("Annotate Drive is already running."), 5000);
+    return 0;
+  }
+  std::shared_ptr<const FrameAnnotator> annotator;
+  try {
+    if (kind == Annotator::Grid) {
+      GridAnnotatorOptions o;
+      o.cell = m_grids->cellSize();
+      annotator = makeGridAnnotator(*m_grids->grids(), o);
+    } else {
+      annotator = makeAppearanceAnnotator(*m_assistant->model(), kind, m_assistant->threshold());
+    }
+  } catch (const std::exception& e) {
+    reportError(QString::fromLocal8Bit(e.what()));
+    return 0;
+  }
+  // The classes as shiftOf() gives them: a hand dot, else the detection.
+  FrameShifts shifts;
+  for (const auto& [f, e] : m_detected)
+    if (e.valid()) shifts[f] = e.shiftX;
+  const double centre = imageCentre(m_cache->source().frameSize()).x;
+  for (const auto& [f, dot] : m_movement->dots().dots()) shifts[f] = dot.x - centre;
+  return m_review->annotate(std::move(annotator), std::move(shifts));
+}
+
+bool MainWindow::acceptAutoMask() {
+  if (!m_drive) return false;
+  const int frame = m_crayon->frame();
+  if (std::filesystem::exists(AnnotationStore(m_drive->annotationsDir()).maskPath(frame))) {
+    statusBar()->showMessage(tr("Frame %1 already has a hand mask; it is kept.").arg(frame), 5000);
+    return false;
+  }
+  const cv::Mat mask = m_review->autoMask(frame);
+  if (mask.empty()) {
+    statusBar()->showMessage(tr("No auto mask for frame %1: annotate the drive first (Ctrl+Shift+A).").arg(frame), 5000);
+    return false;
+  }
+  return m_crayon->startFrom(mask, tr("Accept auto mask")) && m_crayon->save();
+}
+
+bool MainWindow::goToDoubtful(int direction) {
+  if (!m_drive) return false;
+  const int frame = m_review->step(m_frame, direction);
+  if (frame < 0) {
+    statusBar()->showMessage(m_review->queue().empty()
+                                 ? tr("The review queue is empty: annotate the drive first (Ctrl+Shift+A).")
+                                 : tr("No more doubtful frames that way."),
+                             5000);
+    return false;
+  }
+  if (m_tabs->currentIndex() != kRegionsPane) showPane(kRegionsPane);
+  showFrame(frame);
+  if (const std::optional<FrameDoubt> d = m_review->doubtOf(frame))
+    statusBar()->showMessage(tr("Doubt %1 — %2 % of pixels unsure, movement confidence %3, %4 from a hand mask")
+                                 .arg(d->score, 0, 'f', 2)
+                                 .arg(100 * d->region, 0, 'f', 0)
+                                 .arg(1 - d->movement, 0, 'f', 2)
+                                 .arg(d->distance >= 1 ? tr("far") : tr("%1 frames").arg(std::lround(d->distance * m_review->options().farFrames))),
+                             10000);
+  return true;
 }
 
 void MainWindow::updateStatus() {

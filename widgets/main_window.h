@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "annotate/frame_annotator.h"
 #include "drive/accel_stream.h"
 #include "drive/drive.h"
 #include "drive/drive_lock.h"
@@ -43,6 +44,7 @@ class JobRunner;
 class JobStatusWidget;
 class MovementPane;
 class RecordDialog;
+class ReviewQueue;
 class TimelineWidget;
 class WorkbenchActions;
 class WorkbenchSettings;
@@ -142,6 +144,23 @@ class MainWindow : public QMainWindow {
   /// 960 px wide with an 8-bit palette; returns the files written.
   QStringList grabPanes(const QString& dir);
 
+  /// The drive's auto-annotations and review queue (issue 25's loop).
+  ReviewQueue* reviewQueue() const { return m_review; }
+  /// Annotate Drive: auto-annotates every frame into DRIVE/auto with the
+  /// Grids pane's set (Grid, its cell size, threshold 0.9) or the Classifier
+  /// Assist model (Classifier; Combined when the model holds grids), each
+  /// frame's class from its dot, else the detection, else Center. Returns the
+  /// job id; 0 (and why, in the status bar) if that annotator is not ready.
+  int annotateDrive(Annotator kind);
+  /// The annotators annotateDrive() can run now.
+  std::vector<Annotator> availableAnnotators() const;
+  /// Accept Auto Mask: the shown frame's auto mask becomes its hand mask
+  /// (one undo step, then saved as Save does); false if it has none or already has a hand mask.
+  bool acceptAutoMask();
+  /// Next (direction > 0) / previous doubtful frame of the review queue, on
+  /// the Regions pane; false (and a status message) if there is none.
+  bool goToDoubtful(int direction);
+
   void setUnsavedPrompt(UnsavedPrompt p) { m_unsavedPrompt = std::move(p); }
 
  signals:
@@ -228,6 +247,11 @@ class MainWindow : public QMainWindow {
   /// " — skipped 2 unreadable frames: 12, 40" for the status bar; empty if none was skipped.
   static QString skippedFramesNote(const UnreadableFrames& unreadable);
   QString m_skippedNote;  // the last detection's skipped frames, shown with each refit
+  /// Shows the review queue's auto mask under the painting when the frame has no hand mask.
+  void updateAutoLayer();
+  /// The Annotate Drive action: asks which annotator when more than one is ready.
+  void chooseAnnotator();
+  ReviewQueue* m_review = nullptr;
   void requestSuggestion();
   void applySuggestion(int frame, const MovementSuggestion& s);
 };

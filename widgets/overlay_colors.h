@@ -13,6 +13,9 @@ inline const QColor kInlierColor(60, 220, 90);      ///< point vectors kept by o
 inline const QColor kOutlierColor(255, 120, 40);    ///< point vectors rejected as outliers
 inline const QColor kSafeColor(0, 80, 255);         ///< region label 1 (thesis: blue)
 inline const QColor kUnsafeColor(235, 20, 20);      ///< region label 2 (thesis: red)
+inline const QColor kAutoSafeColor(0, 200, 170);    ///< the auto layer's safe (teal, unlike the hand mask's blue)
+inline const QColor kAutoUnsafeColor(255, 170, 0);  ///< the auto layer's unsafe (amber, unlike the hand mask's red)
+inline const QColor kDoubtColor(230, 60, 230);      ///< the timeline's doubt row (brighter = more doubtful)
 inline const QColor kRegionMarkColor(255, 165, 0);  ///< timeline tick of a region-annotated frame
 inline const QColor kAccelRawColor(120, 200, 120);  ///< raw lateral samples (thesis Fig. 14: green)
 inline const QColor kAccelSmoothColor(40, 255, 40); ///< smoothed lateral stream

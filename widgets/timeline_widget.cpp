@@ -60,19 +60,30 @@ int TimelineWidget::frameAt(double x) const {
   return std::clamp(f, m_first, std::max(m_first, m_last));
 }
 
+void TimelineWidget::setDoubt(std::map<int, double> doubt) {
+  m_doubt = std::move(doubt);
+  update();
+}
+
 void TimelineWidget::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), palette().window());
   const QRectF t = track();
   p.fillRect(t, QColor(40, 42, 46));
   if (m_last < m_first) return;
-  const double rowH = t.height() / 3.0;
-  // Row 1: movement dots; row 2: detected classes; row 3: region masks.
+  const double rowH = t.height() / (m_doubt.empty() ? 3.0 : 4.0);
+  // Row 1: movement dots; row 2: detected classes; row 3: region masks; row 4 (after Annotate Drive): doubt.
   const int n = m_last - m_first + 1;
   const double w = std::max(1.0, t.width() / n);
   for (const auto& [frame, cls] : m_classes) {
     if (frame < m_first || frame > m_last) continue;
     p.fillRect(QRectF(xOf(frame) - w / 2, t.top() + rowH, w, rowH), movementClassColor(cls, m_bands));
+  }
+  for (const auto& [frame, d] : m_doubt) {
+    if (frame < m_first || frame > m_last) continue;
+    const double k = std::clamp(d, 0.0, 1.0);
+    p.fillRect(QRectF(xOf(frame) - w / 2, t.top() + 3 * rowH, w, rowH),
+               QColor::fromRgbF(kDoubtColor.redF() * k, kDoubtColor.greenF() * k, kDoubtColor.blueF() * k));
   }
   auto ticks = [&](const std::set<int>& frames, double top, QColor c) {
     for (int f : frames) {

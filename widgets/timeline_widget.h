@@ -29,6 +29,11 @@ class TimelineWidget : public QWidget {
   void setDetectedClasses(std::map<int, MovementClass> classes, int bands);
   const std::map<int, MovementClass>& detectedClasses() const { return m_classes; }
 
+  /// Review doubt per frame (0 … 1, ReviewQueue's scores): drawn as a fourth
+  /// row, magenta as bright as the doubt; empty hides the row.
+  void setDoubt(std::map<int, double> doubt);
+  const std::map<int, double>& doubt() const { return m_doubt; }
+
   /// x (widget px) of a frame's centre on the track, and the inverse.
   double xOf(int frame) const;
   int frameAt(double x) const;
@@ -52,6 +57,7 @@ class TimelineWidget : public QWidget {
   std::set<int> m_movement;
   std::set<int> m_regions;
   std::map<int, MovementClass> m_classes;
+  std::map<int, double> m_doubt;
   int m_bands = 6;
 };
 

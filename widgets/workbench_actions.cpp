@@ -93,6 +93,21 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   acceptPrediction->setIconText(tr("Accept"));
   acceptPrediction->setStatusTip(tr("Fill the unpainted pixels with the classifier's prediction (one undo step)"));
 
+  annotateDrive = make("actionAnnotateDrive", tr("&Annotate Drive…"), Qt::CTRL | Qt::SHIFT | Qt::Key_A);
+  annotateDrive->setStatusTip(tr("Auto-annotate every frame into the drive's auto/ folder (grids or classifier; "
+                                 "hand masks are never touched)"));
+  showAutoLayer = make("actionShowAutoLayer", tr("Show &Auto Layer"), Qt::Key_L);
+  showAutoLayer->setCheckable(true);
+  showAutoLayer->setChecked(true);
+  showAutoLayer->setIconText(tr("Auto"));
+  showAutoLayer->setStatusTip(tr("Show the auto mask (teal safe, amber unsafe, stronger = surer) where no hand mask exists"));
+  nextDoubtful = make("actionNextDoubtful", tr("&Next Doubtful Frame"), Qt::Key_D);
+  nextDoubtful->setStatusTip(tr("The next frame of the review queue: the frames the tool doubts most come first"));
+  previousDoubtful = make("actionPreviousDoubtful", tr("&Previous Doubtful Frame"), Qt::SHIFT | Qt::Key_D);
+  acceptAutoMask = make("actionAcceptAutoMask", tr("A&ccept Auto Mask"), Qt::SHIFT | Qt::Key_A, ":/icons/accept.svg");
+  acceptAutoMask->setIconText(tr("Accept Auto"));
+  acceptAutoMask->setStatusTip(tr("Make this frame's auto mask its hand mask and save it (one undo step)"));
+
   nextDue = make("actionNextDue", tr("Next Frame &Due"), Qt::Key_N);
   nextDue->setStatusTip(tr("The next frame the thesis's sampling asks for (every 100th; every 10th while turning)"));
   detectMovement = make("actionDetectMovement", tr("&Detect Movement"), Qt::CTRL | Qt::Key_D);
@@ -111,7 +126,7 @@ QList<QAction*> WorkbenchActions::movementActions() const { return {deleteDot, a
 
 QList<QAction*> WorkbenchActions::crayonActions() const {
   return {toolSafe,    toolUnsafe,       toolEraser, fillClosedStrokes, hideOverlay, brushSmaller,
-          brushLarger, copyPreviousMask, carryMask,  startFromGrid,     classifierAssist, acceptPrediction, saveMask};
+          brushLarger, copyPreviousMask, carryMask,  startFromGrid,     classifierAssist, acceptPrediction, saveMask, acceptAutoMask};
 }
 
 }  // namespace digihead

@@ -58,6 +58,12 @@ class WorkbenchActions : public QObject {
   QAction* startFromGrid;
   QAction* classifierAssist;   ///< checkable: retrain the appearance classifier as the user paints
   QAction* acceptPrediction;   ///< the classifier's prediction into the unpainted pixels
+  // Review (issue 25's loop)
+  QAction* annotateDrive;     ///< auto-annotate every frame into DRIVE/auto (background job)
+  QAction* showAutoLayer;     ///< checkable: the auto mask under the painting where no hand mask exists
+  QAction* nextDoubtful;      ///< the next frame of the review queue (most doubtful first)
+  QAction* previousDoubtful;
+  QAction* acceptAutoMask;    ///< the auto mask becomes the frame's hand mask (saved, undoable)
   // Guidance and jobs
   QAction* nextDue;
   QAction* detectMovement;

@@ -1,0 +1,295 @@
+// Issue 25's annotation loop: Annotate Drive into auto/, the auto layer, the
+// review queue, Accept, and what an auto run must never touch.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QSignalSpy>
+#include <QUndoStack>
+#include <atomic>
+#include <fstream>
+#include <iterator>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "annotate/frame_annotator.h"
+#include "crayon_canvas.h"
+#include "crayon_pane.h"
+#include "drive/annotation_store.h"
+#include "grids_pane.h"
+#include "job_runner.h"
+#include "main_window.h"
+#include "overlay_colors.h"
+#include "review_queue.h"
+#include "test_support.h"
+#include "timeline_widget.h"
+#include "widget_test_support.h"
+#include "workbench_actions.h"
+#include "workbench_settings.h"
+
+using namespace digihead;
+using digihead::test::qpath;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kW = 64, kH = 48, kFrames = 12, kHandFrame = 3;
+
+/// Top half safe, bottom half unsafe; the left 8 columns unannotated.
+cv::Mat halves() {
+  cv::Mat m(kH, kW, CV_8UC1, cv::Scalar(1));
+  m.rowRange(kH / 2, kH).setTo(2);
+  m.colRange(0, 8).setTo(0);
+  return m;
+}
+
+/// A hand mask unlike anything the grids propose.
+cv::Mat handMask() {
+  cv::Mat m(kH, kW, CV_8UC1, cv::Scalar(2));
+  m.colRange(0, kW / 2).setTo(1);
+  return m;
+}
+
+std::string bytesOf(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<fs::path> filesUnder(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), dir));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+MovementEstimate estimate(int frame, double confidence) {
+  MovementEstimate e;
+  e.frame = frame;
+  e.shiftX = 0;
+  e.shiftY = 0;
+  e.confidence = confidence;
+  return e;
+}
+
+struct Fixture {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
+  fs::path drive = tmp / "drive";
+  std::unique_ptr<MainWindow> w;
+
+  /// A 12-frame drive with a hand mask on frame 3, open, with a grid set of one Center frame.
+  void open() {
+    digihead::test::writeImageDrive(drive, 0, kFrames, cv::Size(kW, kH));
+    AnnotationStore(drive / "annotations").writeMask(kHandFrame, handMask());
+    w = std::make_unique<MainWindow>(&settings);
+    ASSERT_TRUE(w->openDrive(qpath(drive), true));
+    PGridSet set;
+    set.add(0, halves());
+    w->gridsPane()->setGrids(set);
+  }
+  void annotate() {
+    ASSERT_GT(w->annotateDrive(Annotator::Grid), 0);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !w->reviewQueue()->running(); }, 10000));
+  }
+  fs::path autoDir() const { return drive / "auto"; }
+};
+
+}  // namespace
+
+TEST(ReviewLoop, AnnotateDriveWritesEveryFrameIntoAutoAndLeavesTheHandMasksAlone) {
+  Fixture f;
+  f.open();
+  const std::string handBytes = bytesOf(f.drive / "annotations/regions/000003.png");
+  const std::vector<fs::path> handFiles = filesUnder(f.drive / "annotations");
+  f.annotate();
+
+  const cv::Mat expected = makeGridAnnotator(*f.w->gridsPane()->grids())->annotate({}, 0, true).mask;
+  for (int frame = 0; frame < kFrames; ++frame) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%06d.png", frame);
+    const cv::Mat mask = cv::imread((f.autoDir() / "regions" / name).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(mask.empty()) << name;
+    EXPECT_EQ(cv::countNonZero(mask != expected), 0) << name;
+    EXPECT_TRUE(fs::exists(f.autoDir() / "confidence" / name)) << name;
+  }
+  std::ifstream in(f.autoDir() / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["format"], "digihead-auto-annotations");
+  EXPECT_TRUE(summary["complete"].get<bool>());
+  EXPECT_EQ(summary["annotator"], "grid");
+  EXPECT_EQ(summary["frames"].size(), static_cast<std::size_t>(kFrames));
+  // The hand annotations are as they were, byte for byte, and nothing was added to them.
+  EXPECT_EQ(bytesOf(f.drive / "annotations/regions/000003.png"), handBytes);
+  EXPECT_EQ(filesUnder(f.drive / "annotations"), handFiles);
+  // Every frame has an auto mask; the hand-painted one is not in the queue.
+  EXPECT_EQ(f.w->reviewQueue()->autoFrames(), static_cast<std::size_t>(kFrames));
+  EXPECT_EQ(f.w->reviewQueue()->queue().size(), static_cast<std::size_t>(kFrames - 1));
+  EXPECT_FALSE(f.w->reviewQueue()->doubtOf(kHandFrame).has_value());
+  EXPECT_EQ(f.w->timeline()->doubt().size(), static_cast<std::size_t>(kFrames - 1));
+
+  // A second run replaces its own files and still leaves the hand mask alone.
+  f.annotate();
+  EXPECT_EQ(bytesOf(f.drive / "annotations/regions/000003.png"), handBytes);
+  EXPECT_EQ(filesUnder(f.drive / "annotations"), handFiles);
+}
+
+TEST(ReviewLoop, AnAutoFolderThatNoAutoRunMarkedIsRefusedAndKept) {
+  Fixture f;
+  f.open();
+  fs::create_directories(f.autoDir());
+  digihead::test::writeText(f.autoDir() / "notes.txt", "mine");
+  QSignalSpy finished(f.w->reviewQueue(), &ReviewQueue::annotateFinished);
+  f.annotate();
+  ASSERT_EQ(finished.count(), 1);
+  EXPECT_FALSE(finished.at(0).at(1).toBool());
+  EXPECT_TRUE(finished.at(0).at(0).toString().contains("no auto-annotation run wrote")) << finished.at(0).at(0).toString().toStdString();
+  EXPECT_EQ(filesUnder(f.autoDir()), std::vector<fs::path>{"notes.txt"});
+  EXPECT_EQ(f.w->reviewQueue()->autoFrames(), 0u);
+}
+
+TEST(ReviewLoop, TheAutoLayerShowsWithItsConfidenceWhereNoHandMaskExists) {
+  Fixture f;
+  f.open();
+  f.annotate();
+  f.w->showPane(MainWindow::kRegionsPane);
+  f.w->showFrame(5);
+  ASSERT_TRUE(f.w->waitForFrame());
+  CrayonCanvas* canvas = f.w->crayonPane()->canvas();
+  ASSERT_TRUE(canvas->hasAutoLayer());
+  // One frame behind each cell: P = 1 above, 0 below — sure, so alpha 200; teal and amber, not the hand's blue and red.
+  EXPECT_EQ(canvas->autoLayerPixel(40, 5), qPremultiply(qRgba(kAutoSafeColor.red(), kAutoSafeColor.green(), kAutoSafeColor.blue(), 200)));
+  EXPECT_EQ(canvas->autoLayerPixel(40, 40),
+            qPremultiply(qRgba(kAutoUnsafeColor.red(), kAutoUnsafeColor.green(), kAutoUnsafeColor.blue(), 200)));
+  EXPECT_EQ(qAlpha(canvas->autoLayerPixel(2, 5)), 0);  // no data: unsure, clear
+  // The auto layer is never the mask: nothing is painted or unsaved.
+  EXPECT_EQ(cv::countNonZero(canvas->mask()), 0);
+  EXPECT_FALSE(f.w->crayonPane()->hasUnsavedChanges());
+
+  // A hand mask wins.
+  f.w->showFrame(kHandFrame);
+  ASSERT_TRUE(f.w->waitForFrame());
+  EXPECT_FALSE(canvas->hasAutoLayer());
+  // The toggle.
+  f.w->showFrame(5);
+  ASSERT_TRUE(f.w->waitForFrame());
+  ASSERT_TRUE(canvas->hasAutoLayer());
+  f.w->actions()->showAutoLayer->setChecked(false);
+  EXPECT_FALSE(canvas->hasAutoLayer());
+  f.w->actions()->showAutoLayer->setChecked(true);
+  EXPECT_TRUE(canvas->hasAutoLayer());
+}
+
+TEST(ReviewLoop, TheQueueGoesMostDoubtfulFirstAndAcceptMakesAHandMask) {
+  Fixture f;
+  f.open();
+  // Every frame the same class and the same regions: only movement confidence
+  // (frame 7 unsure) and the distance to the hand frame 3 tell them apart.
+  std::vector<MovementEstimate> detection;
+  for (int frame = 0; frame < kFrames; ++frame) detection.push_back(estimate(frame, frame == 7 ? 0.1 : 1.0));
+  f.w->setDetectedMovement(detection);
+  f.annotate();
+  std::vector<int> order;
+  for (const FrameDoubt& d : f.w->reviewQueue()->queue()) order.push_back(d.frame);
+  EXPECT_EQ(order, (std::vector<int>{7, 11, 10, 9, 8, 0, 6, 1, 5, 2, 4}));
+  EXPECT_GT(f.w->timeline()->doubt().at(7), f.w->timeline()->doubt().at(11));
+
+  ASSERT_TRUE(digihead::test::showActive(*f.w));
+  f.w->showPane(MainWindow::kMovementPane);
+  QTest::keyClick(f.w.get(), Qt::Key_D);
+  EXPECT_EQ(f.w->currentFrame(), 7);
+  EXPECT_EQ(f.w->tabs()->currentIndex(), MainWindow::kRegionsPane);  // reviewing is painting
+  QTest::keyClick(f.w.get(), Qt::Key_D);
+  EXPECT_EQ(f.w->currentFrame(), 11);
+  QTest::keyClick(f.w.get(), Qt::Key_D, Qt::ShiftModifier);
+  EXPECT_EQ(f.w->currentFrame(), 7);
+  ASSERT_TRUE(f.w->waitForFrame());
+
+  // Accept: the auto mask is saved as the hand mask, as one undo step.
+  const cv::Mat autoMask = f.w->reviewQueue()->autoMask(7);
+  QTest::keyClick(f.w.get(), Qt::Key_A, Qt::ShiftModifier);
+  const cv::Mat saved = AnnotationStore(f.drive / "annotations").readMask(7);
+  ASSERT_FALSE(saved.empty());
+  EXPECT_EQ(cv::countNonZero(saved != autoMask), 0);
+  EXPECT_EQ(f.w->crayonPane()->undoStack()->count(), 1);
+  EXPECT_FALSE(f.w->crayonPane()->hasUnsavedChanges());
+  EXPECT_FALSE(f.w->reviewQueue()->doubtOf(7).has_value());  // reviewed: out of the queue
+  EXPECT_FALSE(f.w->crayonPane()->canvas()->hasAutoLayer());  // the hand mask wins now
+  // The next doubtful frame is the one that moved up into its place.
+  QTest::keyClick(f.w.get(), Qt::Key_D);
+  EXPECT_EQ(f.w->currentFrame(), 11);
+
+  // Accept never replaces a hand mask.
+  const std::string handBytes = bytesOf(f.drive / "annotations/regions/000003.png");
+  f.w->showFrame(kHandFrame);
+  ASSERT_TRUE(f.w->waitForFrame());
+  EXPECT_FALSE(f.w->acceptAutoMask());
+  EXPECT_EQ(bytesOf(f.drive / "annotations/regions/000003.png"), handBytes);
+}
+
+namespace {
+
+/// A pixel annotator that holds its calls after the first few until released,
+/// so a test can cancel a run in the middle.
+class GatedAnnotator final : public FrameAnnotator {
+ public:
+  GatedAnnotator(std::unique_ptr<FrameAnnotator> inner, std::atomic<int>& calls, std::atomic<bool>& release)
+      : m_inner(std::move(inner)), m_calls(calls), m_release(release) {}
+  Annotator kind() const override { return Annotator::Classifier; }
+  const MovementClassifier& classifier() const override { return m_inner->classifier(); }
+  bool readsPixels() const override { return true; }
+  void checkFrameSize(cv::Size size) const override { m_inner->checkFrameSize(size); }
+  FrameAnnotation annotate(const cv::Mat&, MovementClass cls, bool withConfidence) const override {
+    if (++m_calls > 4)
+      while (!m_release) std::this_thread::yield();
+    return m_inner->annotate({}, cls, withConfidence);
+  }
+
+ private:
+  std::unique_ptr<FrameAnnotator> m_inner;
+  std::atomic<int>& m_calls;
+  std::atomic<bool>& m_release;
+};
+
+}  // namespace
+
+TEST(ReviewLoop, ACancelledRunLeavesOnlyWholeFilesAndTheQueueHoldsThem) {
+  digihead::test::TempDir tmp;
+  const fs::path drive = tmp / "drive";
+  constexpr int kMany = 200;
+  digihead::test::writeImageDrive(drive, 0, kMany, cv::Size(kW, kH));
+  PGridSet set;
+  set.add(0, halves());
+  std::atomic<int> calls{0};
+  std::atomic<bool> release{false};
+  JobRunner jobs;
+  ReviewQueue queue(&jobs);
+  queue.setDrive(Drive::open(drive));
+  const int id = queue.annotate(std::make_shared<GatedAnnotator>(makeGridAnnotator(set), calls, release), {});
+  ASSERT_GT(id, 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return calls > 4; }, 10000));
+  QSignalSpy finished(&queue, &ReviewQueue::annotateFinished);
+  jobs.cancel(id);
+  release = true;
+  ASSERT_TRUE(QTest::qWaitFor([&] { return finished.count() == 1; }, 10000));
+  EXPECT_FALSE(finished.at(0).at(1).toBool());
+  // Only whole frame files (no temporaries), each a mask of the frame size; fewer than the drive's frames.
+  const fs::path dir = drive / "auto";
+  std::size_t masks = 0;
+  for (const fs::path& p : filesUnder(dir)) {
+    if (p == "summary.json") continue;
+    ASSERT_EQ(p.extension(), ".png") << p;
+    const cv::Mat m = cv::imread((dir / p).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(m.size(), cv::Size(kW, kH)) << p;
+    ASSERT_EQ(m.type(), CV_8UC1) << p;
+    if (p.parent_path() == "regions") ++masks;
+  }
+  EXPECT_LT(masks, static_cast<std::size_t>(kMany));
+  std::ifstream in(dir / "summary.json");
+  EXPECT_FALSE(nlohmann::json::parse(in)["complete"].get<bool>());
+  // The queue is reloaded with exactly the frames written.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return jobs.runningCount() == 0; }, 10000));
+  EXPECT_EQ(queue.autoFrames(), masks);
+}
