@@ -185,7 +185,7 @@ void CrayonCanvas::setAutoLayer(const cv::Mat& labels, const cv::Mat& confidence
       }
       const double sure = c ? std::abs(2.0 * c[x] / 255.0 - 1.0) : 1.0;
       const QColor& k = l[x] == kSafe ? kAutoSafeColor : kAutoUnsafeColor;
-      out[x] = qPremultiply(qRgba(k.red(), k.green(), k.blue(), static_cast<int>(std::lround(40 + 160 * sure))));
+      out[x] = qPremultiply(qRgba(k.red(), k.green(), k.blue(), static_cast<int>(std::lround(30 + 110 * sure))));
     }
   }
   update();

@@ -56,7 +56,7 @@ class CrayonCanvas : public FrameView {
   /// The frame's auto-annotation (issue 25) drawn under everything else:
   /// `labels` CV_8UC1 RegionLabel and `confidence` CV_8UC1 (255 = safe) of
   /// the frame size; safe teal, unsafe amber, each as opaque as it is sure
-  /// (alpha 40 + 160 · |2P − 1|), unsure pixels clear — unlike the hand
+  /// (alpha 30 + 110 · |2P − 1|, so the frame shows through), unsure pixels clear — unlike the hand
   /// mask's blue and red. Empty clears it; cleared by setFrame().
   void setAutoLayer(const cv::Mat& labels, const cv::Mat& confidence);
   bool hasAutoLayer() const { return !m_autoImage.isNull(); }

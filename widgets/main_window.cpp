@@ -238,6 +238,8 @@ void MainWindow::createMenus() {
   review->setObjectName("menuReview");
   for (QAction* x : {a->annotateDrive, a->nextDoubtful, a->previousDoubtful, a->acceptAutoMask, a->showAutoLayer})
     review->addAction(x);
+  review->addSeparator();
+  review->addAction(a->learnFromCorrections);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(a->showMovementPane);
@@ -355,6 +357,18 @@ void MainWindow::wireActions() {
     m_timeline->setDoubt(std::move(doubt));
     updateAutoLayer();
   });
+  connect(a->learnFromCorrections, &QAction::toggled, m_review, &ReviewQueue::setLearnFromCorrections);
+  // Learn from corrections: rebuild the grids from the hand masks (a job), then re-annotate (a job).
+  connect(m_review, &ReviewQueue::relearnRequested, this, [this] {
+    if (!m_drive || m_grids->buildFromDrive(QString::fromStdString(m_drive->dir().string())) == 0) m_review->relearnHandled();
+    else statusBar()->showMessage(tr("Learning from the corrections: rebuilding the grids…"), 5000);
+  });
+  connect(m_grids, &GridsPane::gridsChanged, this, [this] {
+    if (!m_review->relearnPending()) return;
+    m_review->relearnHandled();
+    annotateDrive(Annotator::Grid);
+  });
+  connect(m_grids, &GridsPane::buildFailed, m_review, &ReviewQueue::relearnHandled);
   connect(m_review, &ReviewQueue::annotateFinished, this, [this](const QString& message, bool ok) {
     if (ok) statusBar()->showMessage(message, 10000);
     else reportError(message);
@@ -1116,10 +1130,10 @@ bool MainWindow::goToDoubtful(int direction) {
   if (m_tabs->currentIndex() != kRegionsPane) showPane(kRegionsPane);
   showFrame(frame);
   if (const std::optional<FrameDoubt> d = m_review->doubtOf(frame))
-    statusBar()->showMessage(tr("Doubt %1 — %2 % of pixels unsure, movement confidence %3, %4 from a hand mask")
+    statusBar()->showMessage(tr("Doubt %1 — %2 % of pixels unsure, movement doubt %3, %4 from a hand mask")
                                  .arg(d->score, 0, 'f', 2)
                                  .arg(100 * d->region, 0, 'f', 0)
-                                 .arg(1 - d->movement, 0, 'f', 2)
+                                 .arg(d->movement, 0, 'f', 2)
                                  .arg(d->distance >= 1 ? tr("far") : tr("%1 frames").arg(std::lround(d->distance * m_review->options().farFrames))),
                              10000);
   return true;

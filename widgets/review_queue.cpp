@@ -104,7 +104,22 @@ std::map<int, double> readAutoAnnotations(const fs::path& autoDir, double unsure
   return doubtsOf(autoDir, pngFrames(autoDir / "regions"), unsureBand, job);
 }
 
-ReviewQueue::ReviewQueue(JobRunner* jobs, QObject* parent) : QObject(parent), m_jobs(jobs) {}
+ReviewQueue::ReviewQueue(JobRunner* jobs, QObject* parent) : QObject(parent), m_jobs(jobs) {
+  m_relearnTimer.setSingleShot(true);
+  m_relearnTimer.setInterval(800);  // a burst of accepts and saves relearns once
+  connect(&m_relearnTimer, &QTimer::timeout, this, [this] {
+    m_relearnPending = true;
+    emit relearnRequested();
+  });
+}
+
+void ReviewQueue::setLearnFromCorrections(bool on) {
+  m_learn = on;
+  if (!on) {
+    m_relearnTimer.stop();
+    m_relearnPending = false;
+  }
+}
 
 ReviewQueue::~ReviewQueue() {
   if (m_jobs && m_annotateJob) m_jobs->cancel(m_annotateJob);
@@ -122,6 +137,9 @@ int ReviewQueue::setDrive(std::optional<Drive> drive) {
   m_hand.clear();
   m_cursor = 0;
   m_visited = -1;
+  m_lastKind.reset();
+  m_relearnTimer.stop();
+  m_relearnPending = false;
   reorder();
   if (m_drive && fs::exists(summaryPath(autoDir(*m_drive)))) load();
   return m_loadJob;
@@ -166,6 +184,7 @@ int ReviewQueue::annotate(std::shared_ptr<const FrameAnnotator> annotator, Frame
   const Drive drive = *m_drive;
   const double band = m_options.unsureBand;
   const int generation = ++m_generation;
+  m_lastKind = annotator->kind();
   auto result = std::make_shared<std::map<int, double>>();
   auto note = std::make_shared<std::string>();
   m_annotateJob = m_jobs->start(
@@ -228,6 +247,14 @@ void ReviewQueue::setMovementConfidence(std::map<int, double> confidence) {
 }
 
 void ReviewQueue::setHandFrames(std::vector<int> frames) {
+  // A frame the tool had annotated that now has a hand mask is a correction (or an accept): something to learn.
+  // Only the grids are relearnt here: Classifier Assist retrains from the painting itself.
+  if (m_learn && m_lastKind == Annotator::Grid)
+    for (int f : frames)
+      if (hasAuto(f) && !std::binary_search(m_hand.begin(), m_hand.end(), f)) {
+        m_relearnTimer.start();
+        break;
+      }
   m_hand = std::move(frames);
   reorder();
 }

@@ -3,6 +3,7 @@
 #include <QObject>
 #include <QPointer>
 #include <QString>
+#include <QTimer>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -60,6 +61,21 @@ class ReviewQueue : public QObject {
   void setOptions(const ReviewOrderOptions& o);
   const ReviewOrderOptions& options() const { return m_options; }
 
+  /// Learn from corrections: when a frame with an auto mask gets a hand mask
+  /// (a correction saved, or Accept) after a grid run, relearnRequested() is
+  /// emitted once the saves pause (relearnDelay()); the window rebuilds the
+  /// grids and re-annotates, then calls relearnHandled().
+  void setLearnFromCorrections(bool on);
+  bool learnsFromCorrections() const { return m_learn; }
+  void setRelearnDelay(int ms) { m_relearnTimer.setInterval(ms); }
+  int relearnDelay() const { return m_relearnTimer.interval(); }
+  /// A relearn waits for the saves to pause.
+  bool relearnScheduled() const { return m_relearnTimer.isActive(); }
+  bool relearnPending() const { return m_relearnPending; }
+  void relearnHandled() { m_relearnPending = false; }
+  /// The annotator of this session's last run (none before one).
+  std::optional<Annotator> lastAnnotator() const { return m_lastKind; }
+
   /// Whether the frame has an auto mask (written by a run and listed by it).
   bool hasAuto(int frame) const { return m_evidence.count(frame) != 0; }
   std::size_t autoFrames() const { return m_evidence.size(); }
@@ -79,6 +95,8 @@ class ReviewQueue : public QObject {
  signals:
   /// The auto frames, doubts or queue changed.
   void changed();
+  /// Corrections were saved: rebuild what annotated and re-annotate (see setLearnFromCorrections()).
+  void relearnRequested();
   /// An annotate run ended: a one-line summary for the status bar.
   void annotateFinished(const QString& message, bool ok);
 
@@ -98,6 +116,10 @@ class ReviewQueue : public QObject {
   std::vector<int> m_hand;
   std::vector<FrameDoubt> m_queue;
   std::map<int, std::size_t> m_position;  // frame → index in m_queue
+  bool m_learn = true;
+  bool m_relearnPending = false;
+  std::optional<Annotator> m_lastKind;
+  QTimer m_relearnTimer;
   std::size_t m_cursor = 0;               // the queue place last stepped to
   int m_visited = -1;                     // the frame last stepped to
 };

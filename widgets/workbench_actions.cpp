@@ -108,6 +108,12 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   acceptAutoMask->setIconText(tr("Accept Auto"));
   acceptAutoMask->setStatusTip(tr("Make this frame's auto mask its hand mask and save it (one undo step)"));
 
+  learnFromCorrections = make("actionLearnFromCorrections", tr("&Learn From Corrections"), {});
+  learnFromCorrections->setCheckable(true);
+  learnFromCorrections->setChecked(true);
+  learnFromCorrections->setStatusTip(tr("After a grid run, each saved correction or accept rebuilds the grids and "
+                                        "re-annotates the drive in the background"));
+
   nextDue = make("actionNextDue", tr("Next Frame &Due"), Qt::Key_N);
   nextDue->setStatusTip(tr("The next frame the thesis's sampling asks for (every 100th; every 10th while turning)"));
   detectMovement = make("actionDetectMovement", tr("&Detect Movement"), Qt::CTRL | Qt::Key_D);

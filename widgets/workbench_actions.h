@@ -64,6 +64,7 @@ class WorkbenchActions : public QObject {
   QAction* nextDoubtful;      ///< the next frame of the review queue (most doubtful first)
   QAction* previousDoubtful;
   QAction* acceptAutoMask;    ///< the auto mask becomes the frame's hand mask (saved, undoable)
+  QAction* learnFromCorrections;  ///< checkable: a saved correction rebuilds the grids and re-annotates
   // Guidance and jobs
   QAction* nextDue;
   QAction* detectMovement;

@@ -18,6 +18,7 @@
 #include "crayon_canvas.h"
 #include "crayon_pane.h"
 #include "drive/annotation_store.h"
+#include "eval/sweep_drives.h"
 #include "grids_pane.h"
 #include "job_runner.h"
 #include "main_window.h"
@@ -159,10 +160,10 @@ TEST(ReviewLoop, TheAutoLayerShowsWithItsConfidenceWhereNoHandMaskExists) {
   ASSERT_TRUE(f.w->waitForFrame());
   CrayonCanvas* canvas = f.w->crayonPane()->canvas();
   ASSERT_TRUE(canvas->hasAutoLayer());
-  // One frame behind each cell: P = 1 above, 0 below — sure, so alpha 200; teal and amber, not the hand's blue and red.
-  EXPECT_EQ(canvas->autoLayerPixel(40, 5), qPremultiply(qRgba(kAutoSafeColor.red(), kAutoSafeColor.green(), kAutoSafeColor.blue(), 200)));
+  // One frame behind each cell: P = 1 above, 0 below — sure, so alpha 140; teal and amber, not the hand's blue and red.
+  EXPECT_EQ(canvas->autoLayerPixel(40, 5), qPremultiply(qRgba(kAutoSafeColor.red(), kAutoSafeColor.green(), kAutoSafeColor.blue(), 140)));
   EXPECT_EQ(canvas->autoLayerPixel(40, 40),
-            qPremultiply(qRgba(kAutoUnsafeColor.red(), kAutoUnsafeColor.green(), kAutoUnsafeColor.blue(), 200)));
+            qPremultiply(qRgba(kAutoUnsafeColor.red(), kAutoUnsafeColor.green(), kAutoUnsafeColor.blue(), 140)));
   EXPECT_EQ(qAlpha(canvas->autoLayerPixel(2, 5)), 0);  // no data: unsure, clear
   // The auto layer is never the mask: nothing is painted or unsaved.
   EXPECT_EQ(cv::countNonZero(canvas->mask()), 0);
@@ -292,4 +293,57 @@ TEST(ReviewLoop, ACancelledRunLeavesOnlyWholeFilesAndTheQueueHoldsThem) {
   // The queue is reloaded with exactly the frames written.
   ASSERT_TRUE(QTest::qWaitFor([&] { return jobs.runningCount() == 0; }, 10000));
   EXPECT_EQ(queue.autoFrames(), masks);
+}
+
+TEST(ReviewLoop, ASavedCorrectionRebuildsTheGridsAndReannotatesInTheBackground) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, kFrames, cv::Size(kW, kH));
+  AnnotationStore(f.drive / "annotations").writeMask(kHandFrame, handMask());
+  // Every frame dotted at the centre: Center, whichever frames the grids are built from.
+  MovementDots dots;
+  for (int frame = 0; frame < kFrames; ++frame) dots.set({frame, kW / 2.0, kH / 2.0, {}});
+  AnnotationStore(f.drive / "annotations").writeMovement(dots);
+  f.w = std::make_unique<MainWindow>(&f.settings);
+  ASSERT_TRUE(f.w->openDrive(qpath(f.drive), true));
+  f.w->reviewQueue()->setRelearnDelay(50);
+  SweepSources sources;
+  sources.trainClasses = sources.testClasses = HandDots{};
+  f.w->gridsPane()->setSources(sources);
+  // Grids from the one hand mask (left half safe, right half unsafe), every frame annotated with them.
+  ASSERT_GT(f.w->gridsPane()->buildFromDrive(qpath(f.drive)), 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return f.w->gridsPane()->grids().has_value(); }, 10000));
+  f.annotate();
+  ASSERT_EQ(f.w->reviewQueue()->autoMask(7).at<uchar>(10, 5), kSafe);
+
+  // The annotator says the left half of frame 5 is unsafe: the two masks now disagree there.
+  f.w->showPane(MainWindow::kRegionsPane);
+  f.w->showFrame(5);
+  ASSERT_TRUE(f.w->waitForFrame());
+  ASSERT_TRUE(f.w->crayonPane()->startFrom(cv::Mat(kH, kW, CV_8UC1, cv::Scalar(kUnsafe)), "correct"));
+  ASSERT_TRUE(f.w->crayonPane()->save());
+  // Rebuilt and re-annotated by jobs, while the event loop runs: the left half is unsure, the right still unsafe.
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&] {
+        const cv::Mat m = f.w->reviewQueue()->autoMask(7);
+        return !f.w->reviewQueue()->running() && !m.empty() && m.at<uchar>(10, 5) == kUnannotated;
+      },
+      10000));
+  const cv::Mat m = f.w->reviewQueue()->autoMask(7);
+  EXPECT_EQ(m.at<uchar>(10, kW - 5), kUnsafe);
+  EXPECT_EQ(f.w->gridsPane()->framesBehind(0), 2u);
+  EXPECT_FALSE(f.w->reviewQueue()->relearnPending());
+  // Both hand masks are as painted.
+  EXPECT_EQ(cv::countNonZero(AnnotationStore(f.drive / "annotations").readMask(5) != kUnsafe), 0);
+  EXPECT_EQ(cv::countNonZero(AnnotationStore(f.drive / "annotations").readMask(kHandFrame) != handMask()), 0);
+
+  // Switched off, a correction changes nothing else.
+  f.w->actions()->learnFromCorrections->setChecked(false);
+  f.w->showFrame(8);
+  ASSERT_TRUE(f.w->waitForFrame());
+  ASSERT_TRUE(f.w->crayonPane()->startFrom(cv::Mat(kH, kW, CV_8UC1, cv::Scalar(kSafe)), "correct"));
+  ASSERT_TRUE(f.w->crayonPane()->save());
+  EXPECT_FALSE(f.w->reviewQueue()->relearnScheduled());
+  EXPECT_FALSE(f.w->reviewQueue()->relearnPending());
+  EXPECT_EQ(f.w->jobs()->runningCount(), 0);
+  EXPECT_EQ(f.w->gridsPane()->framesBehind(0), 2u);
 }
