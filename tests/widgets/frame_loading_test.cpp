@@ -17,6 +17,7 @@
 #include "frame_view.h"
 #include "job_runner.h"
 #include "main_window.h"
+#include "review_queue.h"
 #include "suggestion_loader.h"
 #include "test_support.h"
 #include "timeline_widget.h"
@@ -314,4 +315,87 @@ TEST(FrameLoading, PrintsTheLongestStallOfEveryWorkbenchJob) {
   EXPECT_EQ(rows.size(), 4u);
   EXPECT_TRUE(w.evaluatePane()->isLoaded());  // the jobs did run
   EXPECT_TRUE(w.gridsPane()->grids().has_value());
+}
+
+// A measurement, not a timed assertion (issue 25's goals): the longest
+// event-loop stall while Annotate Drive runs with the grids and frames are
+// stepped every 50 ms on the Regions pane; then while the review queue is
+// walked (D every 50 ms, each frame with its auto layer); and how long a
+// cancel takes to end the run. On a copy of the bundled city drive (its
+// frames linked, so auto/ is written into the copy); DIGIHEAD_STALL_DRIVE=path
+// measures another drive with hand masks.
+TEST(FrameLoading, PrintsTheLongestStallOfAnnotateDriveAndReview) {
+  namespace fs = std::filesystem;
+  Fixture f;
+  QString source = qgetenv("DIGIHEAD_STALL_DRIVE");
+  if (source.isEmpty()) source = QString(DIGIHEAD_SOURCE_DIR) + "/sample_drives/city";
+  fs::create_directories(f.drive);
+  for (const auto& e : fs::directory_iterator(source.toStdString())) {
+    const fs::path to = f.drive / e.path().filename();
+    if (e.path().filename() == "auto" || e.path().filename() == "drive.lock") continue;
+    if (e.path().filename() == "frames" || (e.is_regular_file() && e.file_size() > (10u << 20)))
+      fs::create_symlink(fs::absolute(e.path()), to);
+    else
+      fs::copy(e.path(), to, fs::copy_options::recursive);
+  }
+  MainWindow w(&f.settings);
+  w.resize(1280, 860);
+  w.show();
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_GT(w.gridsPane()->buildFromDrive(qpath(f.drive)), 0);
+  w.jobs()->waitForAll();
+  ASSERT_TRUE(w.gridsPane()->grids().has_value());
+  w.showPane(MainWindow::kRegionsPane);
+  const int first = w.currentFrame();
+  StallMeter meter;
+  QTimer stepper;
+  stepper.setInterval(50);
+  int steps = 0;
+  QObject::connect(&stepper, &QTimer::timeout, &w, [&] { w.showFrame(first + (++steps * 7) % 120); });
+  meter.start();
+  stepper.start();
+  QElapsedTimer clock;
+  clock.start();
+  ASSERT_GT(w.annotateDrive(Annotator::Grid), 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.reviewQueue()->running(); }, 600000));
+  stepper.stop();
+  const double runMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
+  const double runStall = meter.stop(), runCpu = meter.longestCpuMs();
+  const std::size_t frames = w.reviewQueue()->autoFrames();
+
+  QTimer reviewer;
+  reviewer.setInterval(50);
+  int reviewed = 0;
+  QObject::connect(&reviewer, &QTimer::timeout, &w, [&] {
+    if (w.goToDoubtful(1)) ++reviewed;
+  });
+  meter.start();
+  reviewer.start();
+  (void)QTest::qWaitFor([&] { return reviewed >= 40; }, 10000);
+  reviewer.stop();
+  const double reviewStall = meter.stop(), reviewCpu = meter.longestCpuMs();
+
+  // Cancel: from the cancel to the job's end.
+  const int id = w.annotateDrive(Annotator::Grid);
+  ASSERT_GT(id, 0);
+  bool started = false;
+  QObject::connect(w.jobs(), &JobRunner::jobProgress, &w, [&](int job, qint64 done, qint64) {
+    if (job == id && done > 0) started = true;
+  });
+  (void)QTest::qWaitFor([&] { return started || !w.reviewQueue()->running(); }, 60000);
+  QElapsedTimer cancel;
+  cancel.start();
+  w.jobs()->cancel(id);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.reviewQueue()->running(); }, 60000));
+  const double cancelMs = static_cast<double>(cancel.nsecsElapsed()) / 1e6;
+
+  std::cout << "[ measure  ] annotate drive (grids), " << frames << " frames: " << runMs << " ms; longest stall "
+            << runStall << " ms (GUI CPU " << runCpu << " ms), " << steps << " steps\n";
+  std::cout << "[ measure  ] review queue walk (D every 50 ms, auto layer): longest stall " << reviewStall << " ms (GUI CPU "
+            << reviewCpu << " ms), " << reviewed << " frames\n";
+  std::cout << "[ measure  ] cancel to end of the run: " << cancelMs << " ms" << (started ? "" : " (the run ended first)") << "\n";
+  RecordProperty("stall_annotate_ms", std::to_string(runStall));
+  RecordProperty("cancel_ms", std::to_string(cancelMs));
+  EXPECT_GT(frames, 0u);
 }
