@@ -185,11 +185,12 @@ int ReviewQueue::annotate(std::shared_ptr<const FrameAnnotator> annotator, Frame
   const double band = m_options.unsureBand;
   const int generation = ++m_generation;
   m_lastKind = annotator->kind();
+  const int workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own, as for detection
   auto result = std::make_shared<std::map<int, double>>();
   auto note = std::make_shared<std::string>();
   m_annotateJob = m_jobs->start(
       tr("Annotating the drive"),
-      [drive, annotator, shifts = std::move(shifts), band, result, note](const JobControl& job) {
+      [drive, annotator, shifts = std::move(shifts), band, workers, result, note](const JobControl& job) {
         const fs::path dir = autoDir(drive);
         checkOutputOutsideDrives(dir, {drive.dir()});
         std::error_code ec;
@@ -204,6 +205,7 @@ int ReviewQueue::annotate(std::shared_ptr<const FrameAnnotator> annotator, Frame
         DriveAnnotationOptions o;
         o.confidence = true;
         o.unreadable = &unreadable;
+        o.workers = workers;
         const DriveAnnotationResult r = annotateDrive(drive, *annotator, shifts, dir, o, job);
         // Frames this run wrote; anything else in the folder is an earlier run's and goes.
         std::vector<int> written;
