@@ -1,14 +1,14 @@
 // digihead-cli export: a drive's region masks in the formats other tools read.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
+#include "command_progress.h"
 #include "commands.h"
 #include "interop/label_export.h"
-#include "interrupt_guard.h"
 #include "output_checks.h"
-#include "progress_line.h"
 
 namespace digihead::cli {
 
@@ -28,7 +28,9 @@ void addExportCommand(CLI::App& app) {
   cmd->add_option("--source", opt->source, "hand (annotations/regions), auto (--auto DIR) or both (into OUT/hand and OUT/auto)")
       ->capture_default_str()
       ->check(CLI::IsMember({"hand", "auto", "both"}));
-  cmd->add_option("--auto", opt->autoDir, "Auto-annotations: the --out folder of annotate (regions/, confidence/)");
+  cmd->add_option("--auto", opt->autoDir,
+                  "Auto-annotations: the --out folder of annotate (regions/, confidence/); default DRIVE/auto, the "
+                  "workbench's Annotate Drive, when it exists");
   cmd->add_option("--out", opt->out, "Output folder; never inside a drive's annotations/ or truth/")->required();
   cmd->add_option("--tolerance", opt->tolerance, "labelme: polygon simplification tolerance in pixels (approxPolyDP)")
       ->capture_default_str();
@@ -39,7 +41,12 @@ void addExportCommand(CLI::App& app) {
   cmd->callback([opt] {
     if (!(opt->tolerance >= 0)) throw std::invalid_argument("--tolerance must be 0 or more pixels");
     if (opt->workers < 0) throw std::invalid_argument("--workers must be 0 (all cores) or more");
-    if (opt->source != "hand" && opt->autoDir.empty()) throw std::invalid_argument("--source " + opt->source + " needs --auto DIR");
+    if (opt->source != "hand" && opt->autoDir.empty()) {
+      const std::filesystem::path workbenchAuto = std::filesystem::path(opt->drive) / "auto";
+      if (!std::filesystem::is_directory(workbenchAuto / "regions"))
+        throw std::invalid_argument("--source " + opt->source + " needs --auto DIR (the drive has no auto/ from Annotate Drive)");
+      opt->autoDir = workbenchAuto.string();
+    }
     refuseOutputsInDrives({opt->out}, {opt->drive});
     LabelExportParams p;
     p.drive = opt->drive;
@@ -50,10 +57,8 @@ void addExportCommand(CLI::App& app) {
     p.tolerance = opt->tolerance;
     p.overwrite = opt->overwrite;
     p.workers = opt->workers;
-    const InterruptStopper interrupt;
-    JobControl job;
-    job.stop = interrupt.token();
-    job.progress = progressLine("export", opt->quiet);
+    const CommandProgress progress(CommandProgress::styleFor(false, opt->quiet));  // stdout holds the summary
+    const JobControl job = progress.stage("export");
     const LabelExportResult r = exportLabels(p, job);
     const double fps = r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0;
     if (opt->json) {

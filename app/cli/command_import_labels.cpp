@@ -4,10 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "command_progress.h"
 #include "commands.h"
 #include "interop/label_import.h"
-#include "interrupt_guard.h"
-#include "progress_line.h"
 
 namespace digihead::cli {
 
@@ -44,10 +43,8 @@ void addImportLabelsCommand(CLI::App& app) {
     p.names = opt->names;
     p.overwrite = opt->overwrite;
     p.workers = opt->workers;
-    const InterruptStopper interrupt;
-    JobControl job;
-    job.stop = interrupt.token();
-    job.progress = progressLine("import", opt->quiet);
+    const CommandProgress progress(CommandProgress::styleFor(false, opt->quiet));  // stdout holds the summary
+    const JobControl job = progress.stage("import");
     const LabelImportResult r = importLabels(p, job);
     if (opt->json) {
       std::cout << nlohmann::json{{"format", opt->format},

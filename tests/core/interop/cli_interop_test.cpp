@@ -70,6 +70,17 @@ TEST_F(CliInterop, RefusalsLeaveEverythingAsItWas) {
   EXPECT_EQ(snapshot(drive / "annotations" / "regions"), regionsBefore);
 }
 
+// --source auto without --auto takes the workbench's Annotate Drive output, DRIVE/auto.
+TEST_F(CliInterop, AutoMasksDefaultToTheDrivesAutoFolder) {
+  test::CommandResult r = run("export " + drive.string() + " --format cvat --source auto --quiet --out " + (tmp / "none").string());
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("needs --auto DIR (the drive has no auto/ from Annotate Drive)"), std::string::npos) << r.err;
+  for (int f : {0, 3}) AnnotationStore(drive / "auto").writeMask(f, test::interopTestMask({48, 32}, f));
+  r = run("export " + drive.string() + " --format cvat --source auto --quiet --out " + (tmp / "auto").string());
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find(" (")), "exported 2 masks as cvat into " + (tmp / "auto").string());
+}
+
 TEST_F(CliInterop, ImportImagesMakesADrive) {
   fs::create_directories(tmp / "pics");
   for (const char* n : {"b10.jpg", "b9.jpg"}) cv::imwrite((tmp / "pics" / n).string(), test::numberedFrame(1, {16, 8}));
