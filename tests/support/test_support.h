@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include <opencv2/core/mat.hpp>
@@ -31,6 +32,9 @@ void writeImageDrive(const std::filesystem::path& dir, int first, int count, cv:
 
 void writeText(const std::filesystem::path& path, const std::string& text);
 std::string readText(const std::filesystem::path& path);
+/// Every file under `dir`, relative name → bytes (empty if `dir` does not exist):
+/// a snapshot to compare before and after a command.
+std::map<std::string, std::string> filesUnder(const std::filesystem::path& dir);
 
 /// Result of running a command line through the shell.
 struct CommandResult {

@@ -31,19 +31,11 @@ void makeDrive(const fs::path& dir) {
   }
 }
 
-// Every file under `dir` (relative name → bytes).
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = test::readText(e.path());
-  return files;
-}
-
 class SafeOutputs : public ::testing::Test {
  protected:
   void SetUp() override {
     makeDrive(drive);
-    before = snapshot(drive);
+    before = test::filesUnder(drive);
   }
   test::CommandResult run(const std::string& args) const { return test::runCommand(cli + " " + args); }
   // Runs `args`, expects the refusal that names `out` and `driveName`, and a drive left as it was.
@@ -52,7 +44,7 @@ class SafeOutputs : public ::testing::Test {
     EXPECT_EQ(r.exitCode, 1) << args << "\n" << r.out << r.err;
     const std::string message = "error: " + out.string() + ": is inside the " + what + " of drive " + driveName.string() + " (";
     EXPECT_EQ(r.err.rfind(message, 0), 0u) << args << "\n" << r.err;
-    EXPECT_EQ(snapshot(drive), before) << args;
+    EXPECT_EQ(test::filesUnder(drive), before) << args;
   }
   std::string annotate(const fs::path& out, const std::string& extra = "") const {
     return "annotate " + d() + " --train " + d() + " --classes annotations --train-classes annotations --cell 2 --quiet " +
@@ -87,12 +79,12 @@ TEST_F(SafeOutputs, AnnotateRefusesTruth) {
 TEST_F(SafeOutputs, AnnotateRefusesTheAnnotationsOfASecondTrainingDrive) {
   const fs::path second = dir / "second";
   makeDrive(second);
-  const auto secondBefore = snapshot(second);
+  const auto secondBefore = test::filesUnder(second);
   const std::string args = "annotate " + d() + " --train " + d() + " --train " + second.string() +
                            " --classes annotations --train-classes annotations --cell 2 --quiet --out " +
                            (second / "annotations").string();
   expectRefused(args, second / "annotations", "hand annotations", second);
-  EXPECT_EQ(snapshot(second), secondBefore);
+  EXPECT_EQ(test::filesUnder(second), secondBefore);
 }
 
 TEST_F(SafeOutputs, AnnotateRefusesAnnotationsLinkedFromATrainingDrive) {
@@ -114,7 +106,7 @@ TEST_F(SafeOutputs, AnnotateWritesANormalOutputFolder) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(AnnotationStore(dir / "out").maskFrames().size(), 30u);
   EXPECT_TRUE(fs::exists(dir / "out" / "annotate.json"));
-  EXPECT_EQ(snapshot(drive), before);
+  EXPECT_EQ(test::filesUnder(drive), before);
 }
 
 TEST_F(SafeOutputs, AnnotateReplacesAnEarlierRunOnlyWithOverwrite) {

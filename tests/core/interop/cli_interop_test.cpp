@@ -15,14 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  if (!fs::exists(dir)) return files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = test::readText(e.path());
-  return files;
-}
-
 class CliInterop : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -44,12 +36,12 @@ TEST_F(CliInterop, ExportThenImportGivesTheSameBytes) {
     const std::string from = format == "coco" ? (out / "instances.json").string() : out.string();
     r = run("import-labels --format " + format + " --from " + from + " --quiet --out " + back.string());
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_EQ(snapshot(back / "regions"), snapshot(drive / "annotations" / "regions")) << format;
+    EXPECT_EQ(test::filesUnder(back / "regions"), test::filesUnder(drive / "annotations" / "regions")) << format;
   }
 }
 
 TEST_F(CliInterop, RefusalsLeaveEverythingAsItWas) {
-  const auto before = snapshot(drive);
+  const auto before = test::filesUnder(drive);
   test::CommandResult r = run("export " + drive.string() + " --format coco --quiet --out " + (drive / "annotations" / "coco").string());
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_EQ(r.err.rfind("error: " + (drive / "annotations" / "coco").string() + ": is inside the hand annotations of drive", 0), 0u)
@@ -61,13 +53,13 @@ TEST_F(CliInterop, RefusalsLeaveEverythingAsItWas) {
   EXPECT_EQ(r.err, "error: " + (drive / "annotations" / "regions" / "000001.png").string() +
                        ": already exists (and 2 more of the files this command would write): a command replaces no file it did "
                        "not write in this run; give --overwrite to replace them, or choose another output folder\n");
-  EXPECT_EQ(snapshot(drive), before);
+  EXPECT_EQ(test::filesUnder(drive), before);
   r = run("import-labels " + drive.string() + " --format voc --quiet --overwrite --from " + (tmp / "voc").string());
   EXPECT_EQ(r.exitCode, 0) << r.err;
   std::map<std::string, std::string> regionsBefore;
   for (const auto& [name, bytes] : before)
     if (name.rfind("annotations/regions/", 0) == 0) regionsBefore[name.substr(20)] = bytes;
-  EXPECT_EQ(snapshot(drive / "annotations" / "regions"), regionsBefore);
+  EXPECT_EQ(test::filesUnder(drive / "annotations" / "regions"), regionsBefore);
 }
 
 // --source auto without --auto takes the workbench's Annotate Drive output, DRIVE/auto.

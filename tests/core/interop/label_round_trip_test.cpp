@@ -26,15 +26,6 @@ namespace fs = std::filesystem;
 const cv::Size kSize(64, 48);
 const std::vector<int> kMasked = {0, 3, 4, 9, 11};
 
-// Every file under `dir` (relative name → bytes).
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  if (!fs::exists(dir)) return files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = test::readText(e.path());
-  return files;
-}
-
 class LabelInterop : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -71,7 +62,7 @@ TEST_F(LabelInterop, ExactRoundTripsThroughEveryMaskFormat) {
     EXPECT_EQ(exportAs(f, out).frames, kMasked.size());
     const LabelImportResult r = importInto(f, f == LabelFormat::Coco ? out / "instances.json" : out, back);
     EXPECT_EQ(r.masks, kMasked.size());
-    EXPECT_EQ(snapshot(back / "regions"), snapshot(drive / "annotations" / "regions"));
+    EXPECT_EQ(test::filesUnder(back / "regions"), test::filesUnder(drive / "annotations" / "regions"));
     std::string names = "source,frame\n";
     for (int frame : kMasked) {
       const std::string stem = frameFileName(frame, "").substr(0, 6);
@@ -190,9 +181,9 @@ TEST_F(LabelInterop, CamvidIntoADriveWithDefaultsAndNames) {
   p.drive = drive;
   // In natural order the two files take the drive's frames 0 and 1, and frame
   // 0 has a hand mask: refused, nothing written.
-  const auto before = snapshot(drive / "annotations");
+  const auto before = test::filesUnder(drive / "annotations");
   EXPECT_THROW(importLabels(p), InputError);
-  EXPECT_EQ(snapshot(drive / "annotations"), before);
+  EXPECT_EQ(test::filesUnder(drive / "annotations"), before);
   test::writeText(tmp / "names.csv", "source,frame\nseq_f2_L.png,1\nseq_f10_L.png,2\n");
   p.names = tmp / "names.csv";
   const LabelImportResult r = importLabels(p);
@@ -234,10 +225,10 @@ TEST_F(LabelInterop, BadInputNamesTheFileAndWritesNothing) {
   p.format = LabelFormat::Cityscapes;
   p.from = cs;
   p.drive = drive;
-  const auto before = snapshot(drive);
+  const auto before = test::filesUnder(drive);
   EXPECT_EQ(errorOf([&] { importLabels(p); }),
             (cs / "000002_gtFine_labelIds.png").string() + ": pixel (9, 5): label id 200 has no class: add it to the mapping file");
-  EXPECT_EQ(snapshot(drive), before);
+  EXPECT_EQ(test::filesUnder(drive), before);
 
   fs::remove(cs / "000002_gtFine_labelIds.png");
   cv::imwrite((cs / "000005_gtFine_labelIds.png").string(), cv::Mat(10, 10, CV_8UC1, cv::Scalar(7)));
@@ -248,7 +239,7 @@ TEST_F(LabelInterop, BadInputNamesTheFileAndWritesNothing) {
   EXPECT_EQ(errorOf([&] { importLabels(p); }),
             (cs / "000040_gtFine_labelIds.png").string() + ": '000040_gtFine_labelIds.png' is frame 40, which the drive " +
                 drive.string() + " does not have (missing image)");
-  EXPECT_EQ(snapshot(drive), before);
+  EXPECT_EQ(test::filesUnder(drive), before);
 
   // CVAT: a colour the labelmap does not list.
   const fs::path cvat = tmp / "cvat";
@@ -266,7 +257,7 @@ TEST_F(LabelInterop, BadInputNamesTheFileAndWritesNothing) {
   p.format = LabelFormat::Coco;
   p.from = tmp / "bad.json";
   EXPECT_EQ(errorOf([&] { importLabels(p); }).rfind((tmp / "bad.json").string() + ": byte 13: is not valid JSON", 0), 0u);
-  EXPECT_EQ(snapshot(drive), before);
+  EXPECT_EQ(test::filesUnder(drive), before);
 }
 
 }  // namespace

@@ -27,13 +27,6 @@ SynthOptions tiny(SynthStyle style, int frames) {
   return o;
 }
 
-std::map<std::string, std::string> filesOf(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = digihead::test::readText(e.path());
-  return out;
-}
-
 }  // namespace
 
 TEST(SynthDeterminism, SameOptionsGiveByteIdenticalFilesWhateverTheThreadCount) {
@@ -41,7 +34,7 @@ TEST(SynthDeterminism, SameOptionsGiveByteIdenticalFilesWhateverTheThreadCount) 
   const SynthOptions o = tiny(SynthStyle::Mountain, 14);
   generateSyntheticDrive(o, a.path(), {}, SynthRun{1, true});
   generateSyntheticDrive(o, b.path(), {}, SynthRun{2, true});
-  const auto fa = filesOf(a.path()), fb = filesOf(b.path());
+  const auto fa = digihead::test::filesUnder(a.path()), fb = digihead::test::filesUnder(b.path());
   ASSERT_EQ(fa.size(), fb.size());
   EXPECT_GE(fa.size(), 14u * 2 + 5);
   for (const auto& [name, bytes] : fa) {
