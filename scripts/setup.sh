@@ -16,6 +16,7 @@ packages=(
   libopencv-dev libeigen3-dev libtbb-dev
   nlohmann-json3-dev libcli11-dev
   libpng-dev  # palette PNGs (Pascal VOC labels), which OpenCV cannot write
+  libxgboost-dev  # gradient-boosted trees, the batch appearance learner
   python3 python3-jsonschema  # the test that exported COCO/labelme JSON matches tests/schemas/
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel  # the sharded-annotate test runs GNU parallel

@@ -21,6 +21,7 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
     std::string modes = "thesis,single,shrink", subsamples, levels = "0.4,0.5,0.6,0.7,0.8";
     int repeats = 3, block = 5;
     AppearanceForestOptions forest;
+    std::string variants;
     double roiTop = 0.5;
     std::uint64_t seed = 1;
     bool json = false;
@@ -44,6 +45,9 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
   cmd->add_option("--grid-mode", opt->modes, "Grid modes shown beside it")->capture_default_str();
   cmd->add_option("--block", opt->block, "Block (= grid cell) size in pixels")->capture_default_str();
   opt->forest.addTo(cmd);
+  cmd->add_option("--variants", opt->variants,
+                  "Ablation: comma list of classifier variants trained and scored on the same draws, each 'baseline' "
+                  "(plain features, 50-tree forest) or FEATURES[:forest|boosted]");
   cmd->add_option("--roi-top", opt->roiTop, "Region of interest starts at this fraction of the height")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "Draw and forest seed")->capture_default_str();
   cmd->add_flag("--json", opt->json, "JSON on stdout (schema in docs/appearance.md)");
@@ -85,6 +89,11 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
       }
     }
     eo.appearance = opt->forest.appearance(opt->block, opt->seed);
+    {
+      std::istringstream in(opt->variants);
+      std::string v;
+      while (std::getline(in, v, ',')) eo.variants.push_back({v, opt->forest.variant(v, opt->block, opt->seed)});
+    }
     // Drives exactly as `sweep` reads them.
     const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<SweepTrainDrive> train;

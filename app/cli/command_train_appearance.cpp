@@ -97,8 +97,12 @@ void addTrainAppearanceCommand(CLI::App& app) {
                      {"unsafe_offered", stats.unsafeOffered},
                      {"safe_kept", stats.safeKept},
                      {"unsafe_kept", stats.unsafeKept},
-                     {"trees", model.forest().treeCount()},
+                     {"learner", appearanceLearnerName(model.learner())},
+                     {"features", model.features().names()},
+                     {"trees", model.learner() == AppearanceLearner::Boosted ? model.boosted().rounds() : model.forest().treeCount()},
                      {"nodes", model.forest().nodeCount()},
+                     {"smooth", model.smoothRadius()},
+                     {"calibrated", model.calibration().fitted},
                      {"feature_seconds", stats.featureSeconds},
                      {"forest_seconds", stats.forestSeconds},
                      {"seconds", seconds}};
@@ -119,9 +123,11 @@ void addTrainAppearanceCommand(CLI::App& app) {
     else {
       std::cout << "trained on " << stats.frames << " frames (" << withoutClass << " without a class left out): "
                 << stats.safeKept << " safe + " << stats.unsafeKept << " unsafe samples of " << stats.safeOffered << " + "
-                << stats.unsafeOffered << " labelled blocks; features " << stats.featureSeconds << " s, forest "
-                << stats.forestSeconds << " s (" << model.forest().treeCount() << " trees, " << model.forest().nodeCount()
-                << " nodes) -> " << opt->out << "\n";
+                << stats.unsafeOffered << " labelled blocks; " << model.features().size() << " features " << stats.featureSeconds
+                << " s, " << appearanceLearnerName(model.learner()) << " " << stats.forestSeconds << " s ("
+                << (model.learner() == AppearanceLearner::Boosted ? model.boosted().rounds() : model.forest().treeCount())
+                << (model.learner() == AppearanceLearner::Boosted ? " rounds" : " trees")
+                << (model.calibration().fitted ? ", calibrated out of fold" : "") << ") -> " << opt->out << "\n";
       if (j.contains("annotate"))
         std::cout << "annotated " << j["annotate"]["frames"] << " frames in " << j["annotate"]["seconds"] << " s ("
                   << j["annotate"]["frames_per_second"] << " frames/s, decode + features + forest + PNG writes) -> "

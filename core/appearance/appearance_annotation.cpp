@@ -54,20 +54,8 @@ AppearanceFrameAnnotation annotateFrame(const AppearanceModel& model, const cv::
                                         const ThresholdRule& rule, ConfidenceBlend blend, const cv::Mat& gridValues,
                                         bool confidenceImage) {
   AppearanceFrameAnnotation a;
-  a.confidence = model.predict(bgr, cls);
-  if (blend == ConfidenceBlend::MeanWithGrid) {
-    const cv::Mat grid = gridValues.empty() ? model.prior(cls) : gridValues;
-    if (!grid.empty()) {
-      if (grid.type() != CV_32FC1 || grid.size() != a.confidence.size())
-        throw std::invalid_argument("grid values must be CV_32FC1 of the model's block layout");
-      for (int y = 0; y < grid.rows; ++y)
-        for (int x = 0; x < grid.cols; ++x) {
-          const float g = grid.at<float>(y, x);
-          float& c = a.confidence.at<float>(y, x);
-          if (std::isfinite(g)) c = 0.5f * (c + g);
-        }
-    }
-  }
+  if (blend == ConfidenceBlend::MeanWithGrid) a.confidence = model.predictBoth(bgr, cls, gridValues).combined;
+  else a.confidence = model.predict(bgr, cls);
   const CellLayout layout{bgr.size(), model.block()};
   a.mask = expandBlocks(classifyConfidence(a.confidence, rule), layout);
   if (!confidenceImage) return a;

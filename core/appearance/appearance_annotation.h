@@ -8,8 +8,9 @@
 
 namespace digihead {
 
-/// How the model's confidence is used: alone, or averaged with the frame
-/// class's grid value (the `combined` annotator).
+/// How the model's confidence is used: alone, or with the frame class's grid
+/// value (the `combined` annotator: the model's fitted stack of the two when
+/// it is calibrated, else their mean; AppearanceCalibration).
 enum class ConfidenceBlend { ClassifierOnly, MeanWithGrid };
 
 /// Block classes of a confidence block map (CV_32FC1, values in [0, 1]) by

@@ -22,9 +22,12 @@ class AppearanceSamples {
   /// (BlockFeatures::compute), `blockLabels` CV_8UC1 RegionLabel per block
   /// (blockTrainingLabels); kUnannotated blocks are skipped.
   /// @throws std::invalid_argument for mismatched sizes
-  void addFrame(const cv::Mat& features, const cv::Mat& blockLabels);
+  /// `group` (the frame's position in training) and `prior` (the grid value
+  /// it saw: CV_32FC1 block map, NaN or empty = 0.5) travel with each kept
+  /// row, for the out-of-fold calibration (appearance_calibration.h).
+  void addFrame(const cv::Mat& features, const cv::Mat& blockLabels, int group = 0, const cv::Mat& prior = {});
   /// Offers one sample; label 1 = safe, 0 = unsafe.
-  void add(const float* row, int label);
+  void add(const float* row, int label, int group = 0, float prior = 0.5f);
 
   std::size_t safeCount() const { return m_rows[1].size() / static_cast<std::size_t>(m_featureCount); }
   std::size_t unsafeCount() const { return m_rows[0].size() / static_cast<std::size_t>(m_featureCount); }
@@ -36,12 +39,17 @@ class AppearanceSamples {
   /// All kept samples (unsafe ones first) and their labels (0/1).
   cv::Mat matrix() const;
   std::vector<std::uint8_t> labels() const;
+  /// Per kept row, in matrix() order: its group and the grid value it saw.
+  std::vector<int> groups() const;
+  std::vector<float> priors() const;
 
  private:
   int m_featureCount;
   std::size_t m_cap;
   std::mt19937_64 m_rng;
   std::vector<float> m_rows[2];
+  std::vector<int> m_groups[2];
+  std::vector<float> m_priors[2];
   std::size_t m_offered[2] = {0, 0};
 };
 

@@ -20,14 +20,14 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct Featurised {
-  cv::Mat features, labels;
+  cv::Mat features, labels, prior;  // prior: the leave-one-out grid values the frame saw (calibration)
 };
 
 Featurised featurise(const cv::Mat& bgr, const cv::Mat& mask, MovementClass cls, const AppearancePrior& prior,
                      const AppearanceOptions& o) {
   if (bgr.size() != mask.size()) throw std::invalid_argument("appearance: frame and mask sizes differ");
   const cv::Mat p = o.usePrior ? prior.valuesWithout(cls, mask) : cv::Mat();
-  return {BlockFeatures::compute(bgr, o.block, p), blockTrainingLabels(mask, o.block)};
+  return {BlockFeatures::compute(bgr, o.block, p, o.features), blockTrainingLabels(mask, o.block), p};
 }
 
 AppearanceModel finish(const AppearanceSamples& samples, const AppearancePrior& prior, const AppearanceOptions& o,
@@ -62,8 +62,9 @@ AppearanceModel trainAppearance(const std::vector<AppearanceTrainingFrame>& fram
     feats[i] = featurise(frames[i].bgr, frames[i].mask, frames[i].cls, prior, o);
   });
   if (job.stopRequested()) throw JobCancelled{};
-  AppearanceSamples samples(BlockFeatures::kCount, o.capPerLabel, o.forest.seed);
-  for (const auto& f : feats) samples.addFrame(f.features, f.labels);
+  AppearanceSamples samples(o.features.size(), o.capPerLabel, o.forest.seed);
+  for (std::size_t i = 0; i < feats.size(); ++i)
+    samples.addFrame(feats[i].features, feats[i].labels, static_cast<int>(i), feats[i].prior);
   return finish(samples, prior, o, job, stats, frames.size(), t0);
 }
 
@@ -99,7 +100,7 @@ AppearanceModel trainAppearance(const std::vector<AppearanceTrainingDrive>& driv
   for (std::size_t i = 0; i < items.size(); ++i) prior.add(items[i].f.cls, masks[i]);
 
   // Pass 2: frames in ordered chunks (deterministic reservoir order).
-  AppearanceSamples samples(BlockFeatures::kCount, o.capPerLabel, o.forest.seed);
+  AppearanceSamples samples(o.features.size(), o.capPerLabel, o.forest.seed);
   using Readers = std::vector<std::unique_ptr<FrameSource>>;
   tbb::enumerable_thread_specific<Readers> readers([&] {
     Readers r;
@@ -118,7 +119,8 @@ AppearanceModel trainAppearance(const std::vector<AppearanceTrainingDrive>& driv
       masks[i].release();
     });
     if (job.stopRequested()) throw JobCancelled{};
-    for (std::size_t i = c0; i < c1; ++i) samples.addFrame(feats[i - c0].features, feats[i - c0].labels);
+    for (std::size_t i = c0; i < c1; ++i)
+      samples.addFrame(feats[i - c0].features, feats[i - c0].labels, static_cast<int>(i), feats[i - c0].prior);
     job.report(c1, items.size() * 2);
   }
   return finish(samples, prior, o, job, stats, items.size(), t0);

@@ -6,6 +6,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "appearance/feature_set.h"
 #include "pgrid/probability_grid.h"
 
 namespace digihead {
@@ -26,6 +27,8 @@ namespace digihead {
 ///   14    block centre x / frame width, 15 block centre y / frame height
 ///   16    the prior: the probability grid's value for the frame's class at
 ///         this block (0.5 where the grid has none)
+/// Other sets (finer and wider colour windows, L* deviation, edge
+/// orientation): compute(…, FeatureSet).
 class BlockFeatures {
  public:
   static constexpr int kCount = 17;
@@ -37,6 +40,10 @@ class BlockFeatures {
   /// @return CV_32FC1, one row per block (row-major over the block layout), kCount columns
   /// @throws std::invalid_argument for a bad type, block size or prior size
   static cv::Mat compute(const cv::Mat& bgr, int block, const cv::Mat& prior = {});
+  /// The columns of `set`, in its order (FeatureSet documents each); the
+  /// classic set gives exactly compute(bgr, block, prior). Only the sums and
+  /// windows the set reads are taken.
+  static cv::Mat compute(const cv::Mat& bgr, int block, const cv::Mat& prior, const FeatureSet& set);
 
   /// The per-pixel images the features sum (exposed for tests): L*a*b*
   /// (CV_8UC3), grey (CV_8UC1) and gradient energy (CV_8UC1).
@@ -44,6 +51,8 @@ class BlockFeatures {
     cv::Mat lab, grey, gradient;
   };
   static Channels channels(const cv::Mat& bgr);
+  /// The orientation channels: |Sobel_x| / 4 and |Sobel_y| / 4 of the grey image (CV_8UC1, rounded).
+  static void orientation(const cv::Mat& grey, cv::Mat& gradX, cv::Mat& gradY);
 
   /// The window of radius ρ blocks around block (bx, by), clipped to the frame.
   static cv::Rect window(const CellLayout& layout, int bx, int by, int rho);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <tuple>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -143,8 +144,8 @@ AppearanceScores scoreAppearanceBlocks(const AppearanceModel& model, const Sweep
     const cv::Mat bgr = readers.local().at(d)->read(tf.frame, FrameMode::Color);
     const cv::Mat gold = AnnotationStore(test[d].gold).readMask(tf.frame, bgr.size());
     const BlockLabelCounts g = BlockLabelCounts::of(gold, model.block(), roi);
-    const cv::Mat pc = model.predict(bgr, tf.cls);
-    const cv::Mat prior = model.prior(tf.cls);
+    const AppearanceModel::Confidences both = model.predictBoth(bgr, tf.cls);
+    const cv::Mat& pc = both.classifier;
     // ROI blocks are the sweep's ROI cells (block = cell size), whose ROI areas it holds.
     for (int y = data.r0; y < data.r1; ++y)
       for (int x = data.c0; x < data.c1; ++x) {
@@ -155,7 +156,7 @@ AppearanceScores scoreAppearanceBlocks(const AppearanceModel& model, const Sweep
         const float c = pc.at<float>(y, x);
         const auto u16 = [](std::uint32_t v) { return static_cast<std::uint16_t>(v); };  // ≤ 64·64 pixels
         out.classifier[j].push_back({millionths(c), u16(s), u16(u), u16(silent)});
-        const float m = prior.empty() ? c : 0.5f * (c + prior.at<float>(y, x));
+        const float m = both.combined.at<float>(y, x);
         out.combined[j].push_back({millionths(m), u16(s), u16(u), u16(silent)});
       }
   });
@@ -225,41 +226,69 @@ AppearanceEvaluation evaluateAppearance(const SweepData& data, const std::vector
     }
 
   const SweepEvaluator ev(data, so);
-  std::map<std::pair<std::size_t, std::size_t>, Acc> accC, accM;  // (rate, level) → classifier / combined
-  double trainSeconds = 0, forestSeconds = 0, samples = 0, predictSeconds = 0;
-  std::size_t models = 0, predicted = 0;
+  std::vector<AppearanceEvaluationOptions::Variant> variants = options.variants;
+  const bool ablation = !variants.empty();
+  if (!ablation) variants.push_back({"", options.appearance});
+  for (const auto& v : variants)
+    if (v.appearance.block != so.cell) throw std::invalid_argument("the sweep cell size and the appearance block size must agree");
+  // (variant, rate, level) → classifier / combined
+  std::map<std::tuple<std::size_t, std::size_t, std::size_t>, Acc> accC, accM;
+  struct Cost {
+    double train = 0, learner = 0, predict = 0;
+    std::size_t models = 0, predicted = 0;
+  };
+  std::vector<Cost> costs(variants.size());
+  double samples = 0;
+  std::size_t models = 0;
   for (std::size_t si = 0; si < so.subsamples.size(); ++si) {
     for (int rep = 0; rep < so.repeats; ++rep) {
       if (job.stopRequested()) throw JobCancelled{};
       const std::vector<std::size_t> chosen = sweepDraw(ev, so.subsamples[si], so.seed, rep);
-      AppearanceTrainingStats stats;
-      const auto tt = Clock::now();
-      const AppearanceModel model = trainSweepDrawModel(data, train, chosen, options.appearance, rep, so.classes, job, &stats);
-      trainSeconds += std::chrono::duration<double>(Clock::now() - tt).count();
-      forestSeconds += stats.forestSeconds;
-      samples += static_cast<double>(stats.safeKept + stats.unsafeKept);
-      ++models;
-
       const std::vector<std::size_t> scored = heldOutTestFrames(data, chosen);
-      if (scored.empty()) continue;
-      const AppearanceCurves curves = scoreAppearanceModel(model, data, test, scored, so.roi, job);
-      predictSeconds += curves.seconds;
-      predicted += curves.frames;
-      const AccuracyCurve& cc = curves.classifier;
-      const AccuracyCurve& cm = curves.combined;
-      for (std::size_t li = 0; li < so.completenessLevels.size(); ++li) {
-        accC[{si, li}].add(cc.accuracyAt(so.completenessLevels[li]));
-        accM[{si, li}].add(cm.accuracyAt(so.completenessLevels[li]));
+      for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+        AppearanceTrainingStats stats;
+        const auto tt = Clock::now();
+        const AppearanceModel model =
+            trainSweepDrawModel(data, train, chosen, variants[vi].appearance, rep, so.classes, job, &stats);
+        Cost& c = costs[vi];
+        c.train += std::chrono::duration<double>(Clock::now() - tt).count();
+        c.learner += stats.forestSeconds;
+        ++c.models;
+        samples += static_cast<double>(stats.safeKept + stats.unsafeKept);
+        ++models;
+        if (scored.empty()) continue;
+        const AppearanceCurves curves = scoreAppearanceModel(model, data, test, scored, so.roi, job);
+        c.predict += curves.seconds;
+        c.predicted += curves.frames;
+        for (std::size_t li = 0; li < so.completenessLevels.size(); ++li) {
+          accC[{vi, si, li}].add(curves.classifier.accuracyAt(so.completenessLevels[li]));
+          accM[{vi, si, li}].add(curves.combined.accuracyAt(so.completenessLevels[li]));
+        }
       }
       job.report(si * static_cast<std::size_t>(so.repeats) + static_cast<std::size_t>(rep) + 1,
                  so.subsamples.size() * static_cast<std::size_t>(so.repeats));
     }
-    for (const char* name : {"classifier", "combined"}) {
-      AppearanceEvaluationRow row{name, so.subsamples[si], {}};
-      for (std::size_t li = 0; li < so.completenessLevels.size(); ++li)
-        row.accuracy.push_back((std::string(name) == "classifier" ? accC : accM)[{si, li}].stat());
-      result.rows.push_back(row);
-    }
+    for (std::size_t vi = 0; vi < variants.size(); ++vi)
+      for (const char* name : {"classifier", "combined"}) {
+        AppearanceEvaluationRow row{ablation ? std::string(name) + ":" + variants[vi].name : name, so.subsamples[si], {}};
+        for (std::size_t li = 0; li < so.completenessLevels.size(); ++li)
+          row.accuracy.push_back((std::string(name) == "classifier" ? accC : accM)[{vi, si, li}].stat());
+        result.rows.push_back(row);
+      }
+  }
+  double trainSeconds = 0, forestSeconds = 0, predictSeconds = 0;
+  std::size_t predicted = 0;
+  for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+    const Cost& c = costs[vi];
+    trainSeconds += c.train;
+    forestSeconds += c.learner;
+    predictSeconds += c.predict;
+    predicted += c.predicted;
+    if (ablation)
+      result.variantCosts.push_back({variants[vi].name, variants[vi].appearance.features.size(),
+                                     c.models ? c.train / static_cast<double>(c.models) : kNaN,
+                                     c.models ? c.learner / static_cast<double>(c.models) : kNaN,
+                                     c.predict > 0 ? static_cast<double>(c.predicted) / c.predict : kNaN});
   }
   result.meanTrainSeconds = models ? trainSeconds / static_cast<double>(models) : kNaN;
   result.meanForestSeconds = models ? forestSeconds / static_cast<double>(models) : kNaN;
@@ -281,6 +310,13 @@ nlohmann::json AppearanceEvaluation::toJson() const {
   j["mean_samples"] = num(meanSamples);
   j["predict_frames_per_second"] = num(predictFramesPerSecond);
   j["seconds"] = seconds;
+  if (!variantCosts.empty()) {
+    j["variants"] = nlohmann::json::array();
+    for (const auto& v : variantCosts)
+      j["variants"].push_back({{"name", v.name}, {"features", v.features}, {"mean_train_seconds", num(v.meanTrainSeconds)},
+                               {"mean_learner_seconds", num(v.meanLearnerSeconds)},
+                               {"predict_frames_per_second", num(v.predictFramesPerSecond)}});
+  }
   j["rows"] = nlohmann::json::array();
   for (const auto& r : rows) {
     nlohmann::json row{{"annotator", r.annotator}, {"subsample", r.subsample}, {"accuracy", nlohmann::json::array()}};
@@ -296,7 +332,10 @@ std::string AppearanceEvaluation::toText() const {
   std::ostringstream o;
   o << "protocol " << protocol << ": train frames " << trainFrames << ", test frames " << testFrames << "\n";
   o << "Accuracy (%) at equal completeness (mean +- std over repeats)\n";
-  o << std::left << std::setw(12) << "annotator" << std::setw(6) << "rate";
+  std::size_t width = 12;
+  for (const auto& r : rows) width = std::max(width, r.annotator.size() + 2);
+  const int w = static_cast<int>(width);
+  o << std::left << std::setw(w) << "annotator" << std::setw(6) << "rate";
   for (double l : levels) {
     std::ostringstream h;
     h << 100 * l << "%";
@@ -306,7 +345,7 @@ std::string AppearanceEvaluation::toText() const {
   for (const auto& r : rows) {
     std::ostringstream rate;
     rate << r.subsample;
-    o << std::setw(12) << r.annotator << std::setw(6) << rate.str();
+    o << std::setw(w) << r.annotator << std::setw(6) << rate.str();
     for (const SweepStat& s : r.accuracy) {
       std::ostringstream cell;
       if (s.n == 0) cell << "n/a";
@@ -318,6 +357,10 @@ std::string AppearanceEvaluation::toText() const {
   o << std::fixed << std::setprecision(3) << "classifier: " << meanSamples << " samples per model, train " << meanTrainSeconds
     << " s per model (forest " << meanForestSeconds << " s), predict " << std::setprecision(1) << predictFramesPerSecond
     << " frames/s (decode + features + forest, all workers); total " << seconds << " s\n";
+  for (const auto& v : variantCosts)
+    o << std::setprecision(3) << "  " << v.name << ": " << v.features << " features, train " << v.meanTrainSeconds
+      << " s per model (learner " << v.meanLearnerSeconds << " s), predict " << std::setprecision(1) << v.predictFramesPerSecond
+      << " frames/s\n";
   return o.str();
 }
 

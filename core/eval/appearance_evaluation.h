@@ -19,6 +19,14 @@ struct AppearanceEvaluationOptions {
   /// levels, exactly as the grid sweep uses them (its thresholds are ignored).
   SweepOptions sweep;
   AppearanceOptions appearance;
+  /// Ablation: when not empty, each variant is trained and scored on every
+  /// draw instead of `appearance` (same frames, same scoring), its rows named
+  /// "classifier:NAME" and "combined:NAME".
+  struct Variant {
+    std::string name;
+    AppearanceOptions appearance;
+  };
+  std::vector<Variant> variants;
 };
 
 /// One row of the equal-completeness table: an annotator (a grid mode, or
@@ -38,6 +46,13 @@ struct AppearanceEvaluation {
   double meanForestSeconds = 0;     ///< per model: the forest alone
   double meanSamples = 0;           ///< training samples kept per model
   double predictFramesPerSecond = 0;  ///< test frames decoded + predicted per second (all workers)
+  /// Per variant (empty without variants): the same three timings and its feature count.
+  struct VariantCost {
+    std::string name;
+    int features = 0;
+    double meanTrainSeconds = 0, meanLearnerSeconds = 0, predictFramesPerSecond = 0;
+  };
+  std::vector<VariantCost> variantCosts;
   double seconds = 0;
 
   nlohmann::json toJson() const;

@@ -141,6 +141,52 @@ TEST(AppearanceModel, SaveLoadRoundTripGivesIdenticalPredictions) {
   EXPECT_THROW(model.predict(cv::Mat(60, 80, CV_8UC3, cv::Scalar(0)), 0), std::invalid_argument);
 }
 
+TEST(AppearanceModel, OtherFeatureSetsAndTheBoostedLearnerRoundTrip) {
+  test::TempDir dir;
+  const TwoTextures t(7);
+  AppearanceOptions o = smallOptions();
+  o.features = FeatureSet::parse("plain+orientation");
+  o.learner = AppearanceLearner::Boosted;
+  o.boosted.rounds = 20;
+  o.boosted.threads = 1;
+  const AppearanceModel model = trainAppearance({{t.bgr, t.mask, 0}}, o);
+  EXPECT_EQ(model.learner(), AppearanceLearner::Boosted);
+  EXPECT_TRUE(model.forest().empty());
+  EXPECT_EQ(model.boosted().featureCount(), o.features.size());
+  model.save(dir / "b.dhapp");
+  const AppearanceModel back = AppearanceModel::load(dir / "b.dhapp");
+  EXPECT_TRUE(back == model);
+  EXPECT_EQ(back.features(), o.features);
+  const cv::Mat p = model.predict(t.bgr, 0), q = back.predict(t.bgr, 0);
+  EXPECT_EQ(std::memcmp(p.ptr<float>(), q.ptr<float>(), p.total() * sizeof(float)), 0);
+  // It tells the two textures apart like the forest does.
+  EXPECT_GT(p.at<float>(0, 0), 0.9f);
+  EXPECT_LT(p.at<float>(0, 20), 0.1f);
+}
+
+TEST(AppearanceModel, VersionOneFilesStillLoadAsTheClassicForest) {
+  test::TempDir dir;
+  const TwoTextures t(8);
+  AppearanceOptions o = smallOptions();  // what version 1 could hold
+  o.features = FeatureSet::classic();
+  o.smoothRadius = 0;
+  o.calibrate = false;
+  const AppearanceModel model = trainAppearance({{t.bgr, t.mask, 0}}, o);
+  model.save(dir / "v2");
+  // Version 1 had no feature names, learner tag, smoothing or calibration: cut them out.
+  std::string bytes = test::readText(dir / "v2");
+  const std::size_t body = std::strlen("digihead-appearance 2\n") + 8;  // block, feature count
+  std::size_t names = 0;
+  for (const std::string& n : FeatureSet::classic().names()) names += 4 + n.size();
+  std::string v1 = bytes;
+  v1.erase(body, names + 8 + 4 + 5 * 8 + 8);  // and the learner tag, smoothing radius and calibration
+  v1.replace(0, std::strlen("digihead-appearance 2"), "digihead-appearance 1");
+  test::writeText(dir / "v1", v1);
+  const AppearanceModel back = AppearanceModel::load(dir / "v1");
+  EXPECT_TRUE(back == model);
+  EXPECT_EQ(back.features(), FeatureSet::classic());
+}
+
 TEST(AppearanceModel, BadModelFilesAreInputErrorsNamingTheFile) {
   test::TempDir dir;
   const TwoTextures t(6);
@@ -159,9 +205,12 @@ TEST(AppearanceModel, BadModelFilesAreInputErrorsNamingTheFile) {
   };
   expectInputError("empty", "", "not an appearance model");
   expectInputError("grid", "digihead-pgrids 1\n", "not an appearance model");
-  std::string v2 = bytes;
-  v2.replace(0, std::strlen("digihead-appearance 1"), "digihead-appearance 2");
-  expectInputError("v2", v2, "version 2");
+  std::string v3 = bytes;
+  v3.replace(0, std::strlen("digihead-appearance 2"), "digihead-appearance 3");
+  expectInputError("v3", v3, "version 3");
+  std::string unknownColumn = bytes;
+  unknownColumn.replace(unknownColumn.find("grey_std0"), 9, "grey_stdX");
+  expectInputError("column", unknownColumn, "unknown feature column 'grey_stdX'");
   expectInputError("half", bytes.substr(0, bytes.size() / 2), "truncated");
   expectInputError("noend", bytes.substr(0, bytes.size() - 2), "truncated");
   expectInputError("extra", bytes.substr(0, bytes.size() - 4) + "junkjunk", "unexpected bytes");

@@ -121,7 +121,10 @@ TEST(AppearancePrediction, IsBitIdenticalToTheReferenceComputation) {
     f.cls = static_cast<MovementClass>(s);
     frames.push_back(f);
   }
-  AppearanceOptions o;  // the defaults: 24 trees, depth 12, the prior
+  AppearanceOptions o;  // 24 trees, depth 12, the prior; the classic features, the raw vote share
+  o.features = FeatureSet::classic();
+  o.smoothRadius = 0;
+  o.calibrate = false;
   const AppearanceModel model = trainAppearance(frames, o);
   ASSERT_TRUE(model.hasPrior());
   const ReferenceForest forest(model.forest());

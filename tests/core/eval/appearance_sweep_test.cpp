@@ -209,6 +209,49 @@ TEST(AppearanceSweep, ClassifierPointsAreTheHeldOutTalliesOfTheDrawsModels) {
   }
 }
 
+TEST(AppearanceAblation, EachVariantIsTrainedAndScoredOnTheSameDraws) {
+  test::TempDir dir;
+  const auto d = dir / "d";
+  writeTextureDrive(d, 6, 5);
+  const Drive drive = Drive::open(d);
+  const std::vector<SweepTrainDrive> train{sweepTrainDrive(drive, dotSources())};
+  const std::vector<SweepTestDrive> test{sweepTestDrive(drive, dotSources())};
+  const SweepOptions so = sweepOptions();
+  const SweepData data = SweepData::load(train, test, so);
+  AppearanceEvaluationOptions plainRun;
+  plainRun.sweep = so;
+  plainRun.appearance = smallForest();
+  const AppearanceEvaluation single = evaluateAppearance(data, train, test, plainRun);
+
+  AppearanceEvaluationOptions ablation = plainRun;
+  AppearanceOptions other = smallForest();
+  other.features = FeatureSet::parse("plain+orientation");
+  other.smoothRadius = 1;
+  ablation.variants = {{"same", smallForest()}, {"other", other}};
+  const AppearanceEvaluation e = evaluateAppearance(data, train, test, ablation);
+  const auto row = [](const AppearanceEvaluation& r, const std::string& name) {
+    for (const AppearanceEvaluationRow& x : r.rows)
+      if (x.annotator == name) return x;
+    throw std::logic_error("no row " + name);
+  };
+  // A variant with the default's options gives the default's figures, bit for bit.
+  for (const char* a : {"classifier", "combined"})
+    for (std::size_t li = 0; li < so.completenessLevels.size(); ++li) {
+      EXPECT_EQ(row(e, std::string(a) + ":same").accuracy[li].mean, row(single, a).accuracy[li].mean) << a;
+      EXPECT_EQ(row(e, std::string(a) + ":same").accuracy[li].n, 2);
+    }
+  // The other variant is scored too, and differs (another model).
+  bool differs = false;
+  for (std::size_t li = 0; li < so.completenessLevels.size(); ++li)
+    differs |= row(e, "classifier:other").accuracy[li].mean != row(single, "classifier").accuracy[li].mean;
+  EXPECT_TRUE(differs);
+  ASSERT_EQ(e.variantCosts.size(), 2u);
+  EXPECT_EQ(e.variantCosts[1].name, "other");
+  EXPECT_EQ(e.variantCosts[1].features, FeatureSet::parse("plain+orientation").size());
+  EXPECT_TRUE(single.variantCosts.empty());
+  EXPECT_EQ(e.toJson()["variants"].size(), 2u);
+}
+
 TEST(AppearanceSweep, AFixedModelIsScoredAtEveryPointWithTheGridsProtocols) {
   test::TempDir dir;
   writeTextureDrive(dir / "a", 4, 7);
