@@ -15,7 +15,7 @@ namespace digihead::cli {
 void addSynthCommand(CLI::App& app) {
   struct Options {
     SynthOptions synth;
-    std::string style = "city", size = "640x480", out, preview;
+    std::string style = "city", conditions = "day", size = "640x480", out, preview;
     std::uint64_t routeSeed = 0;
     bool routeSeedSet = false;
     int threads = 0;
@@ -23,7 +23,10 @@ void addSynthCommand(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("synth", "Render a synthetic drive with exact ground truth (see docs/synthetic_drives.md)");
-  cmd->add_option("--style", opt->style, "city or mountain")->check(CLI::IsMember({"city", "mountain"}));
+  cmd->add_option("--style", opt->style, "city, mountain or suburb")->check(CLI::IsMember({"city", "mountain", "suburb"}));
+  cmd->add_option("--conditions", opt->conditions, "Suburb only: day, dusk or wet")
+      ->check(CLI::IsMember({"day", "dusk", "wet"}))
+      ->capture_default_str();
   cmd->add_option("--frames", opt->synth.frames, "Number of frames")->capture_default_str();
   cmd->add_option("--size", opt->size, "Frame size WxH")->capture_default_str();
   cmd->add_option("--seed", opt->synth.seed, "Seed of the drive: driving, traffic, sensor noise, annotator")->capture_default_str();
@@ -49,6 +52,7 @@ void addSynthCommand(CLI::App& app) {
   cmd->callback([opt] {
     SynthOptions& s = opt->synth;
     s.style = synthStyleFromString(opt->style);
+    s.conditions = synthConditionsFromString(opt->conditions);
     int w = 0, h = 0;
     char x = 0;
     std::istringstream in(opt->size);

@@ -73,7 +73,42 @@ inline void mix(float* c, const float* m, float t) {
   for (int k = 0; k < 3; ++k) c[k] += (m[k] - c[k]) * t;
 }
 
+// A uniform number in [0, 1) for integer cell (i, j) of a purpose.
+inline double cellUnit(std::uint64_t seed, std::uint64_t purpose, long long i, long long j, int which = 0) {
+  const std::uint64_t h = hashSeed(seed, purpose, (static_cast<std::uint64_t>(i) << 32) ^ static_cast<std::uint32_t>(j));
+  return static_cast<double>(mixBits(h + static_cast<std::uint64_t>(which)) >> 11) * 0x1.0p-53;
+}
+
+// Suburb road surface: repair patches (fresh black asphalt or grey concrete)
+// in 6 m cells and manhole covers on a 15 m lattice, fixed in the world.
+inline float suburbSurfaceTone(std::uint64_t seed, double X, double Y) {
+  float tone = 1.f;
+  const double cx = X / 6, cy = Y / 6;
+  const long long i = static_cast<long long>(std::floor(cx)), j = static_cast<long long>(std::floor(cy));
+  if (cellUnit(seed, 0x9A7C, i, j) < 0.2) {
+    const double fx = cx - static_cast<double>(i), fy = cy - static_cast<double>(j);
+    const double x0 = 0.5 * cellUnit(seed, 0x9A7C, i, j, 1), x1 = x0 + 0.2 + 0.5 * cellUnit(seed, 0x9A7C, i, j, 2);
+    const double y0 = 0.5 * cellUnit(seed, 0x9A7C, i, j, 3), y1 = y0 + 0.2 + 0.5 * cellUnit(seed, 0x9A7C, i, j, 4);
+    if (fx > x0 && fx < x1 && fy > y0 && fy < y1) tone = cellUnit(seed, 0x9A7C, i, j, 5) < 0.55 ? 0.62f : 1.55f;
+  }
+  const double mx = X / 15, my = Y / 15;
+  const long long mi = static_cast<long long>(std::floor(mx)), mj = static_cast<long long>(std::floor(my));
+  if (cellUnit(seed, 0x3A4, mi, mj) < 0.45) {
+    const double ox = 15 * (static_cast<double>(mi) + 0.15 + 0.7 * cellUnit(seed, 0x3A4, mi, mj, 1));
+    const double oy = 15 * (static_cast<double>(mj) + 0.15 + 0.7 * cellUnit(seed, 0x3A4, mi, mj, 2));
+    const double r = std::hypot(X - ox, Y - oy);
+    if (r < 0.34) tone = r > 0.29 ? 0.45f : 0.8f + 0.3f * static_cast<float>(std::fmod(std::abs(X - ox) * 20, 1.0) < 0.5);
+  }
+  return tone;
+}
+
 const float kHaze[3] = {0.86f, 0.80f, 0.74f};
+// Ambient and sun strength of the suburb's conditions (the other styles: the constants).
+inline void lightOf(SynthConditions c, double& ambient, double& sun) {
+  if (c == SynthConditions::Dusk) { ambient = 0.45 * kAmbient; sun = 1.2 * kSunLight; }
+  else if (c == SynthConditions::Wet) { ambient = 1.15 * kAmbient; sun = 0.3 * kSunLight; }
+}
+
 const float kWhitePaint[3] = {0.80f, 0.82f, 0.82f};
 const float kYellowPaint[3] = {0.10f, 0.52f, 0.72f};
 
@@ -107,6 +142,53 @@ FrameRenderer::FrameRenderer(const SynthWorld& world, const CameraIntrinsics& k,
       const double c2 = 1.0 / (1 + rx * rx + ry * ry);
       m_vignette[static_cast<std::size_t>(y) * size.width + x] = static_cast<float>(0.55 + 0.45 * c2 * c2);
     }
+}
+
+void FrameRenderer::renderShadows(const VehicleFrame& f) {
+  // Each ground shadow's outline, clipped to the space in front of the camera
+  // and projected, filled into a mask; a small blur is the penumbra. Shadows
+  // only change light: the labels never see them.
+  const int W = m_k.size.width, H = m_k.size.height;
+  const bool wet = m_world.conditions() == SynthConditions::Wet;
+  cv::Mat mask(H, W, CV_8UC1, cv::Scalar(0));
+  const Eigen::Vector3d C = f.camera.position;
+  const Eigen::Matrix3d Rt = f.camera.rotation.transpose();
+  constexpr int kShift = 4;  // sub-pixel bits of cv::fillPoly
+  constexpr double kNear = 0.3;
+  std::vector<Eigen::Vector3d> cam, clipped;
+  std::vector<cv::Point> pts;
+  for (const bool foliage : {true, false})  // buildings' full shadow over the trees' partial one
+    for (const GroundShadow& g : m_world.shadows()) {
+      if (g.foliage != foliage) continue;
+      if ((g.centre - Eigen::Vector2d(C.x(), C.y())).norm() - g.radius > 160) continue;
+      cam.clear();
+      for (const auto& q : g.outline) cam.push_back(Rt * (Eigen::Vector3d(q.x(), q.y(), 0) - C));
+      // Clip to the near plane and to a frustum one frame-width wider on each side (no vertex then
+      // projects far off the image, and nothing is clamped).
+      const double fx = m_k.fx, fy = m_k.fy, cx = m_k.cx, cy = m_k.cy;
+      const Eigen::Vector3d planes[5] = {{0, 0, 1}, {fx, 0, cx + W}, {-fx, 0, 2.0 * W - cx}, {0, fy, cy + H}, {0, -fy, 2.0 * H - cy}};
+      const double offsets[5] = {-kNear, 0, 0, 0, 0};
+      for (int pl = 0; pl < 5 && cam.size() >= 3; ++pl) {
+        clipped.clear();
+        for (std::size_t k = 0; k < cam.size(); ++k) {
+          const Eigen::Vector3d& a = cam[k];
+          const Eigen::Vector3d& b = cam[(k + 1) % cam.size()];
+          const double da = planes[pl].dot(a) + offsets[pl], db = planes[pl].dot(b) + offsets[pl];
+          if (da >= 0) clipped.push_back(a);
+          if ((da >= 0) != (db >= 0)) clipped.push_back(a + (b - a) * (da / (da - db)));
+        }
+        cam.swap(clipped);
+      }
+      if (cam.size() < 3) continue;
+      pts.clear();
+      for (const auto& q : cam) {
+        const double u = cx + fx * q.x() / q.z(), v = cy + fy * q.y() / q.z();
+        pts.emplace_back(static_cast<int>(std::lround(u * (1 << kShift))), static_cast<int>(std::lround(v * (1 << kShift))));
+      }
+      cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(foliage ? 210 : 255), cv::LINE_8, kShift);
+    }
+  mask.convertTo(m_shadow, CV_32F, 1.0 / 255);
+  cv::GaussianBlur(m_shadow, m_shadow, wet ? cv::Size(15, 15) : cv::Size(5, 5), 0);
 }
 
 void FrameRenderer::renderSky(const VehicleFrame& f) {
@@ -183,7 +265,12 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
   const SynthWorld& w = m_world;
   const TextureBank& tex = w.textures();
   const RoadProfile& road = w.road();
-  const bool city = w.style() == SynthStyle::City;
+  const bool city = isStreetGrid(w.style());
+  const bool suburb = w.style() == SynthStyle::Suburb;
+  const bool wet = w.conditions() == SynthConditions::Wet;
+  const std::uint64_t worldSeed = w.seed();
+  double ambient = kAmbient, sunLight = kSunLight;
+  lightOf(w.conditions(), ambient, sunLight);
   const Eigen::Vector3d C = f.camera.position;
   const double sunUp = std::max(0.05, w.sun().z());
   const double motion = f.speed * f.exposureTime;  // metres the ground moves during the exposure
@@ -192,8 +279,10 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
   const double surfMin = f.s - 450, surfMax = f.s + 450;
   double laneLo, laneHi;
   road.ownLane(m_reverse, laneLo, laneHi);
+  // The suburb's own lane runs to the kerb: its parking strip is safe where nothing stands.
+  if (suburb) (m_reverse ? laneHi : laneLo) += (m_reverse ? 1 : -1) * road.parkingWidth;
   const double qMin = city ? labMin : surfMin, qMax = city ? labMax : surfMax;
-  const double maxD = city ? road.travelHalfWidth() + 0.5 : w.routeIndex().reach() - 1;
+  const double maxD = suburb ? road.halfAsphalt() + 0.5 : city ? road.travelHalfWidth() + 0.5 : w.routeIndex().reach() - 1;
   const CityGrid& g = w.grid();
   const double B = g.pitch, ha = road.halfAsphalt(), sw = g.sidewalk, rc = g.cornerRadius;
   const double th = road.travelHalfWidth();
@@ -289,16 +378,29 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
         if (asphalt) {
           float a;
           tex.asphalt.sample(X / tex.asphalt.texel(), Y / tex.asphalt.texel(), tex.asphalt.levelFor(foot), &a);
-          const float v = 0.20f * a * st;
+          float v = 0.20f * a * st;
+          if (suburb) v *= suburbSurfaceTone(worldSeed, X, Y) * (wet ? 0.55f : 1.f);
           c[0] = v * 1.02f; c[1] = v; c[2] = v * 0.98f;
           if (street) {
             const double al = std::abs(lat), aa = std::abs(along);
+            if (suburb && al < ha - 0.4) {
+              // A zebra crossing in the middle of half the suburb's street segments.
+              const long long si = static_cast<long long>(std::round(X / B)), sj = static_cast<long long>(std::round(Y / B));
+              const long long sk = inNs ? si * 2 : sj * 2 + 1;
+              const long long sa = static_cast<long long>(std::floor((alongW + 0.5 * B) / B));
+              if (cellUnit(worldSeed, 0x2EB7A, sk, sa) < 0.5) {
+                const double a0 = (ha + rc + 8 + 22 * cellUnit(worldSeed, 0x2EB7A, sk, sa, 1)) * (cellUnit(worldSeed, 0x2EB7A, sk, sa, 2) < 0.5 ? -1 : 1);
+                const float zebra = coverage(0.25, std::fmod(al + 100.0, 1.0) - 0.5, fp) * coverage(1.5, along - a0, fpd);
+                if (zebra > paint) { paint = zebra; paintCol = kWhitePaint; }
+              }
+            }
             paint = std::max(paint, coverage(0.05, al - 0.14, fp));
             if (paint > 0) paintCol = kYellowPaint;
-            // The dash pattern only matters on the lane line (0 · anything = 0).
-            const float laneLine = coverage(0.06, al - road.laneWidth, fp);
+            // The dash pattern only matters on the lane line (0 · anything = 0). The suburb's
+            // kerbside strip is unmarked.
+            const float laneLine = suburb ? 0.f : coverage(0.06, al - road.laneWidth, fp);
             const float lane = laneLine == 0.f ? 0.f : laneLine * coverage(1.5, std::fmod(std::abs(alongW), 9.0) - 1.5, fpd);
-            const float park = coverage(0.06, al - th, fp);
+            const float park = suburb ? 0.f : coverage(0.06, al - th, fp);
             float cross = 0;
             if (aa > ha + rc + 1 && aa < ha + rc + 4 && al < ha - 0.4)
               cross = coverage(0.25, std::fmod(al + 100.0, 1.0) - 0.5, fp) * coverage(1.5, aa - (ha + rc + 2.5), fpd);
@@ -311,7 +413,7 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
           tex.wall.sample(X / tex.wall.texel(), Y / tex.wall.texel(), tex.wall.levelFor(foot), &a);
           const double jx = std::fmod(std::abs(X), 1.5), jy = std::fmod(std::abs(Y), 1.5);
           const float joint = curb ? 0.f : std::max(coverage(0.01, jx - 0.75, fp), coverage(0.01, jy - 0.75, fp));
-          const float v = (curb ? 0.55f : 0.42f) * a * (0.9f + 0.1f * st) * (1 - 0.45f * joint);
+          const float v = (curb ? 0.55f : 0.42f) * a * (0.9f + 0.1f * st) * (1 - 0.45f * joint) * (wet ? 0.7f : 1.f);
           c[0] = v * 0.95f; c[1] = v; c[2] = v * 1.03f;
         } else {
           float gcol[3];
@@ -351,8 +453,19 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
       if (paint > 0) {
         float worn;
         tex.stains.sample(X / 0.05, Y / 0.05, tex.stains.levelFor(foot * 7), &worn);
-        const float p = paint * std::clamp(0.55f + 0.6f * (worn - 0.8f), 0.3f, 1.f);
+        float p = paint * std::clamp(0.55f + 0.6f * (worn - 0.8f), 0.3f, 1.f);
+        // Suburb: markings worn away in stretches of 3 m, down to a fifth of their paint.
+        if (suburb) p *= 0.2f + 0.8f * static_cast<float>(cellUnit(worldSeed, 0x3E4, static_cast<long long>(std::floor(X / 3)),
+                                                                     static_cast<long long>(std::floor(Y / 3))));
         mix(c, paintCol, p);
+      }
+      if (wet && asphalt) {
+        // Puddles mirror the overcast sky where the surface's stains are deepest.
+        float pd;
+        tex.stains.sample(X / (4 * tex.stains.texel()), Y / (4 * tex.stains.texel()), tex.stains.levelFor(foot / 4), &pd);
+        const float puddle = std::clamp((pd - 1.08f) * 8.f, 0.f, 1.f);
+        const float sky[3] = {0.62f, 0.58f, 0.55f};
+        if (puddle > 0) mix(c, sky, 0.7f * puddle);
       }
       if (asphalt) {
         label = kUnannotated;
@@ -360,6 +473,16 @@ void FrameRenderer::renderGround(const VehicleFrame& f) {
       }
       // Light: sky ambient plus sun; shade under trees with sunflecks.
       double light = kAmbient + kSunLight * sunUp * 1.6;
+      if (suburb) {
+        // Cast shadows (renderShadows), with sunflecks under foliage.
+        float sh = m_shadow.ptr<float>(y)[x];
+        if (sh > 0.f && sh < 0.95f) {
+          float fl;
+          tex.dapple.sample(X / tex.dapple.texel(), Y / tex.dapple.texel(), tex.dapple.levelFor(foot), &fl);
+          sh *= 1.f - static_cast<float>(std::clamp((fl - 1.35) * 3.0, 0.0, 1.0));
+        }
+        light = ambient + sunLight * sunUp * 1.6 * (1 - sh);
+      }
       if (shade > 0) {
         float fl;
         tex.dapple.sample(X / tex.dapple.texel(), Y / tex.dapple.texel(), tex.dapple.levelFor(foot), &fl);
@@ -423,7 +546,7 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
   std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.depth < b.depth; });
 
   const Eigen::Vector3d sun = w.sun();
-  const double hazeDist = w.style() == SynthStyle::City ? 700 : 1100;
+  const double hazeDist = isStreetGrid(w.style()) ? 700 : 1100;
   for (const Item& it : items) {
     const Panel& p = *it.p;
     const Eigen::Vector3d n = p.u.cross(p.v);
@@ -436,7 +559,12 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
     const Eigen::Vector3d A = nOC * uu + oc.dot(uu) * n, Bv = nOC * vv + oc.dot(vv) * n;
     const double nSun = std::abs(n.normalized().dot(Eigen::Vector3d(sun.x(), sun.y(), 0).normalized()));
     const double shade = w.style() == SynthStyle::Mountain ? f.shade * 0.8 : 0.0;
-    const double light = kAmbient * (1 - 0.5 * shade) + kSunLight * (0.25 + 0.9 * nSun) * (1 - shade);
+    double light = kAmbient * (1 - 0.5 * shade) + kSunLight * (0.25 + 0.9 * nSun) * (1 - shade);
+    if (w.style() == SynthStyle::Suburb) {
+      double ambient = kAmbient, sunLight = kSunLight;
+      lightOf(w.conditions(), ambient, sunLight);
+      light = ambient + sunLight * (0.25 + 0.9 * nSun);
+    }
     const double off = (p.seed & 1023) * 7.0;
     const double dDen = n.dot(m_ru), dA = A.dot(m_ru), dB = Bv.dot(m_ru);
     for (int y = it.y0; y <= it.y1; ++y) {
@@ -561,6 +689,17 @@ void FrameRenderer::renderPanels(const VehicleFrame& f, const std::vector<Panel>
             else if (std::abs((a - 0.5) * 1.6 - std::abs(b - 0.5) * 1.4) < 0.09) { c[0] = c[1] = c[2] = 0.04f; }
             break;
           }
+          case PanelMaterial::Person: {
+            const double rel = py / hgt;
+            if (rel > 0.87) {  // head
+              const float skin = p.param;
+              c[0] = 0.32f * skin; c[1] = 0.42f * skin; c[2] = 0.6f * skin;
+            } else if (rel < 0.47) {  // trousers, from the seed
+              const float t = 0.06f + 0.2f * static_cast<float>(p.seed % 5) / 4.f;
+              c[0] = t * 1.3f; c[1] = t; c[2] = t * 0.9f;
+            }
+            break;
+          }
           case PanelMaterial::Pole: {
             float g;
             tex.wall.sample(px / 0.02 + off, py / 0.02, tex.wall.levelFor(foot), &g);
@@ -633,6 +772,14 @@ void FrameRenderer::finish(const VehicleFrame& f, std::uint64_t noiseSeed, cv::M
   for (std::size_t i = 0; i < sigmaByIndex.size(); ++i) sigmaByIndex[i] = sigmaOf[static_cast<int>(lut[i])];
   bgr.create(H, W, CV_8UC3);
   const float g = static_cast<float>(gain);
+  // Suburb: the camera's white balance of this frame, and dusk's warm light.
+  const bool balanced = m_world.style() == SynthStyle::Suburb;
+  float balance[3] = {1, 1, 1};
+  if (balanced) {
+    const float dusk[3] = {0.72f, 0.88f, 1.12f};
+    for (int k = 0; k < 3; ++k)
+      balance[k] = static_cast<float>(f.whiteBalance[k]) * (m_world.conditions() == SynthConditions::Dusk ? dusk[k] : 1.f);
+  }
   // Plain pointers: the byte stores below may alias anything, which would make
   // the compiler reload every table's address from the vectors for each byte.
   const float* const lutData = lut.data();
@@ -655,7 +802,7 @@ void FrameRenderer::finish(const VehicleFrame& f, std::uint64_t noiseSeed, cv::M
       }
       const float v = vignette[pi] * g;
       for (int k = 0; k < 3; ++k) {
-        const float lin = rad[3 * x + k] * v + add * (k == 0 ? 0.9f : 1.0f);
+        const float lin = (balanced ? rad[3 * x + k] * v * balance[k] : rad[3 * x + k] * v) + add * (k == 0 ? 0.9f : 1.0f);
         const int li = std::clamp(static_cast<int>(lin * 1024.f), 0, 4095);
         const float val = lutData[li];
         const std::size_t ni = pi * 3 + static_cast<std::size_t>(k);
@@ -683,6 +830,7 @@ void FrameRenderer::render(const VehicleFrame& f, const std::vector<Panel>& movi
   // result is bit-identical to drawing the ground first: panelDepth keeps each
   // panel's exact depth for the ground's test.
   renderPanels(f, moving);
+  if (m_world.style() == SynthStyle::Suburb) renderShadows(f);
   renderGround(f);
   renderSky(f);  // only where nothing nearer was drawn
   finish(f, noiseSeed, bgr);

@@ -39,6 +39,7 @@ class FrameRenderer {
   static constexpr double kOwnLaneLookAhead = 150;
 
  private:
+  void renderShadows(const VehicleFrame& f);
   void renderSky(const VehicleFrame& f);
   void renderGround(const VehicleFrame& f);
   void renderPanels(const VehicleFrame& f, const std::vector<Panel>& moving);
@@ -52,6 +53,7 @@ class FrameRenderer {
   cv::Mat m_depth;     // CV_32FC1, camera depth (m); +inf for sky
   cv::Mat m_panelDepth;  // CV_64FC1, depth of the nearest panel; +inf where none
   cv::Mat m_labels;    // CV_8UC1
+  cv::Mat m_shadow;    // CV_32FC1, 0 sunlit … 1 in full shadow, on the ground (suburb)
   static constexpr int kDepthBlock = 16;  // pixels per block of a row's coarse depth buffer
   int m_blocksPerRow = 0;
   std::vector<float> m_blockMaxDepth;  // farthest m_depth in each block (+inf while any pixel is empty)

@@ -10,7 +10,7 @@ OncomingTraffic::OncomingTraffic(const SynthWorld& world, const SynthOptions& o,
     : m_world(world), m_frames(frames), m_sigma(o.reverse ? -1 : 1) {
   if (frames.empty()) return;
   SynthRandom r(o.seed, 0xCA55);
-  const bool city = world.style() == SynthStyle::City;
+  const bool city = isStreetGrid(world.style());
   const double mean = city ? 7.0 : 14.0;
   const RoadProfile& road = world.road();
   const float palette[6][3] = {{0.1f, 0.1f, 0.55f}, {0.7f, 0.7f, 0.7f}, {0.06f, 0.06f, 0.06f},
@@ -34,6 +34,23 @@ OncomingTraffic::OncomingTraffic(const SynthWorld& world, const SynthOptions& o,
     c.seed = static_cast<std::uint32_t>(r.next());
     m_cars.push_back(c);
   }
+  m_ownLane = road.ownLaneCentre(o.reverse);
+  if (world.style() == SynthStyle::Suburb) {
+    SynthRandom lr(o.seed, 0x1EAD);  // its own stream: the oncoming cars stay as they were
+    for (double t = lr.uniform(0, 4); t < tEnd;) {
+      Lead l;
+      l.t0 = t;
+      l.t1 = t + lr.uniform(5, 14);
+      l.nearest = lr.uniform(9, 24);
+      l.length = lr.uniform(4.0, 4.9);
+      l.height = lr.uniform(1.4, 1.9);
+      const auto& p = palette[lr.integer(0, 5)];
+      for (int k = 0; k < 3; ++k) l.colour[k] = p[k];
+      l.seed = static_cast<std::uint32_t>(lr.next());
+      m_leads.push_back(l);
+      t = l.t1 + -std::log(1 - lr.uniform()) * 6.0 + 1.0;
+    }
+  }
 }
 
 std::vector<Panel> OncomingTraffic::panelsAt(int frame) const {
@@ -48,6 +65,19 @@ std::vector<Panel> OncomingTraffic::panelsAt(int frame) const {
     const Eigen::Vector2d centre = Eigen::Vector2d(p.x, p.y) + c.lane * n;
     appendBoxPanels(out, centre, p.heading, c.length, 1.8, c.height, PanelMaterial::CarBody, PanelMaterial::CarFront, c.colour,
                     c.seed, 0);
+  }
+  for (const Lead& l : m_leads) {
+    if (f.time < l.t0 || f.time >= l.t1) continue;
+    // 90 m ahead at either end of its stretch, closest half-way.
+    const double phase = std::sin(M_PI * (f.time - l.t0) / (l.t1 - l.t0));
+    const double gap = 90 - (90 - l.nearest) * std::sqrt(phase);
+    const double s = f.s + m_sigma * gap;
+    if (s < 0 || s > route.length()) continue;
+    const RoutePose p = route.at(s);
+    const Eigen::Vector2d n(-std::sin(p.heading), std::cos(p.heading));
+    const Eigen::Vector2d centre = Eigen::Vector2d(p.x, p.y) + m_ownLane * n;
+    appendBoxPanels(out, centre, p.heading, l.length, 1.8, l.height, PanelMaterial::CarBody, PanelMaterial::CarFront, l.colour,
+                    l.seed, 0);
   }
   return out;
 }

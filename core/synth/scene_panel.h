@@ -11,7 +11,7 @@
 namespace digihead {
 
 /// What a panel is made of: decides its outline (coverage) and its shading.
-enum class PanelMaterial : std::uint8_t { Tree, Conifer, GrassWall, Facade, CarBody, CarFront, Pole, Post, GuardRail, Rock, Sign };
+enum class PanelMaterial : std::uint8_t { Tree, Conifer, GrassWall, Facade, CarBody, CarFront, Pole, Post, GuardRail, Rock, Sign, Person };
 
 /// A vertical rectangle in the world, the one primitive every roadside object
 /// is built from (trees are two crossed panels, buildings and cars are boxes).
@@ -114,6 +114,13 @@ inline bool PanelOutline::covers(double a, double b) const {
       m_alpha.sample(x / 0.05 + m_off, y / 0.05, 0, s);
       const double e = (a - 0.5) * (a - 0.5) / 0.25 + (b - 0.35) * (b - 0.35) / 0.42;
       return e < 0.75 + 0.4 * (s[0] - 1);
+    }
+    case PanelMaterial::Person: {
+      // A head narrower than the shoulders, and a gap between the legs.
+      const double ax = std::abs(a - 0.5);
+      if (b > 0.87) return (ax / 0.2) * (ax / 0.2) + ((b - 0.935) / 0.065) * ((b - 0.935) / 0.065) < 1;
+      if (b < 0.45) return ax > 0.05 && ax < 0.42;
+      return true;
     }
     default:
       return true;

@@ -4,17 +4,42 @@
 
 namespace digihead {
 
-std::string toString(SynthStyle s) { return s == SynthStyle::City ? "city" : "mountain"; }
+std::string toString(SynthStyle s) {
+  switch (s) {
+    case SynthStyle::City: return "city";
+    case SynthStyle::Mountain: return "mountain";
+    case SynthStyle::Suburb: return "suburb";
+  }
+  return "city";
+}
 
 SynthStyle synthStyleFromString(const std::string& s) {
   if (s == "city") return SynthStyle::City;
   if (s == "mountain") return SynthStyle::Mountain;
-  throw std::invalid_argument("unknown style '" + s + "' (expected city or mountain)");
+  if (s == "suburb") return SynthStyle::Suburb;
+  throw std::invalid_argument("unknown style '" + s + "' (expected city, mountain or suburb)");
+}
+
+std::string toString(SynthConditions c) {
+  switch (c) {
+    case SynthConditions::Day: return "day";
+    case SynthConditions::Dusk: return "dusk";
+    case SynthConditions::Wet: return "wet";
+  }
+  return "day";
+}
+
+SynthConditions synthConditionsFromString(const std::string& s) {
+  if (s == "day") return SynthConditions::Day;
+  if (s == "dusk") return SynthConditions::Dusk;
+  if (s == "wet") return SynthConditions::Wet;
+  throw std::invalid_argument("unknown conditions '" + s + "' (expected day, dusk or wet)");
 }
 
 std::string SynthOptions::effectiveName() const {
   if (!name.empty()) return name;
-  return toString(style) + "-r" + std::to_string(effectiveRouteSeed()) + "-s" + std::to_string(seed) +
+  const std::string light = style == SynthStyle::Suburb && conditions != SynthConditions::Day ? "-" + toString(conditions) : "";
+  return toString(style) + light + "-r" + std::to_string(effectiveRouteSeed()) + "-s" + std::to_string(seed) +
          (reverse ? "-rev" : "");
 }
 
@@ -31,11 +56,14 @@ void SynthOptions::validate() const {
   if (!(cameraYawDeg >= -30 && cameraYawDeg <= 30)) bad("--camera-yaw must be in [-30, 30] degrees");
   if (!(cameraPitchDeg >= -30 && cameraPitchDeg <= 30)) bad("--camera-pitch must be in [-30, 30] degrees");
   if (jpegQuality < 1 || jpegQuality > 100) bad("--jpeg-quality must be in [1, 100]");
+  if (conditions != SynthConditions::Day && style != SynthStyle::Suburb) bad("--conditions dusk|wet needs --style suburb");
 }
 
 nlohmann::json SynthOptions::toJson() const {
   nlohmann::json j;
   j["style"] = toString(style);
+  // Only the suburb has conditions; the other styles' drive.json stays as it was.
+  if (style == SynthStyle::Suburb) j["conditions"] = toString(conditions);
   j["frames"] = frames;
   j["width"] = size.width;
   j["height"] = size.height;

@@ -12,12 +12,27 @@ namespace digihead {
 /// What kind of world the synthetic drive goes through.
 enum class SynthStyle {
   City,     ///< street grid: straight blocks, right-angle turns, stops, parked and oncoming cars
-  Mountain  ///< continuous bends, no stops, close trees and grass walls, sun glare
+  Mountain,  ///< continuous bends, no stops, close trees and grass walls, sun glare
+  Suburb     ///< the city's street grid made hard for region classifiers: cast shadows, exposure and white-balance
+             ///< drift, patched and worn road surface, pedestrians and parked cars at the lane edge, a car ahead
 };
 
+/// Light and weather of a suburb drive (the other styles are always Day).
+enum class SynthConditions {
+  Day,   ///< sun 18°–30° high
+  Dusk,  ///< sun 3°–7° high and warm, long shadows, high gain (more noise)
+  Wet    ///< overcast (weak sun, soft shadows), dark wet asphalt with puddles mirroring the sky
+};
+
+/// Whether the style drives the street grid (Route::city, stops, parking strips).
+inline bool isStreetGrid(SynthStyle s) { return s == SynthStyle::City || s == SynthStyle::Suburb; }
+
 std::string toString(SynthStyle s);
-/// "city" or "mountain"; throws std::invalid_argument otherwise.
+/// "city", "mountain" or "suburb"; throws std::invalid_argument otherwise.
 SynthStyle synthStyleFromString(const std::string& s);
+std::string toString(SynthConditions c);
+/// "day", "dusk" or "wet"; throws std::invalid_argument otherwise.
+SynthConditions synthConditionsFromString(const std::string& s);
 
 /// Everything that determines a synthetic drive. The same options give a
 /// byte-identical drive (whatever the thread count).
@@ -28,6 +43,7 @@ SynthStyle synthStyleFromString(const std::string& s);
 /// up. `fovDeg` is the horizontal field of view of the pinhole camera.
 struct SynthOptions {
   SynthStyle style = SynthStyle::City;
+  SynthConditions conditions = SynthConditions::Day;  ///< suburb only
   int frames = 300;
   cv::Size size{640, 480};
   std::uint64_t seed = 1;                  ///< driving, traffic, camera noise, annotator

@@ -28,7 +28,15 @@ void setColour(float* c, double b, double g, double r) {
 
 RoadProfile SynthWorld::roadFor(SynthStyle style) {
   RoadProfile r;
-  if (style == SynthStyle::City) {
+  if (style == SynthStyle::Suburb) {
+    // One lane each way and an unmarked kerbside strip where cars park: the strip is part of the
+    // own lane's safe asphalt wherever no car stands on it.
+    r.laneWidth = 3.4;
+    r.lanesPerDirection = 1;
+    r.parkingWidth = 2.2;
+    r.edgeMargin = 0;
+    r.shoulderWidth = 0;
+  } else if (isStreetGrid(style)) {
     r.laneWidth = 3.3;
     r.lanesPerDirection = 2;
     r.parkingWidth = 2.2;
@@ -44,13 +52,18 @@ RoadProfile SynthWorld::roadFor(SynthStyle style) {
   return r;
 }
 
-SynthWorld::SynthWorld(SynthStyle style, std::uint64_t seed, Route route, double sLo, double sHi)
-    : m_style(style), m_route(std::move(route)), m_road(roadFor(style)) {
+SynthWorld::SynthWorld(SynthStyle style, std::uint64_t seed, Route route, double sLo, double sHi, SynthConditions conditions)
+    : m_style(style), m_conditions(style == SynthStyle::Suburb ? conditions : SynthConditions::Day), m_seed(seed),
+      m_route(std::move(route)), m_road(roadFor(style)) {
   m_index = RouteIndex(m_route, 16.0);
   m_textures = TextureBank::generate(seed);
   SynthRandom rng(seed, 0x5A5);
   const double sunAz = rng.uniform(0, 2 * M_PI);
-  const double sunEl = (style == SynthStyle::Mountain ? rng.uniform(9, 15) : rng.uniform(18, 30)) * M_PI / 180;
+  double sunEl = (style == SynthStyle::Mountain ? rng.uniform(9, 15) : rng.uniform(18, 30)) * M_PI / 180;
+  // Dusk: a low sun, so every tree and house throws a shadow across the street.
+  // A suburb day: a higher sun (25°–42°), so shadows fall part-way across the street, not over all of it.
+  if (style == SynthStyle::Suburb) sunEl = SynthRandom(seed, 0x5B5).uniform(25, 42) * M_PI / 180;
+  if (m_conditions == SynthConditions::Dusk) sunEl = SynthRandom(seed, 0xD05C).uniform(3, 7) * M_PI / 180;
   m_sun = Eigen::Vector3d(std::cos(sunEl) * std::cos(sunAz), std::cos(sunEl) * std::sin(sunAz), std::sin(sunEl));
   // Far landscape, one elevation profile per layer, at infinity (pure rotation).
   for (int l = 0; l < kFarLayers; ++l) {
@@ -75,12 +88,12 @@ SynthWorld::SynthWorld(SynthStyle style, std::uint64_t seed, Route route, double
   else buildCity(seed, sLo, sHi);
   // Bumps: route property, so up and down hit the same ones.
   SynthRandom br(seed, 0xB0B);
-  const double mean = style == SynthStyle::City ? 25.0 : 45.0;
+  const double mean = isStreetGrid(style) ? 25.0 : 45.0;
   for (double s = 0; s < m_route.length();) {
     s += -std::log(1 - br.uniform()) * mean;
     RoadBump b;
     b.s = s;
-    b.strength = (style == SynthStyle::City ? br.uniform(0.002, 0.012) : br.uniform(0.002, 0.008)) * (br.chance(0.1) ? 2.5 : 1.0);
+    b.strength = (isStreetGrid(style) ? br.uniform(0.002, 0.012) : br.uniform(0.002, 0.008)) * (br.chance(0.1) ? 2.5 : 1.0);
     b.side = br.uniform(-1, 1);
     m_bumps.push_back(b);
   }
@@ -138,6 +151,23 @@ void SynthWorld::addTree(std::uint64_t seed, const Eigen::Vector2d& at, const Ei
   const double tint = r.uniform(0.75, 1.25);
   setColour(p.colour, tint * r.uniform(0.7, 1.0), tint, tint * r.uniform(0.8, 1.2));
   p.seed = static_cast<std::uint32_t>(r.next());
+  if (m_style == SynthStyle::Suburb) {
+    // The crown (a spheroid) throws an ellipse stretched away from the sun; the trunk a thin strip to it.
+    const Eigen::Vector2d away = -Eigen::Vector2d(m_sun.x(), m_sun.y()).normalized(), across(-away.y(), away.x());
+    const double cot = std::hypot(m_sun.x(), m_sun.y()) / m_sun.z();
+    const double trunkTop = p.param * height, crownMid = 0.5 * (height + trunkTop), rx = 0.5 * width;
+    const double ry = 0.5 * (height - trunkTop);
+    const Eigen::Vector2d c = at + away * crownMid * cot;
+    const double stretch = std::min(std::sqrt(rx * rx + ry * cot * ry * cot), 60.0);
+    std::vector<Eigen::Vector2d> crown;
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * M_PI * k / 16;
+      crown.push_back(c + across * rx * std::cos(a) + away * stretch * std::sin(a));
+    }
+    addShadow(std::move(crown), true);
+    const Eigen::Vector2d top = at + away * trunkTop * cot;
+    addShadow({at - 0.12 * across, at + 0.12 * across, top + 0.12 * across, top - 0.12 * across}, false);
+  }
   const Eigen::Vector2d dirs[2] = {along, Eigen::Vector2d(-along.y(), along.x())};
   for (const auto& d : dirs) {
     p.origin = Eigen::Vector3d(at.x() - 0.5 * width * d.x(), at.y() - 0.5 * width * d.y(), 0);
@@ -153,6 +183,75 @@ void SynthWorld::addBox(const Eigen::Vector2d& c, double heading, double length,
   std::vector<Panel> faces;
   appendBoxPanels(faces, c, heading, length, width, height, side, end, colour, seed, param);
   for (const Panel& p : faces) addPanel(p);
+  if (m_style == SynthStyle::Suburb) {
+    // A box's shadow: the hull of its footprint and of its roof moved along the sun's rays to the ground.
+    const Eigen::Vector2d t(std::cos(heading), std::sin(heading)), n(-t.y(), t.x());
+    const Eigen::Vector2d shift = -Eigen::Vector2d(m_sun.x(), m_sun.y()) / m_sun.z() * height;
+    const Eigen::Vector2d off = shift.norm() > 150 ? Eigen::Vector2d(shift.normalized() * 150) : shift;
+    std::vector<Eigen::Vector2d> pts;
+    for (const double a : {-0.5, 0.5})
+      for (const double b : {-0.5, 0.5}) {
+        const Eigen::Vector2d q = c + a * length * t + b * width * n;
+        pts.push_back(q);
+        pts.push_back(q + off);
+      }
+    addShadow(std::move(pts), false);
+  }
+}
+
+void SynthWorld::addShadow(std::vector<Eigen::Vector2d> points, bool foliage) {
+  // Convex hull (monotone chain), counter-clockwise.
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  GroundShadow g;
+  for (const auto& q : hull) g.centre += q;
+  g.centre /= static_cast<double>(std::max<std::size_t>(1, hull.size()));
+  for (const auto& q : hull) g.radius = std::max(g.radius, (q - g.centre).norm());
+  g.outline = std::move(hull);
+  g.foliage = foliage;
+  m_shadows.push_back(std::move(g));
+}
+
+void SynthWorld::addPerson(const Eigen::Vector2d& at, const Eigen::Vector2d& facing, SynthRandom& r) {
+  // Two crossed panels, like a tree: a person is seen from the front and from the side.
+  const float shirts[6][3] = {{0.55f, 0.2f, 0.1f}, {0.1f, 0.1f, 0.6f}, {0.75f, 0.75f, 0.75f},
+                              {0.1f, 0.45f, 0.15f}, {0.1f, 0.5f, 0.75f}, {0.12f, 0.12f, 0.12f}};
+  Panel p;
+  p.material = PanelMaterial::Person;
+  const auto& sc = shirts[r.integer(0, 5)];
+  setColour(p.colour, sc[0], sc[1], sc[2]);
+  p.seed = static_cast<std::uint32_t>(r.next());
+  const double height = r.uniform(1.1, 1.9), width = height * r.uniform(0.26, 0.32);
+  p.param = static_cast<float>(r.uniform(0.35, 0.75));  // skin tone
+  const Eigen::Vector2d dirs[2] = {Eigen::Vector2d(-facing.y(), facing.x()), facing};
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector2d d = dirs[k];
+    const double w = k == 0 ? width : 0.6 * width;
+    p.origin = Eigen::Vector3d(at.x() - 0.5 * w * d.x(), at.y() - 0.5 * w * d.y(), 0);
+    p.u = Eigen::Vector3d(w * d.x(), w * d.y(), 0);
+    p.v = Eigen::Vector3d(0, 0, height);
+    addPanel(p);
+  }
+  if (m_style == SynthStyle::Suburb) {
+    const Eigen::Vector2d away = -Eigen::Vector2d(m_sun.x(), m_sun.y()) / m_sun.z() * height * 0.9;
+    const Eigen::Vector2d n = Eigen::Vector2d(-away.y(), away.x()).normalized() * 0.5 * width;
+    addShadow({at - n, at + n, at + away - 0.6 * n, at + away + 0.6 * n}, false);
+  }
 }
 
 bool SynthWorld::nearRoad(double x, double y, double clearance) const {
@@ -317,6 +416,7 @@ void SynthWorld::buildCity(std::uint64_t seed, double sLo, double sHi) {
                                {0.20f, 0.30f, 0.52f}, {0.45f, 0.52f, 0.60f}, {0.50f, 0.45f, 0.40f}, {0.28f, 0.36f, 0.45f}};
   const float carColours[7][3] = {{0.1f, 0.1f, 0.6f}, {0.7f, 0.7f, 0.7f}, {0.08f, 0.08f, 0.08f}, {0.55f, 0.3f, 0.1f},
                                   {0.85f, 0.85f, 0.85f}, {0.2f, 0.35f, 0.2f}, {0.4f, 0.4f, 0.45f}};
+  const bool suburb = m_style == SynthStyle::Suburb;
   for (const auto& [bx, by] : blocks) {
     SynthRandom br(seed, 0xB10C, static_cast<std::uint64_t>(bx + 50000) * 100003ULL + static_cast<std::uint64_t>(by + 50000));
     const double x0 = bx * B + ha + sw, x1 = (bx + 1) * B - ha - sw;
@@ -327,11 +427,12 @@ void SynthWorld::buildCity(std::uint64_t seed, double sLo, double sHi) {
       const bool horizontal = side < 2;
       const double depth = br.uniform(12, 18);
       const double from = horizontal ? x0 + 1 : y0 + depth + 2, to = horizontal ? x1 - 1 : y1 - depth - 2;
-      const double setback = br.uniform(0.5, 4.0);
+      const double setback = br.uniform(0.5, 4.0) + (suburb ? 6.0 : 0.0);  // the suburb's front gardens
       for (double a = from; a < to - 6;) {
         if (br.chance(0.12)) { a += br.uniform(6, 16); continue; }  // a gap or a parking lot
         const double w = std::min(to - a, br.uniform(8, 28));
-        const double h = br.uniform(5, 8) + tall * br.uniform(0, 26);
+        // The suburb's houses are low (4–12 m), so their shadows fall part-way across the street.
+        const double h = (br.uniform(5, 8) + tall * br.uniform(0, 26)) * (suburb ? 0.2 : 1.0) + (suburb ? 3.0 : 0.0);
         float col[3];
         const auto& pc = palette[br.integer(0, 7)];
         const double v = br.uniform(0.8, 1.2);
@@ -384,9 +485,29 @@ void SynthWorld::buildCity(std::uint64_t seed, double sLo, double sHi) {
           const auto& cc = carColours[sr.integer(0, 6)];
           float col[3];
           setColour(col, cc[0], cc[1], cc[2]);
-          addBox(world(a + 3, lateral + sr.uniform(-0.15, 0.15)), heading + (side > 0 ? M_PI : 0), sr.uniform(4.2, 4.8),
+          double protrude = 0;
+          if (suburb) {
+            // Parked carelessly: a third of the suburb's cars stick up to 0.6 m into the travel lane
+            // (from their own stream, so the city's draws stay as they were).
+            SynthRandom pr(seed, 0xCA2B, static_cast<std::uint64_t>(a * 16) * 7919ULL + static_cast<std::uint64_t>(side + 1 + 3 * st) +
+                                             static_cast<std::uint64_t>(bx + 50000) * 100003ULL * 31ULL + static_cast<std::uint64_t>(by + 50000) * 613ULL);
+            if (pr.chance(0.35)) protrude = side * pr.uniform(0.25, 0.6);
+          }
+          // One expression as before: the order its arguments draw in is the city's.
+          addBox(world(a + 3, lateral + sr.uniform(-0.15, 0.15) - protrude), heading + (side > 0 ? M_PI : 0), sr.uniform(4.2, 4.8),
                  1.8, sr.uniform(1.4, 1.6), PanelMaterial::CarBody, PanelMaterial::CarFront, col,
                  static_cast<std::uint32_t>(sr.next()), 0);
+        }
+        if (suburb) {
+          // Pedestrians: most on the sidewalk, some between the parked cars, some stepping onto the lane's edge.
+          SynthRandom pr(seed, 0x9ED + static_cast<std::uint64_t>(st * 2 + (side + 1) / 2),
+                         static_cast<std::uint64_t>(bx + 50000) * 100003ULL + static_cast<std::uint64_t>(by + 50000));
+          const double th = m_road.travelHalfWidth();
+          for (double a = a0 + pr.uniform(0, 12); a < a1; a += pr.uniform(4, 20)) {
+            const double where = pr.uniform();
+            const double lat = where < 0.55 ? ha + pr.uniform(0.3, 2.8) : where < 0.8 ? th + pr.uniform(0.3, 1.9) : th - pr.uniform(0.05, 0.5);
+            addPerson(world(a, side * lat), t, pr);
+          }
         }
       }
     }

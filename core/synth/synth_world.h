@@ -16,6 +16,8 @@
 
 namespace digihead {
 
+class SynthRandom;
+
 /// What the centre ray of a camera hits first (static scene only).
 struct RayHit {
   enum Kind { Ground = 0, Object = 1, Sky = 2 } kind = Sky;
@@ -31,6 +33,15 @@ struct RoadBump {
   double side = 0;      ///< −1 … 1: which wheel hits it (roll response)
 };
 
+/// The shadow an object casts on the ground (suburb): a convex outline in
+/// world x, y. Trees let some light through; buildings and cars do not.
+struct GroundShadow {
+  std::vector<Eigen::Vector2d> outline;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0;   ///< of a circle about centre holding the outline
+  bool foliage = false;
+};
+
 /// The static synthetic world: the route and its road, the scenery along it
 /// (panels), textures, sun and the far landscape. Built once from the route
 /// seed (not the drive seed), so a reverse drive sees the same world.
@@ -38,9 +49,14 @@ struct RoadBump {
 class SynthWorld {
  public:
   /// @param sLo, sHi the part of the route the drive can see (scenery is made there)
-  SynthWorld(SynthStyle style, std::uint64_t routeSeed, Route route, double sLo, double sHi);
+  SynthWorld(SynthStyle style, std::uint64_t routeSeed, Route route, double sLo, double sHi,
+             SynthConditions conditions = SynthConditions::Day);
 
   SynthStyle style() const { return m_style; }
+  SynthConditions conditions() const { return m_conditions; }
+  std::uint64_t seed() const { return m_seed; }
+  /// Ground shadows of trees, buildings and parked cars (suburb; empty otherwise).
+  const std::vector<GroundShadow>& shadows() const { return m_shadows; }
   const Route& route() const { return m_route; }
   const RouteIndex& routeIndex() const { return m_index; }
   const RoadProfile& road() const { return m_road; }
@@ -80,9 +96,14 @@ class SynthWorld {
   void addBox(const Eigen::Vector2d& centre, double heading, double length, double width, double height,
               PanelMaterial side, PanelMaterial end, const float colour[3], std::uint32_t seed, float param);
   bool nearRoad(double x, double y, double clearance) const;
+  void addShadow(std::vector<Eigen::Vector2d> points, bool foliage);
+  void addPerson(const Eigen::Vector2d& at, const Eigen::Vector2d& facing, SynthRandom& r);
   static long long cellKey(int cx, int cy) { return (static_cast<long long>(cx) << 32) ^ static_cast<unsigned>(cy); }
 
   SynthStyle m_style;
+  SynthConditions m_conditions;
+  std::uint64_t m_seed;
+  std::vector<GroundShadow> m_shadows;
   Route m_route;
   RouteIndex m_index;
   RoadProfile m_road;

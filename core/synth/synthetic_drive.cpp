@@ -37,7 +37,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 constexpr double kLead = 600;  // route before the drive, so a reverse drive has road ahead
 
 Route makeRoute(SynthStyle style, std::uint64_t seed, double length) {
-  if (style == SynthStyle::City) return Route::city(seed, length, CityGrid{}, SynthWorld::roadFor(style));
+  if (isStreetGrid(style)) return Route::city(seed, length, CityGrid{}, SynthWorld::roadFor(style));
   return Route::mountain(seed, length);
 }
 
@@ -75,7 +75,7 @@ SynthReport generateSyntheticDrive(const SynthOptions& o, const fs::path& outDir
   }
   const double sStart = o.reverse ? lead + qF : lead;
   const double sLo = std::max(0.0, lead - 400), sHi = lead + qF + 400;
-  const SynthWorld world(o.style, routeSeed, std::move(route), sLo, sHi);
+  const SynthWorld world(o.style, routeSeed, std::move(route), sLo, sHi, o.conditions);
   const VehicleTrajectory trajectory(world, o, k, sStart);
   const auto& frames = trajectory.frames();
   const OncomingTraffic traffic(world, o, frames);

@@ -35,7 +35,7 @@ SpeedPlan planSpeed(const Route& route, SynthStyle style, bool reverse, double s
   const std::size_t n = static_cast<std::size_t>(qMax / kDq) + 2;
   SpeedPlan p;
   p.v.assign(n, 0);
-  const bool city = style == SynthStyle::City;
+  const bool city = isStreetGrid(style);
   const double cruise = city ? 12.5 : 17.0, aLat = city ? 2.2 : 2.8, aAcc = city ? 1.6 : 1.2, aDec = city ? 2.2 : 2.0;
   const RoadProfile road = SynthWorld::roadFor(style);
   const double dLane = road.ownLaneCentre(reverse);
@@ -103,7 +103,7 @@ double VehicleTrajectory::distanceCovered(const Route& route, SynthStyle style, 
 
 VehicleTrajectory::VehicleTrajectory(const SynthWorld& world, const SynthOptions& o, const CameraIntrinsics& k, double sStart) {
   const Route& route = world.route();
-  const bool city = world.style() == SynthStyle::City;
+  const bool city = isStreetGrid(world.style());
   const int sigma = o.reverse ? -1 : 1;
   const SpeedPlan plan = planSpeed(route, world.style(), o.reverse, sStart);
   const double qMax = kDq * static_cast<double>(plan.v.size() - 2);
@@ -118,6 +118,15 @@ VehicleTrajectory::VehicleTrajectory(const SynthWorld& world, const SynthOptions
   const auto roughRoll = oscillators(rng, 4, 0.0001, 0.0005, 1.0 / 10, 1.0 / 2);
   const auto jitterYaw = oscillators(rng, 3, 0.0002, 0.0006, 6, 14);  // tripod vibration, per second
   const auto jitterPitch = oscillators(rng, 3, 0.0003, 0.0008, 6, 14);
+  // Suburb: the driver keeps less exactly to the lane's centre, and the camera's exposure and white
+  // balance drift (a consumer AE/AWB hunting over seconds). Their own stream, so the other styles'
+  // draws are unchanged.
+  const bool suburb = world.style() == SynthStyle::Suburb;
+  SynthRandom srng(o.seed, 0x5B2B);
+  const auto drift = oscillators(srng, 3, 0.15, 0.3, 1.0 / 200, 1.0 / 70);  // lateral, m, per metre
+  const auto exposureDrift = oscillators(srng, 3, 0.06, 0.14, 1.0 / 9, 1.0 / 2.5);  // log gain, per second
+  std::vector<Oscillator> balanceDrift[3];
+  for (auto& b : balanceDrift) b = oscillators(srng, 2, 0.025, 0.06, 1.0 / 12, 1.0 / 3);  // log gain, per second
   // Bumps sorted along the travel direction.
   std::vector<RoadBump> bumps = world.bumps();
   for (auto& b : bumps) b.s = sigma * (b.s - sStart);
@@ -163,7 +172,9 @@ VehicleTrajectory::VehicleTrajectory(const SynthWorld& world, const SynthOptions
     const double s = sStart + sigma * q;
     const RoutePose rp = route.at(s);
     const double e = sumOf(wander, q);
-    const double de = (sumOf(wander, q + 0.05) - sumOf(wander, q - 0.05)) / 0.1;
+    double de = (sumOf(wander, q + 0.05) - sumOf(wander, q - 0.05)) / 0.1;
+    if (suburb)
+      de += (dLane > 0 ? -sigma : sigma) * (std::clamp(sumOf(drift, q + 0.05), -0.3, 0.7) - std::clamp(sumOf(drift, q - 0.05), -0.3, 0.7)) / 0.1;
     const double roadHeading = rp.heading + (o.reverse ? M_PI : 0);
     heading = roadHeading + std::atan(de);
     if (first) prevHeading = heading;
@@ -171,7 +182,9 @@ VehicleTrajectory::VehicleTrajectory(const SynthWorld& world, const SynthOptions
     prevHeading = heading;
     const double aLeft = v * yawRate;
     const Eigen::Vector2d n(-std::sin(rp.heading), std::cos(rp.heading));
-    const double dVehicle = dLane + sigma * e;
+    // Suburb drift: up to 0.7 m towards the centre line (away from the parked cars), 0.3 m towards them.
+    const double towardsCentre = dLane > 0 ? -1.0 : 1.0;
+    const double dVehicle = dLane + sigma * e + (suburb ? towardsCentre * std::clamp(sumOf(drift, q), -0.3, 0.7) : 0.0);
     const double px = rp.x + dVehicle * n.x(), py = rp.y + dVehicle * n.y();
     // Bumps passed now start a damped body oscillation.
     while (nextBump < bumps.size() && bumps[nextBump].s <= q) {
@@ -237,7 +250,13 @@ VehicleTrajectory::VehicleTrajectory(const SynthWorld& world, const SynthOptions
       // Auto-exposure on a brightness estimate (shade darkens, the sun in view brightens).
       const double c = cam.rotation.col(2).dot(world.sun());
       const double sunInView = std::clamp((c - std::cos(40 * M_PI / 180)) / (1 - std::cos(40 * M_PI / 180)), 0.0, 1.0);
-      const double brightness = (1 - 0.65 * f.shade) * (1 + 0.9 * sunInView);
+      double brightness = (1 - 0.65 * f.shade) * (1 + 0.9 * sunInView);
+      if (suburb) {
+        const SynthConditions light = world.conditions();
+        brightness *= (light == SynthConditions::Dusk ? 0.42 : light == SynthConditions::Wet ? 0.6 : 1.0) *
+                      std::exp(sumOf(exposureDrift, f.time));
+        for (int ch = 0; ch < 3; ++ch) f.whiteBalance[ch] = std::exp(sumOf(balanceDrift[ch], f.time) - sumOf(balanceDrift[1], f.time));
+      }
       const double target = std::clamp(1.0 / brightness, 0.55, 3.2);
       gain = first ? target : gain + (target - gain) * (1 - std::exp(-1.0 / (o.fps * 0.5)));
       f.exposureGain = gain;

@@ -27,6 +27,7 @@ struct VehicleFrame {
   double exposureGain = 1;   ///< auto-exposure gain applied to scene radiance
   double exposureTime = 0.005;  ///< seconds (motion blur length)
   double shade = 0;          ///< 0 open … 1 tunnel of trees
+  double whiteBalance[3] = {1, 1, 1};  ///< camera's per-channel gain, BGR (suburb: drifts; else 1)
   bool stopped = false;
 };
 

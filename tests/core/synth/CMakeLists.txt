@@ -4,6 +4,7 @@ target_sources(digihead_core_tests PRIVATE
   synth_regions_test.cpp
   synth_truth_test.cpp
   synth_style_reproducible_test.cpp
+  synth_suburb_test.cpp
   mip_texture_test.cpp
   scene_panel_test.cpp
   frame_renderer_test.cpp
