@@ -34,21 +34,29 @@ OncomingTraffic::OncomingTraffic(const SynthWorld& world, const SynthOptions& o,
     c.seed = static_cast<std::uint32_t>(r.next());
     m_cars.push_back(c);
   }
+  if (world.style() == SynthStyle::Suburb) {
+    // On the suburb's narrow street an oncoming car swings out past the cars parked on its side,
+    // up to a metre over the centre line (its own stream: the draws above stay as they were).
+    SynthRandom sr(o.seed, 0x5E1B);
+    const double towardsUs = road.ownLaneCentre(o.reverse) > 0 ? 1.0 : -1.0;
+    for (Car& c : m_cars)
+      if (sr.chance(0.6)) c.lane += towardsUs * sr.uniform(0.4, 1.1);
+  }
   m_ownLane = road.ownLaneCentre(o.reverse);
   if (world.style() == SynthStyle::Suburb) {
     SynthRandom lr(o.seed, 0x1EAD);  // its own stream: the oncoming cars stay as they were
-    for (double t = lr.uniform(0, 4); t < tEnd;) {
+    for (double t = lr.uniform(-4, 2); t < tEnd;) {
       Lead l;
       l.t0 = t;
       l.t1 = t + lr.uniform(5, 14);
-      l.nearest = lr.uniform(9, 24);
+      l.nearest = lr.uniform(6, 18);
       l.length = lr.uniform(4.0, 4.9);
       l.height = lr.uniform(1.4, 1.9);
       const auto& p = palette[lr.integer(0, 5)];
       for (int k = 0; k < 3; ++k) l.colour[k] = p[k];
       l.seed = static_cast<std::uint32_t>(lr.next());
       m_leads.push_back(l);
-      t = l.t1 + -std::log(1 - lr.uniform()) * 6.0 + 1.0;
+      t = l.t1 + -std::log(1 - lr.uniform()) * 3.0 + 0.5;
     }
   }
 }

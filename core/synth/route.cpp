@@ -102,7 +102,7 @@ Route Route::city(std::uint64_t seed, double minLength, const CityGrid& grid, co
     const double xx = gx + dx[dir] * toX, xy = gy + dy[dir] * toX;  // the crossing point
     const long long ix = std::llround(xx / B), iy = std::llround(xy / B);
     SynthRandom local(seed, static_cast<std::uint64_t>(ix + 100000) * 1000003ULL + static_cast<std::uint64_t>(iy + 100000), 0x57);
-    const int turn = rng.chance(0.38) ? (rng.chance(0.5) ? 1 : -1) : 0;
+    const int turn = rng.chance(grid.turnChance) ? (rng.chance(0.5) ? 1 : -1) : 0;
     RouteIntersection x;
     x.turn = turn;
     // Stops are properties of the intersection and its manoeuvre, so the

@@ -33,6 +33,7 @@ struct CityGrid {
   double pitch = 110;        ///< distance between parallel street centre lines
   double sidewalk = 3.5;     ///< sidewalk width beyond the curb
   double cornerRadius = 5;   ///< curb rounding at intersections
+  double turnChance = 0.38;  ///< share of intersections where the route turns
 };
 
 /// A piece of constant curvature (a straight line when curvature is 0).

@@ -52,9 +52,18 @@ RoadProfile SynthWorld::roadFor(SynthStyle style) {
   return r;
 }
 
+CityGrid SynthWorld::gridFor(SynthStyle style) {
+  CityGrid g;
+  if (style == SynthStyle::Suburb) {
+    g.pitch = 60;
+    g.turnChance = 0.6;
+  }
+  return g;
+}
+
 SynthWorld::SynthWorld(SynthStyle style, std::uint64_t seed, Route route, double sLo, double sHi, SynthConditions conditions)
     : m_style(style), m_conditions(style == SynthStyle::Suburb ? conditions : SynthConditions::Day), m_seed(seed),
-      m_route(std::move(route)), m_road(roadFor(style)) {
+      m_route(std::move(route)), m_road(roadFor(style)), m_grid(gridFor(style)) {
   m_index = RouteIndex(m_route, 16.0);
   m_textures = TextureBank::generate(seed);
   SynthRandom rng(seed, 0x5A5);
@@ -425,7 +434,7 @@ void SynthWorld::buildCity(std::uint64_t seed, double sLo, double sHi) {
     // Four frontages: south (facing −y), north, west, east.
     for (int side = 0; side < 4; ++side) {
       const bool horizontal = side < 2;
-      const double depth = br.uniform(12, 18);
+      const double depth = br.uniform(12, 18) * (suburb ? 0.6 : 1.0);  // the suburb's houses are shallower
       const double from = horizontal ? x0 + 1 : y0 + depth + 2, to = horizontal ? x1 - 1 : y1 - depth - 2;
       const double setback = br.uniform(0.5, 4.0) + (suburb ? 6.0 : 0.0);  // the suburb's front gardens
       for (double a = from; a < to - 6;) {

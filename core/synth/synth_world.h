@@ -87,6 +87,8 @@ class SynthWorld {
   static constexpr double kViewDistance = 320;
 
   static RoadProfile roadFor(SynthStyle style);
+  /// The street grid of a street-grid style (the suburb's blocks are shorter and it turns more often).
+  static CityGrid gridFor(SynthStyle style);
 
  private:
   void buildMountain(std::uint64_t seed, double sLo, double sHi);

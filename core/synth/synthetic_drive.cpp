@@ -37,7 +37,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 constexpr double kLead = 600;  // route before the drive, so a reverse drive has road ahead
 
 Route makeRoute(SynthStyle style, std::uint64_t seed, double length) {
-  if (isStreetGrid(style)) return Route::city(seed, length, CityGrid{}, SynthWorld::roadFor(style));
+  if (isStreetGrid(style)) return Route::city(seed, length, SynthWorld::gridFor(style), SynthWorld::roadFor(style));
   return Route::mountain(seed, length);
 }
 

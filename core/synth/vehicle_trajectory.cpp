@@ -125,6 +125,9 @@ VehicleTrajectory::VehicleTrajectory(const SynthWorld& world, const SynthOptions
   SynthRandom srng(o.seed, 0x5B2B);
   const auto drift = oscillators(srng, 3, 0.15, 0.3, 1.0 / 200, 1.0 / 70);  // lateral, m, per metre
   const auto exposureDrift = oscillators(srng, 3, 0.06, 0.14, 1.0 / 9, 1.0 / 2.5);  // log gain, per second
+  // Grade and camber changes of a hilly suburb, felt as body pitch and roll (radians, per metre).
+  const auto grade = oscillators(srng, 3, 0.007, 0.014, 1.0 / 150, 1.0 / 40);
+  const auto camber = oscillators(srng, 2, 0.003, 0.006, 1.0 / 120, 1.0 / 35);
   std::vector<Oscillator> balanceDrift[3];
   for (auto& b : balanceDrift) b = oscillators(srng, 2, 0.025, 0.06, 1.0 / 12, 1.0 / 3);  // log gain, per second
   // Bumps sorted along the travel direction.
@@ -203,8 +206,12 @@ VehicleTrajectory::VehicleTrajectory(const SynthWorld& world, const SynthOptions
     }
     const double kappaTravel = sigma * rp.curvature;
     const double bank = std::clamp(0.02 - (city ? 0.0 : 3.5) * kappaTravel, -0.07, 0.07);
-    const double roll = bank + 0.008 * aLeft + bumpRoll + sumOf(roughRoll, q);
-    const double pitch = 0.006 * accel + bumpPitch + sumOf(rough, q) + sumOf(jitterPitch, t) * (0.3 + v / 15);
+    double roll = bank + 0.008 * aLeft + bumpRoll + sumOf(roughRoll, q);
+    double pitch = 0.006 * accel + bumpPitch + sumOf(rough, q) + sumOf(jitterPitch, t) * (0.3 + v / 15);
+    if (suburb) {
+      roll += sumOf(camber, q);
+      pitch += sumOf(grade, q);
+    }
     const double yawJitter = sumOf(jitterYaw, t) * (0.3 + v / 15);
     const Eigen::Matrix3d body = rotZ(heading + yawJitter) * rotY(-pitch) * rotX(roll);
     CameraPose cam;

@@ -20,7 +20,7 @@ namespace {
 using digihead::test::TempDir;
 
 SynthWorld suburbWorld(std::uint64_t seed, SynthConditions c = SynthConditions::Day) {
-  Route route = Route::city(seed, 2500, CityGrid{}, SynthWorld::roadFor(SynthStyle::Suburb));
+  Route route = Route::city(seed, 2500, SynthWorld::gridFor(SynthStyle::Suburb), SynthWorld::roadFor(SynthStyle::Suburb));
   const double len = route.length();
   return SynthWorld(SynthStyle::Suburb, seed, std::move(route), 0, len, c);
 }
@@ -212,7 +212,7 @@ TEST(SuburbStyle, ExposureAndWhiteBalanceDriftOnlyInTheSuburb) {
     o.style = style;
     o.frames = 150;
     o.seed = 3;
-    Route route = Route::city(9, 2500, CityGrid{}, SynthWorld::roadFor(style));
+    Route route = Route::city(9, 2500, SynthWorld::gridFor(style), SynthWorld::roadFor(style));
     const double len = route.length();
     const SynthWorld w(style, 9, std::move(route), 0, len);
     const VehicleTrajectory t(w, o, CameraIntrinsics::fromFov(o.size, o.fovDeg), 700);
