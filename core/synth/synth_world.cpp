@@ -440,7 +440,7 @@ void SynthWorld::buildCity(std::uint64_t seed, double sLo, double sHi) {
       for (double a = from; a < to - 6;) {
         if (br.chance(0.12)) { a += br.uniform(6, 16); continue; }  // a gap or a parking lot
         const double w = std::min(to - a, br.uniform(8, 28));
-        // The suburb's houses are low (4–12 m), so their shadows fall part-way across the street.
+        // The suburb's houses are low (4–10 m), so their shadows fall part-way across the street.
         const double h = (br.uniform(5, 8) + tall * br.uniform(0, 26)) * (suburb ? 0.2 : 1.0) + (suburb ? 3.0 : 0.0);
         float col[3];
         const auto& pc = palette[br.integer(0, 7)];

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "drive/annotation_store.h"
@@ -247,6 +248,26 @@ TEST(SuburbStyle, DuskIsDarkerAndWarmerAndWetRoadIsDarker) {
   EXPECT_LT(mean[1][0], mean[0][0]);                            // dusk: less blue
   EXPECT_GT(mean[1][2] / mean[1][0], mean[0][2] / mean[0][0]);  // redder than blue, more than by day
   EXPECT_LT(mean[2][1], mean[0][1]);                            // wet asphalt is darker
+}
+
+}  // namespace
+}  // namespace digihead
+
+namespace digihead {
+namespace {
+
+TEST(CliSynthSuburb, WritesASuburbDriveWithItsConditionsAndRefusesThemForOtherStyles) {
+  test::TempDir d;
+  const std::string cli = std::string(DIGIHEAD_CLI) + " synth --frames 4 --size 64x48 --seed 2 --quiet ";
+  const auto ok = test::runCommand(cli + "--style suburb --conditions wet --out " + (d / "drive").string());
+  ASSERT_EQ(ok.exitCode, 0) << ok.err;
+  const auto j = nlohmann::json::parse(test::readText(d / "drive/drive.json"));
+  EXPECT_EQ(j["generator"]["options"]["style"], "suburb");
+  EXPECT_EQ(j["generator"]["options"]["conditions"], "wet");
+  EXPECT_EQ(j["name"], "suburb-wet-r2-s2");
+  const auto bad = test::runCommand(cli + "--style city --conditions wet --out " + (d / "city").string());
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.err.find("--conditions dusk|wet needs --style suburb"), std::string::npos) << bad.err;
 }
 
 }  // namespace
