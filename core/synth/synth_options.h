@@ -19,7 +19,7 @@ enum class SynthStyle {
 
 /// Light and weather of a suburb drive (the other styles are always Day).
 enum class SynthConditions {
-  Day,   ///< sun 18°–30° high
+  Day,   ///< sun 25°–42° high
   Dusk,  ///< sun 3°–7° high and warm, long shadows, high gain (more noise)
   Wet    ///< overcast (weak sun, soft shadows), dark wet asphalt with puddles mirroring the sky
 };
