@@ -4,7 +4,8 @@
 # annotations, auto-annotate the whole drive (0/1/2 masks in
 # out/city/regions, the drive format's region masks, with confidence maps and
 # overlay previews beside them), and print the evaluation in the layout of
-# thesis Figure 55.
+# thesis Figure 55; then the grids beside the appearance classifier on the
+# harder suburb drive, where the grids are no longer 100 %.
 #
 # Env: OUT  output folder (default: out)
 set -euo pipefail
@@ -29,3 +30,8 @@ echo "== Figure 55: accuracy (completeness), gold = the simulated hand annotatio
 echo
 echo "== The same against the exact truth masks"
 "$CLI" evaluate-grids "${tests[@]}" --gold truth
+echo
+echo "== The harder suburb drive (shadows, patched road, parked cars, pedestrians): the grids and the"
+echo "== appearance classifier at equal completeness, trained on 20 % of the frames, scored on the rest"
+"$CLI" evaluate-appearance --train "$D/suburb" --test "$D/suburb" --protocol honest --masks truth --gold truth \
+    --subsample 0.2 --repeats 1 --grid-mode single,shrink --completeness 0.4,0.5,0.6,0.7,0.8,0.9,1

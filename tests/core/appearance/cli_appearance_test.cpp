@@ -1,3 +1,4 @@
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -88,6 +89,41 @@ TEST(CliAppearance, TrainsAModelAndEvaluatesItBesideTheGrids) {
                                                  " --protocol cross --train-classes annotations --test-classes annotations");
   EXPECT_EQ(c.exitCode, 1);
   EXPECT_NE(c.err.find("--protocol cross needs test drives other than the training drives"), std::string::npos) << c.err;
+}
+
+// The harder synthetic world (the suburb sample drive: shadows, patched road,
+// parked cars and pedestrians) separates annotators that the city and
+// mountain drives cannot: the grids fall below 100 %, and the default
+// classifier must stay at or above the single grid at 40-80 % completeness
+// (issue 24's "never worse than the grid"), with the baseline of issue 24
+// scored on the same draws.
+TEST(CliAppearance, OnTheSuburbTheClassifierIsNeverBelowTheGrid) {
+  const std::string cli = DIGIHEAD_CLI;
+  const std::string d = std::string(DIGIHEAD_SOURCE_DIR) + "/sample_drives/suburb";
+  const test::CommandResult e = test::runCommand(
+      cli + " evaluate-appearance --train " + d + " --test " + d +
+      " --protocol honest --masks truth --gold truth --subsample 0.2 --repeats 1 --grid-mode single"
+      " --completeness 0.4,0.5,0.6,0.7,0.8 --variants baseline,rich --json");
+  ASSERT_EQ(e.exitCode, 0) << e.err;
+  const nlohmann::json j = nlohmann::json::parse(e.out);
+  std::map<std::string, std::vector<double>> acc;
+  for (const auto& r : j["rows"])
+    for (const auto& a : r["accuracy"]) acc[r["annotator"]].push_back(a["mean"]);
+  ASSERT_EQ(acc.size(), 5u);  // single, classifier/combined × baseline/rich
+  ASSERT_EQ(acc["single"].size(), 5u);
+  EXPECT_LT(acc["single"][4], 0.995);  // not the 100 % of the easy styles
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_GE(acc["classifier:rich"][i], acc["single"][i]) << "level " << i;
+    EXPECT_GE(acc["combined:rich"][i], acc["single"][i]) << "level " << i;
+  }
+  ASSERT_EQ(j["variants"].size(), 2u);
+  EXPECT_EQ(j["variants"][0]["features"], 14);  // plain
+  EXPECT_EQ(j["variants"][1]["features"], 28);  // rich
+  // A bad variant is a clear error.
+  const test::CommandResult bad =
+      test::runCommand(cli + " evaluate-appearance --train " + d + " --test " + d + " --masks truth --variants rich:fast");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.err.find("unknown learner 'fast'"), std::string::npos) << bad.err;
 }
 
 }  // namespace
