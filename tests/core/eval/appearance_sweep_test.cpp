@@ -121,15 +121,20 @@ const SweepPoint& pointOf(const SweepResult& r, const std::string& mode, const s
   throw std::logic_error("no point " + mode + " " + protocol);
 }
 
-TEST(AppearanceSweep, ClassifierPointsAreTheHeldOutTalliesOfTheDrawsModels) {
+// The 6-frame texture drive, read as the sweep reads it (train = test: the honest protocol).
+struct TextureSweep {
   test::TempDir dir;
-  const auto d = dir / "d";
-  writeTextureDrive(d, 6, 5);
-  const Drive drive = Drive::open(d);
-  const std::vector<SweepTrainDrive> train{sweepTrainDrive(drive, dotSources())};
-  const std::vector<SweepTestDrive> test{sweepTestDrive(drive, dotSources())};
-  const SweepOptions so = sweepOptions();
-  const SweepData data = SweepData::load(train, test, so);
+  std::filesystem::path d = dir / "d";
+  Drive drive = (writeTextureDrive(d, 6, 5), Drive::open(d));
+  std::vector<SweepTrainDrive> train{sweepTrainDrive(drive, dotSources())};
+  std::vector<SweepTestDrive> test{sweepTestDrive(drive, dotSources())};
+  SweepOptions so = sweepOptions();
+  SweepData data = SweepData::load(train, test, so);
+};
+
+TEST(AppearanceSweep, ClassifierPointsAreTheHeldOutTalliesOfTheDrawsModels) {
+  const TextureSweep fixture;
+  const auto& [dir, d, drive, train, test, so, data] = fixture;
   ASSERT_TRUE(data.overlap());
   AppearanceSweepOptions ap;
   ap.annotators = {Annotator::Classifier, Annotator::Combined};
@@ -210,14 +215,8 @@ TEST(AppearanceSweep, ClassifierPointsAreTheHeldOutTalliesOfTheDrawsModels) {
 }
 
 TEST(AppearanceAblation, EachVariantIsTrainedAndScoredOnTheSameDraws) {
-  test::TempDir dir;
-  const auto d = dir / "d";
-  writeTextureDrive(d, 6, 5);
-  const Drive drive = Drive::open(d);
-  const std::vector<SweepTrainDrive> train{sweepTrainDrive(drive, dotSources())};
-  const std::vector<SweepTestDrive> test{sweepTestDrive(drive, dotSources())};
-  const SweepOptions so = sweepOptions();
-  const SweepData data = SweepData::load(train, test, so);
+  const TextureSweep fixture;
+  const auto& [dir, d, drive, train, test, so, data] = fixture;
   AppearanceEvaluationOptions plainRun;
   plainRun.sweep = so;
   plainRun.appearance = smallForest();
