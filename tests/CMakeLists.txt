@@ -4,6 +4,10 @@ add_library(digihead_test_support STATIC support/test_support.cpp)
 target_include_directories(digihead_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PRIVATE digihead_warnings)
 
+# The second-camera copy of a drive as a command (not a test: for measuring on drives outside the repository).
+add_executable(digihead_second_camera_copy tools/second_camera_copy.cpp)
+target_link_libraries(digihead_second_camera_copy PRIVATE digihead_test_support digihead_warnings)
+
 # One executable for all core tests; each concern's folder adds its files.
 add_executable(digihead_core_tests)
 add_subdirectory(core/common)

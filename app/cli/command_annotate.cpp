@@ -4,6 +4,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,7 @@
 #include "pgrid/class_source.h"
 #include "annotate/drive_annotation.h"
 #include "eval/grid_training.h"
+#include "movement/horizon_estimation.h"
 
 namespace digihead::cli {
 
@@ -126,12 +128,20 @@ void addAnnotateCommand(CLI::App& app) {
                          : "annotate-" + std::to_string(ao.range.begin.value_or(std::numeric_limits<int>::min())) + "-" +
                                std::to_string(ao.range.end.value_or(std::numeric_limits<int>::max())) + ".json";
     refuseToReplace(frames, summaryName);
+    // The camera the grids or model were trained on: a file's geometry
+    // sidecar (else its frame centre), or the first training drive's.
+    std::optional<CameraGeometry> reference;
     if (kind != Annotator::Grid) {
-      annotator = makeAppearanceAnnotator(AppearanceModel::load(opt->model), kind, opt->threshold);
+      AppearanceModel model = AppearanceModel::load(opt->model);
+      reference = loadGeometrySidecar(opt->model);
+      if (!reference && model.hasPrior()) reference = CameraGeometry::frameCentre(model.frameSize());
+      annotator = makeAppearanceAnnotator(std::move(model), kind, opt->threshold);
     } else {
       if (!opt->pgrids.empty()) {
         set = PGridSet::load(opt->pgrids);
+        reference = loadGeometrySidecar(opt->pgrids).value_or(CameraGeometry::frameCentre(set.size()));
       } else {
+        reference = referenceCameraGeometry(Drive::open(opt->train.front()), drive, {}, makeJob("training horizon"));
         std::vector<GridTrainingDrive> drives;
         for (const std::string& t : opt->train) {
           const Drive td = Drive::open(t);
@@ -150,6 +160,12 @@ void addAnnotateCommand(CLI::App& app) {
                     {"shrink_frames", set.shrinkFrames()}};
       }
       annotator = makeGridAnnotator(set, {opt->cell, opt->threshold, {}});
+    }
+    nlohmann::json geometry;
+    if (reference) {
+      const CameraGeometry own = driveCameraGeometryFor(*reference, drive, {}, makeJob("horizon"));
+      if (needsAlignment(*reference, own)) annotator = makeAlignedAnnotator(std::move(annotator), FrameAlignment(*reference, own));
+      geometry = {{"reference", reference->toJson()}, {"drive", own.toJson()}, {"aligned", needsAlignment(*reference, own)}};
     }
     annotator->checkFrameSize(drive.frameSize());  // before the movement, which takes longer
 
@@ -183,6 +199,7 @@ void addAnnotateCommand(CLI::App& app) {
       summary["model"] = opt->model;
     }
     if (!training.is_null()) summary["training"] = training;
+    if (!geometry.is_null()) summary["camera_geometry"] = geometry;
     if (!opt->range.empty()) summary["range"] = opt->range;
     nlohmann::json skipped = nlohmann::json::array();
     for (const auto& f : unreadable.skipped()) skipped.push_back({{"frame", f.frame}, {"file", f.file}, {"reason", f.reason}});

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "movement/horizon_estimation.h"
 #include "command_progress.h"
 #include "commands.h"
 #include "output_checks.h"
@@ -58,6 +59,9 @@ void addBuildGridsCommand(CLI::App& app) {
     const GridTrainingResult r = trainPGridSet(drives, to, progress.stage("grids"));
     if (r.set.empty()) throw std::invalid_argument("no hand-annotated frame with a movement class: nothing to build grids from");
     r.set.save(opt->out);
+    // The camera the grids were painted on, for drives of another camera (annotate).
+    const CameraGeometry geometry = driveCameraGeometry(Drive::open(opt->drives.front()), {}, progress.stage("horizon"));
+    saveGeometrySidecar(opt->out, geometry);
     nlohmann::json perClass = nlohmann::json::object();
     for (const auto& [c, n] : r.framesPerClass) perClass[r.set.classifier().name(c)] = n;
     if (!opt->render.empty()) {
@@ -71,7 +75,7 @@ void addBuildGridsCommand(CLI::App& app) {
         writeFileAtomically(std::filesystem::path(opt->render) / (r.set.classifier().name(c) + ".png"), png);
       }
     }
-    const nlohmann::json j{{"out", opt->out},
+    const nlohmann::json j{{"out", opt->out}, {"camera_geometry", geometry.toJson()},
                            {"frames", r.framesUsed},
                            {"frames_without_class", r.framesWithoutClass},
                            {"frames_per_class", perClass},

@@ -113,8 +113,10 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
       j["test"] = opt->test;
       j["masks"] = opt->masks;
       j["gold"] = opt->gold;
+      if (!data.cameras().empty()) j["cameras"] = data.camerasJson();
       std::cout << j.dump(1) << "\n";
     } else {
+      if (!data.cameras().empty()) std::cout << "cameras (the training drives' is the reference):\n" << data.camerasText() << "\n";
       std::cout << r.toText();
     }
   });

@@ -165,6 +165,7 @@ void addSweepCommand(CLI::App& app) {
       j["test_classes"] = opt->testClasses;
       j["train_without_class"] = data.trainWithoutClass;
       j["test_without_class"] = data.testWithoutClass;
+      if (!data.cameras().empty()) j["cameras"] = data.camerasJson();
       if (!ap.annotators.empty()) {
         std::vector<std::string> names;
         for (Annotator a : ap.annotators) names.push_back(annotatorName(a));
@@ -173,6 +174,7 @@ void addSweepCommand(CLI::App& app) {
       }
       std::cout << j.dump(1) << "\n";
     } else {
+      if (!data.cameras().empty()) std::cout << "cameras (the training drives' is the reference):\n" << data.camerasText() << "\n";
       std::cout << r.toText();
       std::cout << "\nprecompute " << loadSeconds << " s; sweep " << r.seconds << " s for " << points
                 << " (mode, rate, draw) builds x " << so.thresholds.size() << " thresholds ("

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "movement/horizon_estimation.h"
 #include "annotate/drive_annotation.h"
 #include "appearance/appearance_training.h"
 #include "appearance_forest_options.h"
@@ -90,7 +91,11 @@ void addTrainAppearanceCommand(CLI::App& app) {
     const AppearanceModel model = trainAppearance(drives, ao, job, &stats, classifier.options());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     model.save(opt->out);
+    // The camera the model was painted on, for drives of another camera (annotate).
+    const CameraGeometry geometry = driveCameraGeometry(Drive::open(opt->train.front()), {}, progress.stage("horizon"));
+    saveGeometrySidecar(opt->out, geometry);
     nlohmann::json j{{"out", opt->out},
+                     {"camera_geometry", geometry.toJson()},
                      {"frames", stats.frames},
                      {"frames_without_class", withoutClass},
                      {"safe_offered", stats.safeOffered},

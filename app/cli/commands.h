@@ -26,5 +26,6 @@ void addTrainAppearanceCommand(CLI::App& app);
 void addEvaluateAppearanceCommand(CLI::App& app);
 void addExportCommand(CLI::App& app);
 void addImportLabelsCommand(CLI::App& app);
+void addEstimateHorizonCommand(CLI::App& app);
 
 }  // namespace digihead::cli

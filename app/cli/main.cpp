@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   digihead::cli::addEvaluateAppearanceCommand(app);
   digihead::cli::addExportCommand(app);
   digihead::cli::addImportLabelsCommand(app);
+  digihead::cli::addEstimateHorizonCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "appearance/appearance_annotation.h"
 
 namespace digihead {
@@ -85,7 +87,58 @@ class AppearanceAnnotator final : public FrameAnnotator {
   ThresholdRule m_rule;
 };
 
+// Uncovered drive pixels: unsure, and a confidence of P(safe) = 0.5 that a
+// review queue reads as doubt.
+constexpr double kUncoveredConfidence = 128;
+
+class AlignedAnnotator final : public FrameAnnotator {
+ public:
+  AlignedAnnotator(std::unique_ptr<FrameAnnotator> inner, const FrameAlignment& alignment)
+      : m_inner(std::move(inner)), m_alignment(alignment) {
+    if (!m_inner) throw std::invalid_argument("camera alignment: no annotator to align");
+    m_inner->checkFrameSize(m_alignment.reference().frame);
+    if (m_inner->readsPixels()) return;
+    const MovementClassifier& c = m_inner->classifier();
+    for (int i = 0; i < c.classCount(); ++i) {
+      m_byClass.push_back(toDrive(m_inner->annotate({}, c.fromIndex(i), false)));
+      m_byClassWithConfidence.push_back(toDrive(m_inner->annotate({}, c.fromIndex(i), true)));
+    }
+  }
+  Annotator kind() const override { return m_inner->kind(); }
+  const MovementClassifier& classifier() const override { return m_inner->classifier(); }
+  bool readsPixels() const override { return m_inner->readsPixels(); }
+  void checkFrameSize(cv::Size size) const override {
+    if (size != m_alignment.drive().frame)
+      throw std::invalid_argument("the annotator was aligned to " + sizeText(m_alignment.drive().frame) +
+                                  " frames but the drive's are " + sizeText(size));
+  }
+  FrameAnnotation annotate(const cv::Mat& bgr, MovementClass cls, bool withConfidence) const override {
+    if (!m_inner->readsPixels()) {
+      const auto& byClass = withConfidence ? m_byClassWithConfidence : m_byClass;
+      return byClass[static_cast<std::size_t>(m_inner->classifier().index(cls))];
+    }
+    return toDrive(m_inner->annotate(m_alignment.frameToReference(bgr), cls, withConfidence));
+  }
+
+ private:
+  FrameAnnotation toDrive(const FrameAnnotation& a) const {
+    FrameAnnotation out;
+    out.mask = m_alignment.toDriveFrame(a.mask, cv::INTER_NEAREST, 0);
+    if (!a.confidence.empty()) out.confidence = m_alignment.toDriveFrame(a.confidence, cv::INTER_LINEAR, kUncoveredConfidence);
+    return out;
+  }
+
+  std::unique_ptr<FrameAnnotator> m_inner;
+  FrameAlignment m_alignment;
+  std::vector<FrameAnnotation> m_byClass, m_byClassWithConfidence;  // by classifier index, when no pixels are read
+};
+
 }  // namespace
+
+std::unique_ptr<FrameAnnotator> makeAlignedAnnotator(std::unique_ptr<FrameAnnotator> inner, const FrameAlignment& alignment) {
+  if (alignment.identity()) return inner;
+  return std::make_unique<AlignedAnnotator>(std::move(inner), alignment);
+}
 
 std::unique_ptr<FrameAnnotator> makeGridAnnotator(const PGridSet& set, const GridAnnotatorOptions& options) {
   return std::make_unique<GridAnnotator>(set, options);

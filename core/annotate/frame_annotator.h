@@ -6,6 +6,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "appearance/appearance_model.h"
+#include "drive/camera_geometry.h"
 #include "movement/movement_classifier.h"
 #include "pgrid/pgrid_set.h"
 #include "pgrid/probability_grid.h"
@@ -61,5 +62,16 @@ std::unique_ptr<FrameAnnotator> makeGridAnnotator(const PGridSet& set, const Gri
 /// The appearance model's annotator (`kind` Classifier or Combined).
 /// @throws std::invalid_argument for an untrained model, Annotator::Grid or a bad threshold
 std::unique_ptr<FrameAnnotator> makeAppearanceAnnotator(AppearanceModel model, Annotator kind, double threshold);
+
+/// `inner` (trained on the camera `alignment.reference()`) annotating the
+/// frames of the camera `alignment.drive()`: each frame is resampled into the
+/// reference geometry (FrameAlignment::frameToReference()), annotated there
+/// unchanged, and its mask and confidence mapped back to the drive's frame
+/// size; drive pixels outside the reference frame are unsure (mask 0,
+/// confidence 128 = P(safe) 0.5). An annotator that reads no pixels (the
+/// grids) has its per-class annotations mapped once, when it is made. The one
+/// place a grid set or model meets another camera.
+/// @throws std::invalid_argument when `inner` does not fit the reference frame size
+std::unique_ptr<FrameAnnotator> makeAlignedAnnotator(std::unique_ptr<FrameAnnotator> inner, const FrameAlignment& alignment);
 
 }  // namespace digihead

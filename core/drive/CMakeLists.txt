@@ -12,6 +12,7 @@ digihead_stage(drive STAGES common SOURCES
   frame_source.cpp
   number_format.cpp
   output_guard.cpp
+  camera_geometry.cpp
   png_header.cpp
   unreadable_frames.cpp
 )

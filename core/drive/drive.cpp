@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "common/error.h"
 #include "drive/atomic_file.h"
@@ -81,7 +82,18 @@ Drive Drive::open(const fs::path& dir) {
     if (!j["first_frame"].is_number_integer()) wrongType("first_frame", "an integer");
     d.m_videoFirstFrame = j["first_frame"].get<int>();
   }
-  for (const char* k : {"format", "version", "name", "fps", "movement_lag", "frames", "video", "first_frame"}) j.erase(k);
+  // The camera's horizon and centre column, in pixels of the drive's frames
+  // (checked against the frame size when the geometry is read: cameraGeometry()).
+  for (const auto& [key, member] : {std::pair{"horizon_row", &d.m_horizonRow}, std::pair{"centre_column", &d.m_centreColumn}}) {
+    if (!j.contains(key)) continue;
+    if (!j[key].is_number()) wrongType(key, "a number");
+    const double v = j[key].get<double>();
+    if (!(v >= 0 && v <= 20000)) throw InputError(file, std::string("key '") + key + "'", "must be a pixel position, 0 or more");
+    *member = v;
+  }
+  for (const char* k : {"format", "version", "name", "fps", "movement_lag", "frames", "video", "first_frame", "horizon_row",
+                        "centre_column"})
+    j.erase(k);
   d.m_extra = std::move(j);
   return d;
 }
@@ -107,6 +119,8 @@ void Drive::save() const {
   } else {
     j["frames"] = m_framesPattern;
   }
+  if (m_horizonRow) j["horizon_row"] = *m_horizonRow;
+  if (m_centreColumn) j["centre_column"] = *m_centreColumn;
   std::error_code ec;
   fs::create_directories(m_dir, ec);
   writeFileAtomically(jsonPath(), j.dump(2) + "\n");

@@ -55,6 +55,14 @@ class Drive {
   void setFramesPattern(std::string p) { m_framesPattern = std::move(p); m_video.clear(); }
   void setVideo(std::string v) { m_video = std::move(v); m_framesPattern.clear(); }
 
+  /// The camera's horizon row and straight-ahead column in pixels of the
+  /// drive's frames ("horizon_row", "centre_column"); nullopt: estimated
+  /// (movement/horizon_estimation.h).
+  std::optional<double> horizonRow() const { return m_horizonRow; }
+  std::optional<double> centreColumn() const { return m_centreColumn; }
+  void setHorizonRow(std::optional<double> row) { m_horizonRow = row; }
+  void setCentreColumn(std::optional<double> column) { m_centreColumn = column; }
+
   /// Keys of drive.json beyond the ones above (generator parameters, intrinsics, ...).
   nlohmann::json& extra() { return m_extra; }
   const nlohmann::json& extra() const { return m_extra; }
@@ -74,6 +82,7 @@ class Drive {
   std::string m_framesPattern = "frames/%06d.jpg";
   std::string m_video;
   int m_videoFirstFrame = 0;
+  std::optional<double> m_horizonRow, m_centreColumn;
   nlohmann::json m_extra = nlohmann::json::object();
 };
 

@@ -140,8 +140,11 @@ AppearanceScores scoreAppearanceBlocks(const AppearanceModel& model, const Sweep
     if (job.stopRequested()) return;
     const SweepData::TestFrame& tf = data.testFrames().at(scored[j]);
     const std::size_t d = static_cast<std::size_t>(tf.drive);
-    const cv::Mat bgr = readers.local().at(d)->read(tf.frame, FrameMode::Color);
-    const cv::Mat gold = AnnotationStore(test[d].gold).readMask(tf.frame, bgr.size());
+    // A test drive of another camera is scored in the reference geometry (SweepData::testAlignment()).
+    const FrameAlignment& alignment = data.testAlignment(tf.drive);
+    const cv::Mat own = readers.local().at(d)->read(tf.frame, FrameMode::Color);
+    const cv::Mat bgr = alignment.frameToReference(own);
+    const cv::Mat gold = alignment.maskToReference(AnnotationStore(test[d].gold).readMask(tf.frame, own.size()));
     const BlockLabelCounts g = BlockLabelCounts::of(gold, model.block(), roi);
     const cv::Mat pc = model.predict(bgr, tf.cls);
     const cv::Mat prior = model.prior(tf.cls);

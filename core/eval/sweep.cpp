@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "common/parallel_items.h"
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
+#include "movement/horizon_estimation.h"
 #include "pgrid/frame_subsample.h"
 
 namespace fs = std::filesystem;
@@ -52,6 +54,28 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
   // Frame size from the first drive; every mask must match it.
   const fs::path first = !train.empty() ? train.front().drive : test.at(0).drive;
   d.m_size = driveFrameSize(first);
+  // Cameras: estimated only when some drive may be another camera.
+  d.m_reference = CameraGeometry::frameCentre(d.m_size);
+  std::vector<cv::Size> testSizes;
+  bool otherCamera = false;
+  for (const auto& t : test) {
+    const Drive td = Drive::open(t.drive);
+    testSizes.push_back(td.frameSize());
+    otherCamera = otherCamera || testSizes.back() != d.m_size || td.horizonRow();
+  }
+  for (const auto& t : train) otherCamera = otherCamera || Drive::open(t.drive).horizonRow();
+  if (otherCamera) {
+    d.m_reference = driveCameraGeometry(Drive::open(first), {}, job);
+    if (!train.empty())
+      for (const auto& t : train) d.m_cameras.push_back({t.drive, true, driveCameraGeometryFor(d.m_reference, Drive::open(t.drive), {}, job), false});
+  }
+  for (std::size_t di = 0; di < test.size(); ++di) {
+    CameraGeometry g = CameraGeometry::frameCentre(testSizes[di]);
+    if (otherCamera) g = driveCameraGeometryFor(d.m_reference, Drive::open(test[di].drive), {}, job);
+    const bool aligned = otherCamera && needsAlignment(d.m_reference, g);
+    d.m_alignment.emplace_back(d.m_reference, aligned ? g : d.m_reference);
+    if (otherCamera) d.m_cameras.push_back({test[di].drive, false, g, aligned});
+  }
   const CellLayout layout{d.m_size, options.cell};
   const cv::Rect roi = options.roi.rect(d.m_size);
   d.c0 = roi.x / options.cell;
@@ -72,6 +96,7 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
     int frame;
     bool isTrain;
     std::size_t index;
+    int testDrive = -1;
   };
   std::vector<Job> jobs;
   std::map<std::pair<std::string, int>, std::size_t> trainIndex;
@@ -95,15 +120,16 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
     const auto& t = test[di];
     const AnnotationStore store(t.framesFrom);
     std::size_t missing = 0;
+    // A test frame's shift is in its own drive's pixels.
     for (const ClassifiedFrame& cf : classifyFrames(store.maskFrames(), t.classShifts, t.fallbackShifts, classifier,
-                                                    d.m_size.width, &missing)) {
+                                                    testSizes[di].width, &missing)) {
       TestFrame tf;
       tf.drive = static_cast<int>(di);
       tf.frame = cf.frame;
       tf.cls = cf.cls;
       if (auto it = trainIndex.find({canonicalName(t.drive), cf.frame}); it != trainIndex.end())
         tf.trainIndex = static_cast<int>(it->second);
-      jobs.push_back({t.gold, cf.frame, false, d.m_test.size()});
+      jobs.push_back({t.gold, cf.frame, false, d.m_test.size(), static_cast<int>(di)});
       d.m_test.push_back(std::move(tf));
     }
     d.testWithoutClass += missing;
@@ -111,7 +137,10 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
 
   forEachItemInParallel(jobs.size(), job, [&](std::size_t j) {
     const Job& jb = jobs[j];
-    const cv::Mat mask = AnnotationStore(jb.store).readMask(jb.frame, d.m_size);
+    const cv::Mat mask =
+        jb.isTrain ? AnnotationStore(jb.store).readMask(jb.frame, d.m_size)
+                   : d.testAlignment(jb.testDrive)
+                         .maskToReference(AnnotationStore(jb.store).readMask(jb.frame, testSizes[static_cast<std::size_t>(jb.testDrive)]));
     std::vector<std::uint16_t> s(n, 0), u(n, 0), rs(n, 0), ru(n, 0);
     for (int y = d.r0 * options.cell; y < std::min(d.r1 * options.cell, d.m_size.height); ++y) {
       const unsigned char* m = mask.ptr<unsigned char>(y);
@@ -142,6 +171,29 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
     }
   });
   return d;
+}
+
+nlohmann::json SweepData::camerasJson() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (const DriveCamera& c : m_cameras) {
+    nlohmann::json j = c.geometry.toJson();
+    j["drive"] = c.drive.string();
+    j["role"] = c.isTrain ? "train" : "test";
+    j["aligned"] = c.aligned;
+    out.push_back(j);
+  }
+  return out;
+}
+
+std::string SweepData::camerasText() const {
+  std::ostringstream o;
+  for (const DriveCamera& c : m_cameras) {
+    o << (c.isTrain ? "train " : "test  ") << c.drive.string() << ": " << c.geometry.frame.width << "x" << c.geometry.frame.height
+      << ", horizon row " << std::fixed << std::setprecision(1) << c.geometry.horizonRow << ", centre column "
+      << c.geometry.centreColumn << " (" << horizonSourceName(c.geometry.source) << ")"
+      << (c.aligned ? ", aligned to the training camera" : "") << "\n";
+  }
+  return o.str();
 }
 
 // ------------------------------------------------------------ tallies and curves

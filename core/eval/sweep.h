@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/progress.h"
+#include "drive/camera_geometry.h"
 #include "eval/region_evaluation.h"
 #include "movement/movement_classifier.h"
 #include "pgrid/frame_classes.h"
@@ -68,6 +69,30 @@ class SweepData {
     std::vector<std::uint16_t> goldSafe, goldUnsafe;  ///< gold pixels per ROI cell (clipped to the ROI)
   };
 
+  /// Where one drive's camera was found, for the report of a sweep across cameras.
+  struct DriveCamera {
+    std::filesystem::path drive;
+    bool isTrain = false;
+    CameraGeometry geometry;
+    bool aligned = false;  ///< a test drive scored through FrameAlignment to the reference
+  };
+  /// The training drives' camera is the reference; a test drive of another
+  /// frame size (or with a horizon in a drive.json) is scored in it: its gold
+  /// masks (and, for the classifier, its frames) are mapped into the
+  /// reference geometry by testAlignment(), exactly as annotate maps them,
+  /// and its pixels outside the reference frame are not scored. Empty when
+  /// every drive has the reference's frame size and none gives a horizon
+  /// (one camera: nothing estimated).
+  const std::vector<DriveCamera>& cameras() const { return m_cameras; }
+  /// The reference geometry (the training drives'; the first drive's frame centre when one camera).
+  const CameraGeometry& referenceCamera() const { return m_reference; }
+  /// Maps test drive `drive`'s pixels into the reference geometry (identity when one camera).
+  const FrameAlignment& testAlignment(int drive) const { return m_alignment.at(static_cast<std::size_t>(drive)); }
+  /// cameras() as JSON: [{"drive", "role", "width", "height", "horizon_row", "centre_column", "horizon_from", "aligned"}].
+  nlohmann::json camerasJson() const;
+  /// cameras() as text lines ("" when empty).
+  std::string camerasText() const;
+
   const std::vector<TrainFrame>& trainFrames() const { return m_train; }
   const std::vector<TestFrame>& testFrames() const { return m_test; }
   cv::Size frameSize() const { return m_size; }
@@ -81,6 +106,9 @@ class SweepData {
 
  private:
   cv::Size m_size;
+  CameraGeometry m_reference;
+  std::vector<FrameAlignment> m_alignment;  // per test drive
+  std::vector<DriveCamera> m_cameras;
   std::vector<TrainFrame> m_train;
   std::vector<TestFrame> m_test;
 };

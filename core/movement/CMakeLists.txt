@@ -12,6 +12,7 @@ digihead_stage(movement STAGES drive common SOURCES
   drive_movement_detection.cpp
   annotation_schedule.cpp
   movement_evaluation.cpp
+  horizon_estimation.cpp
 )
 # sqrt never sees a negative here; without errno to set, the loop vectorises.
 set_source_files_properties(corner_response.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

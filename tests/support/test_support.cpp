@@ -2,10 +2,14 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -82,6 +86,94 @@ CommandResult runCommand(const std::string& commandLine) {
   r.out = readText(tmp / "out");
   r.err = readText(tmp / "err");
   return r;
+}
+
+namespace {
+
+// The dot columns of a movement CSV moved with the pixels; rows of frames outside [first, end) dropped.
+void copyMovementCsv(const fs::path& src, const fs::path& dst, double sx, double sy, int cropTop, int first, int end) {
+  std::ifstream in(src);
+  if (!in) return;
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(header);
+    std::string c;
+    while (std::getline(h, c, ',')) names.push_back(c);
+  }
+  std::ostringstream out;
+  out << header << "\n";
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    std::string c;
+    while (std::getline(l, c, ',')) cells.push_back(c);
+    const int frame = std::stoi(cells.at(0));
+    if (frame < first || (end >= 0 && frame >= end)) continue;
+    for (std::size_t i = 0; i < cells.size() && i < names.size(); ++i) {
+      if (names[i] == "dot_x") cells[i] = std::to_string((std::stod(cells[i]) + 0.5) * sx - 0.5);
+      if (names[i] == "dot_y") cells[i] = std::to_string((std::stod(cells[i]) + 0.5) * sy - 0.5 - cropTop);
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+    out << "\n";
+  }
+  writeText(dst, out.str());
+}
+
+}  // namespace
+
+cv::Size writeSecondCameraCopy(const fs::path& src, const fs::path& dst, double scale, int cropTop, int first, int end) {
+  const Drive from = Drive::open(src);
+  const bool plain = scale == 1 && cropTop == 0;
+  const cv::Size size = from.frameSize();
+  const cv::Size scaled(static_cast<int>(std::lround(size.width * scale)), static_cast<int>(std::lround(size.height * scale)));
+  const cv::Rect keep(0, cropTop, scaled.width, scaled.height - cropTop);
+  const double sx = static_cast<double>(scaled.width) / size.width, sy = static_cast<double>(scaled.height) / size.height;
+  const auto inRange = [&](int f) { return f >= first && (end < 0 || f < end); };
+  fs::create_directories(dst);
+  const auto convert = [&](const cv::Mat& image, int interpolation) {
+    cv::Mat out;
+    cv::resize(image, out, scaled, 0, 0, interpolation);
+    return cv::Mat(out(keep)).clone();
+  };
+  const std::unique_ptr<FrameSource> frames = from.openFrames();
+  for (int f : frames->presentFrames()) {
+    if (!inRange(f)) continue;
+    char name[512];
+    std::snprintf(name, sizeof name, from.framesPattern().c_str(), f);
+    const fs::path target = dst / name;
+    fs::create_directories(target.parent_path());
+    if (plain) fs::copy_file(src / name, target, fs::copy_options::overwrite_existing);
+    else cv::imwrite(target.string(), convert(frames->read(f, FrameMode::Color), cv::INTER_LINEAR), {cv::IMWRITE_JPEG_QUALITY, 95});
+  }
+  for (const char* masks : {"annotations/regions", "truth/regions"}) {
+    std::error_code ec;
+    if (!fs::is_directory(src / masks, ec)) continue;
+    fs::create_directories(dst / masks);
+    for (const auto& e : fs::directory_iterator(src / masks)) {
+      const std::string stem = e.path().stem().string();
+      if (e.path().extension() != ".png" || stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos ||
+          !inRange(std::stoi(stem)))
+        continue;
+      const fs::path target = dst / masks / e.path().filename();
+      if (plain) fs::copy_file(e.path(), target, fs::copy_options::overwrite_existing);
+      else cv::imwrite(target.string(), convert(cv::imread(e.path().string(), cv::IMREAD_UNCHANGED), cv::INTER_NEAREST));
+    }
+  }
+  for (const char* csv : {"annotations/movement.csv", "truth/movement.csv"})
+    copyMovementCsv(src / csv, dst / csv, plain ? 1 : sx, plain ? 1 : sy, cropTop, first, end);
+  std::error_code ec;
+  if (fs::exists(src / "accel.csv", ec)) fs::copy_file(src / "accel.csv", dst / "accel.csv", fs::copy_options::overwrite_existing);
+  nlohmann::json j = nlohmann::json::parse(readText(src / "drive.json"));
+  j.erase("intrinsics");
+  if (!plain) {
+    j.erase("horizon_row");
+    j.erase("centre_column");
+  }
+  writeText(dst / "drive.json", j.dump(2) + "\n");
+  return plain ? size : keep.size();
 }
 
 }  // namespace digihead::test

@@ -36,6 +36,17 @@ std::string readText(const std::filesystem::path& path);
 /// a snapshot to compare before and after a command.
 std::map<std::string, std::string> filesUnder(const std::filesystem::path& dir);
 
+/// Writes `dst`, a copy of the image-sequence drive `src` as another camera
+/// would have filmed it: every frame and every mask (annotations/regions,
+/// truth/regions) scaled by `scale` (to round(width·scale) × round(height·scale);
+/// frames bilinear, masks nearest) with its top `cropTop` rows cut, movement
+/// dots moved with the pixels (x' = (x + ½)·s − ½, y' = (y + ½)·s − ½ − cropTop),
+/// and drive.json without its intrinsics. Only frames in [first, end) are
+/// copied (end −1: to the last). Scale 1 and crop 0 copy the files byte for
+/// byte (a split of the drive). Returns the copy's frame size.
+cv::Size writeSecondCameraCopy(const std::filesystem::path& src, const std::filesystem::path& dst, double scale, int cropTop,
+                               int first = 0, int end = -1);
+
 /// Result of running a command line through the shell.
 struct CommandResult {
   int exitCode = -1;

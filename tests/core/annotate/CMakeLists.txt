@@ -1,5 +1,6 @@
 target_sources(digihead_core_tests PRIVATE
   cli_annotate_shards_test.cpp
+  cross_camera_test.cpp
   drive_annotation_test.cpp
   frame_annotator_test.cpp
   review_order_test.cpp

@@ -3,6 +3,7 @@ target_sources(digihead_core_tests PRIVATE
   annotation_store_test.cpp
   atomic_file_test.cpp
   atomic_kill_test.cpp
+  camera_geometry_test.cpp
   cli_info_test.cpp
   cli_safe_outputs_test.cpp
   csv_table_test.cpp

@@ -1,5 +1,6 @@
 target_sources(digihead_core_tests PRIVATE
   yaw_method_test.cpp
+  horizon_estimation_test.cpp
   movement_classifier_test.cpp
   vector_composition_test.cpp
   movement_detector_test.cpp
