@@ -192,7 +192,9 @@ HorizonEstimate estimateHorizon(FrameSource& frames, int lag, const HorizonEstim
   if (starts.empty()) return out;
   const int n = std::min<int>(options.pairs, static_cast<int>(starts.size()));
   const cv::Size size = frames.frameSize();
-  const double k = size.width > options.workWidth ? static_cast<double>(options.workWidth) / size.width : 1.0;
+  // Every camera is tracked and searched for edges at one width, so that the Hough and corner
+  // thresholds (in pixels) mean the same on a 480- and a 960-pixel-wide drive.
+  const double k = static_cast<double>(options.workWidth) / size.width;
   struct PairFocus {
     cv::Point2d focus;
     double yaw;  // |median horizontal flow| / median flow length
@@ -203,9 +205,10 @@ HorizonEstimate estimateHorizon(FrameSource& frames, int lag, const HorizonEstim
     if (job.stopRequested()) throw JobCancelled{};
     const int t = starts[static_cast<std::size_t>((static_cast<long long>(i) * static_cast<long long>(starts.size())) / n)];
     cv::Mat a = frames.read(t, FrameMode::Gray), b = frames.read(t + lag, FrameMode::Gray);
-    if (k < 1) {
-      cv::resize(a, a, cv::Size(), k, k, cv::INTER_AREA);
-      cv::resize(b, b, cv::Size(), k, k, cv::INTER_AREA);
+    if (k != 1) {
+      const int interpolation = k < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
+      cv::resize(a, a, cv::Size(), k, k, interpolation);
+      cv::resize(b, b, cv::Size(), k, k, interpolation);
     }
     ++out.pairsTried;
     if (const auto v = vanishingPoint(a)) vanishing.push_back(v->point * (1 / k));
@@ -271,9 +274,10 @@ CameraGeometry driveCameraGeometry(const Drive& drive, const HorizonEstimateOpti
     throw InputError(drive.jsonPath().string(), "key 'centre_column'", "is given without 'horizon_row'");
   const HorizonEstimate e = estimateHorizon(*frames, options.lag > 0 ? options.lag : drive.movementLag(), options, job);
   if (estimate) *estimate = e;
-  if (e.found && e.horizonRow >= 0 && e.horizonRow <= size.height - 1 && e.centreColumn >= 0 && e.centreColumn <= size.width - 1) {
+  if (e.found && e.horizonRow >= 0 && e.horizonRow <= size.height - 1) {
+    // The estimated column is reported, not used: on real drives it wanders with every bend of
+    // the road (±25 px on CamVid where the row moves ±5), and a mount's yaw is rarely large.
     g.horizonRow = e.horizonRow;
-    g.centreColumn = e.centreColumn;
     g.source = HorizonSource::Estimated;
   }
   return g;

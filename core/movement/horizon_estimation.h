@@ -45,7 +45,7 @@ struct HorizonEstimateOptions {
   int pairs = 40;        ///< frame pairs sampled evenly over the drive
   int lag = 0;           ///< frames between the two of a pair (0: the drive's movement lag)
   int maxCorners = 400;  ///< goodFeaturesToTrack corners per pair
-  int workWidth = 640;   ///< frames wider than this are tracked at this width
+  int workWidth = 640;   ///< frames are tracked and searched for segments at this width (scaled up or down)
 };
 
 struct HorizonEstimate {
@@ -74,7 +74,9 @@ HorizonEstimate estimateHorizon(FrameSource& frames, int lag, const HorizonEstim
 
 /// A drive's camera geometry: "horizon_row" / "centre_column" from drive.json
 /// when given (a missing centre column is then the frame's middle column),
-/// else estimateHorizon(), else the frame's centre (source FrameCentre).
+/// else estimateHorizon()'s row with the frame's middle column (the estimated
+/// column is too unsteady on real drives to align by), else the frame's
+/// centre (source FrameCentre).
 /// `estimate`, when given, receives the estimate (left default when drive.json gives the horizon).
 /// @throws InputError naming drive.json for a horizon outside the frame; for unreadable frames
 CameraGeometry driveCameraGeometry(const Drive& drive, const HorizonEstimateOptions& options = {}, const JobControl& job = {},

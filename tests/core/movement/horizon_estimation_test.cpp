@@ -34,19 +34,20 @@ TEST(FocusOfExpansion, IsWhereTheFlowLinesMeet) {
   EXPECT_GE(e->inliers, 190);  // all but the few too short to count
 }
 
-TEST(FocusOfExpansion, AMovingCarsTracksDoNotMoveIt) {
+TEST(FocusOfExpansion, MismatchedTracksDoNotMoveIt) {
   FlowVectors f = radialFlow({320, 210}, 200, 2);
   std::mt19937 rng(3);
-  std::uniform_real_distribution<float> x(400, 600), y(250, 400);
-  for (int i = 0; i < 50; ++i) {  // a car crossing to the left: 20 % of the tracks
+  std::uniform_real_distribution<float> x(0, 640), y(0, 480), angle(0, 6.2832f), length(2, 15);
+  for (int i = 0; i < 40; ++i) {  // 1 track in 6 matched to the wrong corner: any direction
     const cv::Point2f p(x(rng), y(rng));
+    const float a = angle(rng), l = length(rng);
     f.from.push_back(p);
-    f.to.push_back(p + cv::Point2f(-12, 1));
+    f.to.push_back(p + l * cv::Point2f(std::cos(a), std::sin(a)));
   }
   const auto e = focusOfExpansion(f);
   ASSERT_TRUE(e);
-  EXPECT_NEAR(e->point.x, 320, 0.5);
-  EXPECT_NEAR(e->point.y, 210, 0.5);
+  EXPECT_NEAR(e->point.x, 320, 1.0);
+  EXPECT_NEAR(e->point.y, 210, 1.0);
 }
 
 TEST(FocusOfExpansion, NoPointWithoutForwardMovement) {

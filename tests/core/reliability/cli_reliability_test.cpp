@@ -228,15 +228,22 @@ TEST(CliReliability, AbsurdOptionValuesAreClearErrors) {
   }
 }
 
-TEST(CliReliability, GridOfAnotherImageSizeIsRefusedByAnnotate) {
+// Grids of another camera (here 40×30, no geometry sidecar: horizon at their
+// centre) are mapped onto the drive's frames (docs/appearance.md, "Across cameras").
+TEST(CliReliability, GridOfAnotherImageSizeIsAlignedByAnnotate) {
   TempDir tmp;
   writeTexturedDrive(tmp / "d", 12, cv::Size(48, 32), 2);
   PGridSet set;
   set.add(0, cv::Mat(30, 40, CV_8UC1, cv::Scalar(1)));
   set.save(tmp / "g.pgrids");
   const auto r = runCommand(cli() + " annotate " + (tmp / "d").string() + " --pgrids " + (tmp / "g.pgrids").string() +
-                            " --out " + (tmp / "a").string());
-  EXPECT_EQ(r.exitCode, 1) << r.err;
-  EXPECT_EQ(r.err.substr(0, 7), "error: ") << r.err;
-  EXPECT_NE(r.err.find("40x30"), std::string::npos) << r.err;
+                            " --quiet --json --out " + (tmp / "a").string());
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary.at("camera_geometry").at("aligned"), true);
+  EXPECT_EQ(summary.at("camera_geometry").at("reference").at("width"), 40);
+  const cv::Mat mask = cv::imread((tmp / "a" / "regions" / "000000.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(mask.size(), cv::Size(48, 32));
+  EXPECT_GT(cv::countNonZero(mask == 1), 0);
+  EXPECT_EQ(cv::countNonZero(mask == 2), 0);  // the grids' only class is safe; uncovered pixels are unsure
 }
