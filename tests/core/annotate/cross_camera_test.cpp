@@ -45,16 +45,29 @@ class CrossCamera : public ::testing::Test {
   }
   static fs::path drive(const std::string& name) { return *s_dir / name; }
 
-  // evaluate-appearance --protocol cross: accuracy at 70 % completeness per annotator (grid modes, classifier, combined).
-  static std::map<std::string, double> accuracyAt70(const std::string& train, const std::string& test) {
+  // evaluate-appearance --protocol cross: accuracy at 70 % and 100 % completeness per annotator
+  // (grid modes, classifier, combined), keyed "annotator@level".
+  static std::map<std::string, double> accuracyAt(const std::string& train, const std::string& test) {
     const test::CommandResult r =
         test::runCommand(kCli + " evaluate-appearance --train " + drive(train).string() + " --test " + drive(test).string() +
                          " --protocol cross --masks truth --gold truth --train-classes truth --test-classes truth"
-                         " --repeats 1 --completeness 0.7 --json 2>&1");
+                         " --repeats 1 --completeness 0.7,1 --json 2>&1");
     EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
     std::map<std::string, double> out;
     const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
-    for (const auto& row : j.at("rows")) out[row.at("annotator").get<std::string>()] = row.at("accuracy").at(0).at("mean").get<double>();
+    // Across cameras the output says where each drive's horizon was found; for one camera it says nothing.
+    const bool other = Drive::open(drive(train)).frameSize() != Drive::open(drive(test)).frameSize();
+    EXPECT_EQ(j.contains("cameras"), other);
+    if (other) {
+      EXPECT_EQ(j.at("cameras").size(), 2u);
+      for (const auto& c : j.at("cameras")) {
+        EXPECT_EQ(c.at("horizon_from"), "estimated");
+        EXPECT_EQ(c.at("aligned"), c.at("role") == "test");
+      }
+    }
+    for (const auto& row : j.at("rows"))
+      for (const auto& level : row.at("accuracy"))
+        out[row.at("annotator").get<std::string>() + (level.at("completeness") == 1 ? "@100" : "@70")] = level.at("mean").get<double>();
     return out;
   }
 
@@ -88,15 +101,32 @@ TEST_F(CrossCamera, TheHorizonIsFoundOnBothCameras) {
 }
 
 // Painted on one camera, annotating the other: within 1 point of the same
-// camera's accuracy at 70 % completeness, for every grid mode and the classifier.
+// camera's accuracy at 70 % completeness, for every grid mode and the
+// classifier. Every annotator is near 100 % at 70 % on this easy world, so
+// also within half a point at 100 %, where scaling without moving the
+// horizons into line loses 2.0 points one way and 0.5 the other.
 TEST_F(CrossCamera, APaintedCameraAnnotatesTheOtherWithinOnePoint) {
   for (const auto& [train, same, other] : {std::tuple{"train", "test", "test_copy"}, std::tuple{"train_copy", "test_copy", "test"}}) {
-    const auto own = accuracyAt70(train, same), across = accuracyAt70(train, other);
+    const auto own = accuracyAt(train, same), across = accuracyAt(train, other);
     for (const char* a : {"thesis", "single", "shrink", "classifier", "combined"}) {
-      ASSERT_TRUE(own.count(a) && across.count(a)) << a;
-      EXPECT_NEAR(across.at(a), own.at(a), 0.01) << train << " → " << other << ", " << a;
+      for (const auto& [level, tolerance] : {std::pair{"@70", 0.01}, std::pair{"@100", 0.005}}) {
+        const std::string key = std::string(a) + level;
+        ASSERT_TRUE(own.count(key) && across.count(key)) << key;
+        EXPECT_NEAR(across.at(key), own.at(key), tolerance) << train << " → " << other << ", " << key;
+      }
     }
   }
+}
+
+TEST_F(CrossCamera, SweepReportsWhereEachHorizonWasFound) {
+  const test::CommandResult r = test::runCommand(kCli + " sweep --train " + drive("train").string() + " --test " +
+                                                 drive("test_copy").string() +
+                                                 " --train-masks truth --gold truth --train-classes truth --test-classes truth"
+                                                 " --test-frames all --subsample 1 --repeats 1 --thresholds 0.9");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("train " + drive("train").string() + ": 640x480, horizon row "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("test  " + drive("test_copy").string() + ": 853x592, horizon row "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(estimated), aligned to the training camera"), std::string::npos) << r.out;
 }
 
 // The share of a regions folder's classified lower-half pixels that agree with truth.
