@@ -171,7 +171,9 @@ TEST_F(CrossCamera, AnnotateTakesGridsAndModelsOfTheOtherCamera) {
                                                    (out / "model.dhapp").string() + " --classes truth --quiet --json --out " +
                                                    (out / "classifier" / target).string());
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    if (std::string(target) == "test_copy") EXPECT_NE(r.out.find("\"aligned\":true"), std::string::npos) << r.out;
+    if (std::string(target) == "test_copy") {
+      EXPECT_NE(r.out.find("\"aligned\":true"), std::string::npos) << r.out;
+    }
   }
   for (const char* kind : {"grid", "classifier"})
     EXPECT_NEAR(annotatedAccuracy(out / kind / "test_copy", drive("test_copy")), annotatedAccuracy(out / kind / "test", drive("test")), 0.01)
