@@ -8,12 +8,6 @@
 
 namespace digihead {
 
-const std::array<std::string, BlockFeatures::kCount>& BlockFeatures::names() {
-  static const std::array<std::string, kCount> n{"L0", "a0", "b0", "L2", "a2", "b2", "L6", "a6", "b6", "grey_std0",
-                                                 "grey_std2", "grad0", "grad2", "grad6", "x", "y", "prior"};
-  return n;
-}
-
 namespace {
 
 // Gradient energy of pixels 1 … cols−2 of a row (rows above, at, below),

@@ -1,7 +1,5 @@
 #pragma once
 
-#include <array>
-#include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -31,8 +29,7 @@ namespace digihead {
 /// orientation): compute(…, FeatureSet).
 class BlockFeatures {
  public:
-  static constexpr int kCount = 17;
-  static const std::array<std::string, kCount>& names();
+  static constexpr int kCount = 17;  ///< columns of the classic set (FeatureSet::classic(), its names)
 
   /// @param bgr    CV_8UC3 frame
   /// @param block  block size in pixels (1–64)
