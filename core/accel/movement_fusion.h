@@ -18,7 +18,7 @@ struct FusionOptions {
   /// since klt answers those frames from its composed one-frame steps, the
   /// visual estimate there beats the accelerometer's (full-length drives:
   /// 0.00 % adjacency error on them against 0.47–11.2 % for the accelerometer;
-  /// docs/movement.md).
+  /// docs/accelerometer.md).
   unsigned flagMask = kUniformTexture | kGlare | kNoEstimate | kFromSteps;
   /// A valid visual estimate below this confidence is flagged too (0 = off).
   double minConfidence = 0;

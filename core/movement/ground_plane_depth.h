@@ -18,7 +18,7 @@ struct DepthSample {
 /// 20–30 m ahead, whose own tracks are mostly lost (road texture magnified
 /// by 1.2–1.5× over the lag fails the forward–backward check), so a mean of
 /// the tracks around the centre is a mean of farther things above it and
-/// halves ρ (docs/movement.md). A plane's inverse depth is exactly affine in
+/// halves ρ (docs/decisions.md, Movement detection). A plane's inverse depth is exactly affine in
 /// normalised coordinates (ρ = nᵀx/d), so the tracks that survive, on the
 /// road further ahead and beside it, fix it and it can be read at the centre.
 ///

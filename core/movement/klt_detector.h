@@ -58,7 +58,7 @@ struct KltPreparedFrame;
 ///     centre looks at — ρ is that plane's at the centre instead
 ///     (groundPlaneInverseDepth: the road's own tracks below the centre are
 ///     mostly lost, so the mean is that of farther things and about half the
-///     road's ρ; docs/movement.md). With too little weight nearby (under
+///     road's ρ; docs/decisions.md). With too little weight nearby (under
 ///     kMinCentreWeight, e.g. the centre is on the sky) and no plane, the
 ///     centre is taken as far: R alone; so it is when the parallax would
 ///     exceed kMaxParallaxPx (a poorly fixed t, not the scene).
