@@ -23,6 +23,7 @@ add_executable(digihead-cli
   cli/command_export.cpp
   cli/command_import_labels.cpp
   cli/command_estimate_horizon.cpp
+  cli/command_review_curve.cpp
 )
 target_include_directories(digihead-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(digihead-cli PRIVATE digihead_core CLI11::CLI11 digihead_warnings)

@@ -27,5 +27,6 @@ void addEvaluateAppearanceCommand(CLI::App& app);
 void addExportCommand(CLI::App& app);
 void addImportLabelsCommand(CLI::App& app);
 void addEstimateHorizonCommand(CLI::App& app);
+void addReviewCurveCommand(CLI::App& app);
 
 }  // namespace digihead::cli

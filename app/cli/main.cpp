@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   digihead::cli::addExportCommand(app);
   digihead::cli::addImportLabelsCommand(app);
   digihead::cli::addEstimateHorizonCommand(app);
+  digihead::cli::addReviewCurveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

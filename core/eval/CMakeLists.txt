@@ -4,6 +4,7 @@ digihead_stage(eval STAGES annotate appearance pgrid movement drive common SOURC
   grid_training.cpp
   region_evaluation.cpp
   results_table.cpp
+  review_curve.cpp
   sweep.cpp
   sweep_drives.cpp
 )

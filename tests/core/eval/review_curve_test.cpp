@@ -1,0 +1,225 @@
+#include "eval/review_curve.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "drive/annotation_store.h"
+#include "drive/drive.h"
+#include "pgrid/class_source.h"
+#include "test_support.h"
+
+namespace digihead {
+namespace {
+
+// Four 20×20 frames, all dotted at the centre (class Center). Frames 0 and 1:
+// left half safe, right half unsafe; frames 2 and 3: all safe. With 5-px
+// cells and the whole frame as ROI every figure below is worked out by hand.
+void writeHalvesDrive(const std::filesystem::path& dir, cv::Size size = {20, 20}) {
+  test::writeImageDrive(dir, 0, 4, size);
+  std::string dots = "frame,dot_x,dot_y\n";
+  for (int f = 0; f < 4; ++f) {
+    cv::Mat mask(size, CV_8UC1, cv::Scalar(kSafe));
+    if (f < 2) mask(cv::Rect(size.width / 2, 0, size.width / 2, size.height)).setTo(kUnsafe);
+    AnnotationStore(dir / "annotations").writeMask(f, mask);
+    dots += std::to_string(f) + "," + std::to_string((size.width - 1) / 2.0) + "," + std::to_string((size.height - 1) / 2.0) + "\n";
+  }
+  test::writeText(dir / "annotations" / "movement.csv", dots);
+}
+
+struct Simulation {
+  std::vector<SweepTrainDrive> train;
+  std::vector<SweepTestDrive> test;
+  SweepOptions sweep;
+  std::optional<SweepData> data;
+
+  explicit Simulation(const std::filesystem::path& dir) {
+    const Drive d = Drive::open(dir);
+    const FrameShifts dots = handDotShifts(d);
+    train = {{d.dir(), dir / "annotations", dots, {}}};
+    test = {{d.dir(), dir / "annotations", dir / "annotations", dots, {}}};
+    sweep.cell = 5;
+    sweep.roi.top = 0;
+    data = SweepData::load(train, test, sweep);
+  }
+  ReviewCurves run(const ReviewCurveOptions& o) const { return runReviewCurves(*data, train, test, sweep, o); }
+};
+
+ReviewCurveOptions gridOptions() {
+  ReviewCurveOptions o;
+  o.annotator = Annotator::Grid;
+  o.gridMode = GridMode::Single;
+  o.orders = {ReviewOrderKind::Doubt, ReviewOrderKind::Sequential};
+  o.maxHandFrames = 4;
+  o.completenessLevels = {0.7, 0.8};
+  o.targetAccuracy = 0.97;
+  o.targetCompleteness = 0.7;
+  return o;
+}
+
+TEST(ReviewCurve, GridsOnAHandWorkedDrive) {
+  test::TempDir dir;
+  writeHalvesDrive(dir / "d");
+  const Simulation sim(dir / "d");
+  const ReviewCurves r = sim.run(gridOptions());
+  EXPECT_EQ(r.frames, 4u);
+  EXPECT_EQ(r.pool, 4u);
+  ASSERT_EQ(r.curves.size(), 2u);
+  const ReviewCurve& doubt = r.curves[0];
+  const ReviewCurve& seq = r.curves[1];
+  ASSERT_EQ(doubt.points.size(), 4u);
+
+  // Step 1, both orders: the middle frame (2, all safe). Its grid says safe
+  // everywhere with certainty; frames 0 and 1 lose their right halves: auto
+  // 1,200 px classified, 800 correct; the hand frame's 400 px first. At 70 %
+  // (1,120 px): 400 + 0.6 · 800 = 880 correct → 880 / 1120.
+  for (const ReviewCurve* c : {&doubt, &seq}) {
+    const ReviewCurvePoint& p = c->points[0];
+    EXPECT_EQ(p.handFrames, 1);
+    EXPECT_DOUBLE_EQ(p.accuracyAtTarget, 880.0 / 1120.0);
+    EXPECT_DOUBLE_EQ(p.autoAccuracyAtTarget, 560.0 / 840.0);
+    EXPECT_DOUBLE_EQ(p.atThreshold.accuracy(), 0.75);
+    EXPECT_DOUBLE_EQ(p.atThreshold.completeness(), 1.0);
+  }
+  EXPECT_EQ(doubt.points[0].added, 2);
+  EXPECT_EQ(seq.points[0].added, -1);
+
+  // Doubt, step 2: the grid is sure everywhere, so the farthest frame from
+  // the hand frame wins (0: 2 frames away). Then the right cells are 0.5
+  // (one safe, one unsafe): frames 1 and 3 are half unsure, equally far, and
+  // the earlier one comes first.
+  EXPECT_EQ(doubt.points[1].added, 0);
+  EXPECT_EQ(doubt.points[2].added, 1);
+  EXPECT_EQ(doubt.points[3].added, 3);
+  // Step 2 (hand 0 and 2; sequential 1 and 3 is its mirror): the right cells
+  // are labelled safe at confidence 0.5, right for frame 3, wrong for frame 1.
+  // All frames: (800, 800) hand, (1200, 1200) sure, (1600, 1400) at 0.5.
+  for (const ReviewCurve* c : {&doubt, &seq}) {
+    const ReviewCurvePoint& p = c->points[1];
+    EXPECT_DOUBLE_EQ(p.accuracyAt[0], 1.0);
+    EXPECT_DOUBLE_EQ(p.accuracyAt[1], 1240.0 / 1280.0);
+    EXPECT_DOUBLE_EQ(p.atThreshold.completeness(), 0.75);  // 0.5 cells are unsure at T = 0.9
+    EXPECT_DOUBLE_EQ(p.atThreshold.accuracy(), 1.0);
+  }
+  EXPECT_EQ(doubt.handFramesToTarget, 2);
+  EXPECT_EQ(seq.handFramesToTarget, 2);
+  EXPECT_DOUBLE_EQ(r.doubtOverSequential().value(), 1.0);
+  // Every frame painted: the drive is its hand masks.
+  EXPECT_DOUBLE_EQ(doubt.points[3].accuracyAt[1], 1.0);
+  EXPECT_TRUE(std::isnan(doubt.points[3].autoAccuracyAtTarget));
+
+  const nlohmann::json j = r.toJson();
+  EXPECT_EQ(j["curves"][0]["order"], "doubt");
+  EXPECT_EQ(j["curves"][0]["points"][1]["added"], 0);
+  EXPECT_TRUE(j["curves"][1]["points"][0]["added"].is_null());
+  EXPECT_EQ(j["curves"][1]["hand_frames_to_target"], 2);
+  EXPECT_TRUE(j["curves"][0]["points"][3]["auto_accuracy_at_target"].is_null());
+}
+
+TEST(ReviewCurve, ThePoolIsEveryKthFrameAndEveryFrameIsScored) {
+  test::TempDir dir;
+  writeHalvesDrive(dir / "d");
+  const Simulation sim(dir / "d");
+  ReviewCurveOptions o = gridOptions();
+  o.every = 2;  // frames 0 and 2 may be painted
+  o.orders = {ReviewOrderKind::Doubt};
+  const ReviewCurves r = sim.run(o);
+  EXPECT_EQ(r.frames, 4u);
+  EXPECT_EQ(r.pool, 2u);
+  ASSERT_EQ(r.curves[0].points.size(), 2u);  // at most the pool
+  EXPECT_EQ(r.curves[0].points[0].added, 2);
+  EXPECT_EQ(r.curves[0].points[1].added, 0);
+}
+
+TEST(ReviewCurve, TheClassifierWaitsForBothLabelsAndIsExactWhenAllIsPainted) {
+  test::TempDir dir;
+  writeHalvesDrive(dir / "d", {40, 40});
+  const Simulation sim(dir / "d");
+  ReviewCurveOptions o = gridOptions();
+  o.annotator = Annotator::Classifier;
+  o.orders = {ReviewOrderKind::Doubt, ReviewOrderKind::Sequential, ReviewOrderKind::Random};
+  o.appearance.block = 5;
+  o.appearance.forest.trees = 4;
+  o.appearance.forest.maxDepth = 6;
+  const ReviewCurves r = sim.run(o);
+  ASSERT_EQ(r.curves.size(), 3u);
+  // Both start on frame 2, all safe: no classifier can be trained from one
+  // label, so the drive is the hand frame alone (a quarter of its pixels) …
+  for (int order : {0, 1}) {
+    const ReviewCurvePoint& first = r.curves[static_cast<std::size_t>(order)].points[0];
+    EXPECT_TRUE(std::isnan(first.accuracyAtTarget));
+    EXPECT_DOUBLE_EQ(first.atThreshold.completeness(), 0.25);
+    EXPECT_DOUBLE_EQ(first.atThreshold.accuracy(), 1.0);
+  }
+  // … and every other frame is fully doubtful: the farthest comes next.
+  EXPECT_EQ(r.curves[0].points[1].added, 0);
+  EXPECT_GT(r.curves[0].points[1].atThreshold.completeness(), 0.5);
+  for (const ReviewCurve& c : r.curves) {
+    ASSERT_EQ(c.points.size(), 4u);
+    EXPECT_DOUBLE_EQ(c.points[3].accuracyAt[1], 1.0) << reviewOrderKindName(c.order);
+    EXPECT_DOUBLE_EQ(c.points[3].atThreshold.completeness(), 1.0);
+  }
+  // The random order paints each frame once.
+  std::vector<int> added;
+  for (const ReviewCurvePoint& p : r.curves[2].points) added.push_back(p.added);
+  std::sort(added.begin(), added.end());
+  EXPECT_EQ(added, (std::vector<int>{0, 1, 2, 3}));
+}
+
+TEST(ReviewCurve, RefusesWhatItCannotSimulate) {
+  test::TempDir dir;
+  writeHalvesDrive(dir / "d");
+  const Simulation sim(dir / "d");
+  ReviewCurveOptions o = gridOptions();
+  o.every = 5;  // only frame 0 is a multiple of 5: a pool of one, one step
+  EXPECT_EQ(sim.run(o).curves[0].points.size(), 1u);
+  o.every = 0;
+  EXPECT_THROW(sim.run(o), std::invalid_argument);
+  o = gridOptions();
+  o.maxHandFrames = 0;
+  EXPECT_THROW(sim.run(o), std::invalid_argument);
+  o = gridOptions();
+  std::vector<SweepTrainDrive> two = sim.train;
+  two.push_back(sim.train[0]);
+  EXPECT_THROW(runReviewCurves(*sim.data, two, sim.test, sim.sweep, o), std::invalid_argument);
+  EXPECT_THROW(parseReviewOrderKind("backwards"), std::invalid_argument);
+  EXPECT_EQ(parseReviewOrderKind("random"), ReviewOrderKind::Random);
+}
+
+TEST(CliReviewCurve, PrintsTheCurvesAndPlotsThem) {
+  test::TempDir dir;
+  writeHalvesDrive(dir / "d");
+  const std::string cli = DIGIHEAD_CLI;
+  const std::string d = (dir / "d").string(), plot = (dir / "curve.png").string();
+  const test::CommandResult r = test::runCommand(cli + " review-curve " + d +
+                                                 " --annotator grid --grid-mode single --classes annotations --roi-top 0"
+                                                 " --max-hand 3 --order sequential,doubt --json --plot " + plot);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["annotator"], "grid");
+  EXPECT_EQ(j["frames"], 4);
+  ASSERT_EQ(j["curves"].size(), 2u);
+  EXPECT_EQ(j["curves"][0]["order"], "sequential");
+  EXPECT_EQ(j["curves"][0]["points"].size(), 3u);
+  EXPECT_DOUBLE_EQ(j["curves"][0]["points"][0]["accuracy_at_target"].get<double>(), 880.0 / 1120.0);
+  EXPECT_EQ(j["doubt_over_sequential"], 1.0);
+  const cv::Mat png = cv::imread(plot);
+  EXPECT_EQ(png.cols, 640);
+  EXPECT_EQ(png.rows, 400);
+
+  const test::CommandResult inside = test::runCommand(cli + " review-curve " + d + " --annotator grid --plot " +
+                                                      (dir / "d" / "annotations" / "curve.png").string());
+  EXPECT_EQ(inside.exitCode, 1);
+  EXPECT_NE(inside.err.find("annotations"), std::string::npos) << inside.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "d" / "annotations" / "curve.png"));
+  const test::CommandResult bad = test::runCommand(cli + " review-curve " + d + " --order backwards");
+  EXPECT_NE(bad.exitCode, 0);
+  EXPECT_NE(bad.err.find("unknown review order 'backwards'"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace digihead
