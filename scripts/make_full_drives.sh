@@ -5,7 +5,8 @@
 # The short committed drives in sample_drives/<name> are the same recipes
 # with fewer frames (see sample_drives/README.md).
 #
-# Usage: scripts/make_full_drives.sh [name …]     (default: all four)
+# Usage: scripts/make_full_drives.sh [name …]     (default: the four of the figure tables;
+#        suburb, the hard style for regions, only when named)
 # Env:   DIGIHEAD_CLI  path of digihead-cli (default: build/app/digihead-cli)
 #        FRAMES        frames per drive (default 6000)
 set -euo pipefail
@@ -20,6 +21,7 @@ recipe() {
     mountain_up)   echo "--style mountain --seed 21 --route-seed 202" ;;
     mountain_down) echo "--style mountain --seed 22 --route-seed 202 --reverse" ;;
     city_mount2)   echo "--style city --seed 12 --route-seed 103 --camera-lateral -0.35 --camera-yaw 4" ;;
+    suburb)        echo "--style suburb --seed 1 --route-seed 11" ;;
     *) echo "unknown drive '$1'" >&2; exit 2 ;;
   esac
 }

@@ -34,7 +34,8 @@ std::vector<std::string> splitCommas(const std::string& text) {
 void addReviewCurveCommand(CLI::App& app) {
   struct Options {
     std::string drive, gold = "annotations", classes = "klt", annotator = "classifier", orders = "doubt,sequential";
-    std::string levels = "0.5,0.6,0.7,0.8", gridMode = "shrink", plot;
+    std::string levels = "0.5,0.6,0.7,0.8", reach = "0.97,0.98,0.99,0.995,0.999", gridMode = "shrink", plot;
+    std::string regionDoubt = "unsure";
     int maxHand = 30, every = 1, cell = 5;
     double targetAccuracy = 0.97, targetCompleteness = 0.7, threshold = 0.9, roiTop = 0.5;
     AppearanceForestOptions forest;
@@ -50,6 +51,9 @@ void addReviewCurveCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--annotator", opt->annotator, "classifier, combined or grid")->capture_default_str();
   cmd->add_option("--order", opt->orders, "Comma list of orders: doubt, sequential, random")->capture_default_str();
+  cmd->add_option("--region-doubt", opt->regionDoubt,
+                  "The doubt order's region doubt: unsure (share of unsure pixels, as the workbench) or expected-error")
+      ->capture_default_str();
   cmd->add_option("--max-hand", opt->maxHand, "Steps: 1 … this many hand frames")->capture_default_str();
   cmd->add_option("--every", opt->every, "The frames an order may paint: every k-th frame with a gold mask (all are scored)")
       ->capture_default_str();
@@ -57,6 +61,8 @@ void addReviewCurveCommand(CLI::App& app) {
   cmd->add_option("--target-completeness", opt->targetCompleteness, "… at this completeness (over all frames)")
       ->capture_default_str();
   cmd->add_option("--completeness", opt->levels, "Comma list of completeness levels reported")->capture_default_str();
+  cmd->add_option("--reach", opt->reach, "Comma list of accuracies (at the target completeness) whose hand frames are reported")
+      ->capture_default_str();
   cmd->add_option("--threshold", opt->threshold, "Threshold of the fixed-threshold accuracy and completeness")->capture_default_str();
   cmd->add_option("--cell", opt->cell, "Cell (= classifier block) size in pixels")->capture_default_str();
   cmd->add_option("--grid-mode", opt->gridMode, "Grid mode of --annotator grid")->capture_default_str();
@@ -83,6 +89,13 @@ void addReviewCurveCommand(CLI::App& app) {
       if (!(v > 0 && v <= 1)) throw std::invalid_argument("--completeness levels must be in (0, 1]");
       ro.completenessLevels.push_back(v);
     }
+    ro.reachLevels.clear();
+    for (const std::string& l : splitCommas(opt->reach)) {
+      const double v = std::stod(l);
+      if (!(v > 0 && v <= 1)) throw std::invalid_argument("--reach accuracies must be in (0, 1]");
+      ro.reachLevels.push_back(v);
+    }
+    ro.regionDoubt = parseRegionDoubt(opt->regionDoubt);
     ro.maxHandFrames = opt->maxHand;
     ro.every = opt->every;
     ro.targetAccuracy = opt->targetAccuracy;

@@ -39,27 +39,33 @@ SweepTally withHandPixels(SweepTally t, double hand) {
   return t;
 }
 
-/// Share of a frame's scored pixels whose P(safe) is within `band` of 0.5.
-double blockDoubt(const std::vector<AppearanceBlockScore>& blocks, double band) {
-  double unsure = 0, all = 0;
+/// One pixel's doubt: 1 when unsure (within `band` of 0.5), or its expected error min(P, 1 − P).
+double pixelDoubt(double p, RegionDoubt measure, double band) {
+  if (std::isnan(p)) return measure == RegionDoubt::ExpectedError ? 0.5 : 1;
+  return measure == RegionDoubt::ExpectedError ? std::min(p, 1 - p) : (std::abs(p - 0.5) < band ? 1 : 0);
+}
+
+/// The mean pixel doubt over a frame's scored pixels.
+double blockDoubt(const std::vector<AppearanceBlockScore>& blocks, RegionDoubt measure, double band) {
+  double sum = 0, all = 0;
   for (const AppearanceBlockScore& b : blocks) {
     const double px = static_cast<double>(b.safe) + b.unsafe + b.silent;
     all += px;
-    if (std::abs(static_cast<double>(b.confidence) / ThresholdRule::kScale - 0.5) < band) unsure += px;
+    sum += px * pixelDoubt(static_cast<double>(b.confidence) / ThresholdRule::kScale, measure, band);
   }
-  return all > 0 ? unsure / all : 0;
+  return all > 0 ? sum / all : 0;
 }
 
-/// The same for a grid: ROI cells without a value are unsure too.
-double gridDoubt(const std::vector<CellCounts>& grid, const SweepData& data, const GridWeights& w, double band) {
-  double unsure = 0, all = 0;
+/// The same for a grid: ROI cells without a value are fully doubtful.
+double gridDoubt(const std::vector<CellCounts>& grid, const SweepData& data, const GridWeights& w, RegionDoubt measure,
+                 double band) {
+  double sum = 0, all = 0;
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const double px = data.roiArea[i];
     all += px;
-    const double v = cellValue(grid[i], w);
-    if (std::isnan(v) || std::abs(v - 0.5) < band) unsure += px;
+    sum += px * pixelDoubt(cellValue(grid[i], w), measure, band);
   }
-  return all > 0 ? unsure / all : 0;
+  return all > 0 ? sum / all : 0;
 }
 
 /// One step of the loop: the annotator retrained on `hand` (train indices,
@@ -87,7 +93,7 @@ class ReviewSimulation {
     double px = 0;
     for (const SweepData::TestFrame& tf : m_data.testFrames())
       if (tf.trainIndex >= 0 && std::binary_search(hand.begin(), hand.end(), static_cast<std::size_t>(tf.trainIndex)))
-        for (std::size_t i = 0; i < tf.goldSafe.size(); ++i) px += static_cast<double>(tf.goldSafe[i]) + tf.goldUnsafe[i];
+        px += static_cast<double>(tf.gold.totalSafe() + tf.gold.totalUnsafe());
     return px;
   }
 
@@ -101,7 +107,7 @@ class ReviewSimulation {
     r.tally = m_evaluator.evaluate(grids, gold, ThresholdRule(m_options.threshold));
     std::vector<double> classDoubt(grids.size());
     for (std::size_t c = 0; c < grids.size(); ++c)
-      classDoubt[c] = gridDoubt(grids[c], m_data, m_sweep.weights, m_options.doubt.unsureBand);
+      classDoubt[c] = gridDoubt(grids[c], m_data, m_sweep.weights, m_options.regionDoubt, m_options.doubt.unsureBand);
     r.doubt.assign(m_data.testFrames().size(), kNaN);
     for (std::size_t t = 0; t < m_data.testFrames().size(); ++t) {
       const SweepData::TestFrame& tf = m_data.testFrames()[t];
@@ -128,7 +134,7 @@ class ReviewSimulation {
     r.tally = scores.tally(m_options.annotator, ThresholdRule(m_options.threshold));
     const auto& blocks = m_options.annotator == Annotator::Combined ? scores.combined : scores.classifier;
     r.doubt.assign(m_data.testFrames().size(), kNaN);
-    for (std::size_t i = 0; i < scored.size(); ++i) r.doubt[scored[i]] = blockDoubt(blocks[i], m_options.doubt.unsureBand);
+    for (std::size_t i = 0; i < scored.size(); ++i) r.doubt[scored[i]] = blockDoubt(blocks[i], m_options.regionDoubt, m_options.doubt.unsureBand);
     return r;
   }
 
@@ -136,7 +142,7 @@ class ReviewSimulation {
     StepResult r;
     for (std::size_t t : scored) {
       const SweepData::TestFrame& tf = m_data.testFrames()[t];
-      for (std::size_t i = 0; i < tf.goldSafe.size(); ++i) r.autoCurve.gold += static_cast<double>(tf.goldSafe[i]) + tf.goldUnsafe[i];
+      r.autoCurve.gold += static_cast<double>(tf.gold.totalSafe() + tf.gold.totalUnsafe());
     }
     r.tally.gold = r.autoCurve.gold;
     r.doubt.assign(m_data.testFrames().size(), kNaN);
@@ -183,6 +189,13 @@ std::string pct(double v) {
 
 nlohmann::json numberOrNull(double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); }
 
+/// The fewest hand frames whose accuracy at the target completeness reaches `level`.
+std::optional<int> firstReaching(const std::vector<ReviewCurvePoint>& points, double level) {
+  for (const ReviewCurvePoint& p : points)
+    if (p.accuracyAtTarget >= level) return p.handFrames;
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string reviewOrderKindName(ReviewOrderKind order) {
@@ -192,6 +205,16 @@ std::string reviewOrderKindName(ReviewOrderKind order) {
     case ReviewOrderKind::Random: return "random";
   }
   return "?";
+}
+
+std::string regionDoubtName(RegionDoubt measure) {
+  return measure == RegionDoubt::ExpectedError ? "expected-error" : "unsure";
+}
+
+RegionDoubt parseRegionDoubt(const std::string& name) {
+  if (name == "unsure") return RegionDoubt::UnsureShare;
+  if (name == "expected-error") return RegionDoubt::ExpectedError;
+  throw std::invalid_argument("unknown region doubt '" + name + "' (unsure or expected-error)");
 }
 
 ReviewOrderKind parseReviewOrderKind(const std::string& name) {
@@ -236,7 +259,9 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
 
   ReviewCurves out;
   out.annotator = annotatorName(options.annotator);
+  out.regionDoubt = regionDoubtName(options.regionDoubt);
   out.levels = options.completenessLevels;
+  out.reachLevels = options.reachLevels;
   out.targetAccuracy = options.targetAccuracy;
   out.targetCompleteness = options.targetCompleteness;
   out.threshold = options.threshold;
@@ -295,11 +320,12 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
       p.handFrames = static_cast<int>(n);
       p.added = added;
       p.seconds = secondsSince(ts);
-      if (!curve.handFramesToTarget && p.accuracyAtTarget >= options.targetAccuracy) curve.handFramesToTarget = p.handFrames;
       curve.points.push_back(std::move(p));
       lastDoubt = s.doubt;
       job.report(++done, total);
     }
+    curve.handFramesToTarget = firstReaching(curve.points, options.targetAccuracy);
+    for (double level : options.reachLevels) curve.handFramesToReach.push_back(firstReaching(curve.points, level));
     out.curves.push_back(std::move(curve));
   }
   out.seconds = secondsSince(t0);
@@ -309,6 +335,7 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
 nlohmann::json ReviewCurves::toJson() const {
   nlohmann::json j;
   j["annotator"] = annotator;
+  j["region_doubt"] = regionDoubt;
   j["frames"] = frames;
   j["pool"] = pool;
   j["completeness_levels"] = levels;
@@ -319,6 +346,11 @@ nlohmann::json ReviewCurves::toJson() const {
     nlohmann::json jc;
     jc["order"] = reviewOrderKindName(c.order);
     jc["hand_frames_to_target"] = c.handFramesToTarget ? nlohmann::json(*c.handFramesToTarget) : nlohmann::json();
+    nlohmann::json reach = nlohmann::json::array();
+    for (std::size_t i = 0; i < c.handFramesToReach.size() && i < reachLevels.size(); ++i)
+      reach.push_back({{"accuracy", reachLevels[i]},
+                       {"hand_frames", c.handFramesToReach[i] ? nlohmann::json(*c.handFramesToReach[i]) : nlohmann::json()}});
+    jc["hand_frames_to_reach"] = reach;
     nlohmann::json ps = nlohmann::json::array();
     for (const ReviewCurvePoint& p : c.points) {
       nlohmann::json jp;
@@ -362,48 +394,61 @@ std::string ReviewCurves::toText() const {
   }
   if (const std::optional<double> r = doubtOverSequential())
     o << "doubt needs " << pct(*r) << " of the hand frames sequential order needs\n";
+  if (!reachLevels.empty()) {
+    o << "hand frames to reach an accuracy at " << pct(targetCompleteness) << " completeness:\n  order     ";
+    for (double level : reachLevels) o << std::setw(8) << pct(level);
+    o << "\n";
+    for (const ReviewCurve& c : curves) {
+      o << "  " << std::setw(10) << std::left << reviewOrderKindName(c.order) << std::right;
+      for (const std::optional<int>& n : c.handFramesToReach) o << std::setw(8) << (n ? std::to_string(*n) : std::string("-"));
+      o << "\n";
+    }
+  }
   return o.str();
 }
 
 cv::Mat plotReviewCurves(const ReviewCurves& curves) {
+  // Error (1 − accuracy) on a log axis: the orders differ in how fast they
+  // approach 100 %, which a linear accuracy axis squeezes into one line.
   int most = 1;
-  double lowest = curves.targetAccuracy;
+  double worst = 1 - curves.targetAccuracy, best = 1 - curves.targetAccuracy;
   for (const ReviewCurve& c : curves.curves)
     for (const ReviewCurvePoint& p : c.points) {
       most = std::max(most, p.handFrames);
-      if (!std::isnan(p.accuracyAtTarget)) lowest = std::min(lowest, p.accuracyAtTarget);
+      if (std::isnan(p.accuracyAtTarget)) continue;
+      worst = std::max(worst, 1 - p.accuracyAtTarget);
+      if (p.accuracyAtTarget < 1) best = std::min(best, 1 - p.accuracyAtTarget);
     }
-  // The accuracy axis from a round step below the lowest point to 100 %, so
-  // differences near the top stay visible.
-  const double bottom = std::max(0.0, std::floor(lowest * 20 - 1) / 20);
-  const int w = 640, h = 400, left = 56, right = 16, top = 30, bottom_margin = 48;
+  const double topDecade = std::min(0.0, std::ceil(std::log10(worst))), bottomDecade = std::max(-6.0, std::floor(std::log10(best)));
+  const double span = std::max(1.0, topDecade - bottomDecade);
+  const int w = 640, h = 400, left = 60, right = 16, top = 30, bottomMargin = 48;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Rect area(left, top, w - left - right, h - top - bottom_margin);
-  const auto px = [&](double frames, double acc) {
+  const cv::Rect area(left, top, w - left - right, h - top - bottomMargin);
+  const auto px = [&](double frames, double error) {
+    const double decade = std::clamp(std::log10(std::max(error, 1e-9)), topDecade - span, topDecade);
     return cv::Point(area.x + static_cast<int>(std::lround((frames - 1) / std::max(1, most - 1) * area.width)),
-                     area.y + area.height - static_cast<int>(std::lround((acc - bottom) / (1 - bottom) * area.height)));
+                     area.y + static_cast<int>(std::lround((topDecade - decade) / span * area.height)));
   };
-  cv::rectangle(img, area, cv::Scalar(0, 0, 0));
   const cv::Scalar black(0, 0, 0);
+  cv::rectangle(img, area, black);
   std::ostringstream title;
-  title << curves.annotator << ": accuracy at " << static_cast<int>(std::lround(100 * curves.targetCompleteness))
+  title << curves.annotator << ": error at " << static_cast<int>(std::lround(100 * curves.targetCompleteness))
         << "% completeness (all frames) vs hand frames";
   cv::putText(img, title.str(), {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black);
-  for (int k = 0; k <= 4; ++k) {
-    const double a = bottom + (1 - bottom) * k / 4;
-    const cv::Point p = px(1, a);
+  for (double d = topDecade; d >= topDecade - span - 1e-9; d -= 1) {
+    const cv::Point p = px(1, std::pow(10.0, d));
     std::ostringstream l;
-    l << std::fixed << std::setprecision(1) << 100 * a;
+    l << std::pow(10.0, d + 2) << "%";
     cv::putText(img, l.str(), {4, p.y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black);
     cv::line(img, {area.x, p.y}, {area.x + area.width, p.y}, cv::Scalar(225, 225, 225));
   }
   for (int k = 0; k <= 5; ++k) {
     const int f = 1 + (most - 1) * k / 5;
-    cv::putText(img, std::to_string(f), {px(f, bottom).x - 6, area.y + area.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black);
+    cv::putText(img, std::to_string(f), {px(f, 1).x - 6, area.y + area.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.38, black);
   }
   cv::putText(img, "hand frames", {area.x + area.width / 2 - 40, h - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.42, black);
   // The target, dashed.
-  const int ty = px(1, curves.targetAccuracy).y;
+  const int ty = px(1, 1 - curves.targetAccuracy).y;
   for (int x = area.x; x < area.x + area.width; x += 12) cv::line(img, {x, ty}, {std::min(x + 6, area.x + area.width), ty}, black);
   const cv::Scalar colours[] = {cv::Scalar(40, 40, 220), cv::Scalar(200, 120, 20), cv::Scalar(60, 160, 60)};
   int legend = 0;
@@ -411,12 +456,12 @@ cv::Mat plotReviewCurves(const ReviewCurves& curves) {
     const cv::Scalar col = colours[static_cast<int>(c.order) % 3];
     std::vector<cv::Point> line;
     for (const ReviewCurvePoint& p : c.points)
-      if (!std::isnan(p.accuracyAtTarget)) line.push_back(px(p.handFrames, std::max(bottom, p.accuracyAtTarget)));
+      if (!std::isnan(p.accuracyAtTarget)) line.push_back(px(p.handFrames, 1 - p.accuracyAtTarget));
     if (line.size() > 1) cv::polylines(img, line, false, col, 2, cv::LINE_AA);
     for (const cv::Point& p : line) cv::circle(img, p, 2, col, cv::FILLED);
     std::string label = reviewOrderKindName(c.order);
-    if (c.handFramesToTarget) label += " (" + std::to_string(*c.handFramesToTarget) + ")";
-    cv::putText(img, label, {area.x + area.width - 170, area.y + area.height - 12 - 18 * legend++}, cv::FONT_HERSHEY_SIMPLEX, 0.45, col);
+    if (c.handFramesToTarget) label += " (" + std::to_string(*c.handFramesToTarget) + " to target)";
+    cv::putText(img, label, {area.x + area.width - 210, area.y + 18 + 18 * legend++}, cv::FONT_HERSHEY_SIMPLEX, 0.45, col);
   }
   return img;
 }

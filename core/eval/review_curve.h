@@ -25,6 +25,14 @@ std::string reviewOrderKindName(ReviewOrderKind order);
 /// @throws std::invalid_argument for anything but "doubt", "sequential", "random"
 ReviewOrderKind parseReviewOrderKind(const std::string& name);
 
+/// How the Doubt order measures a frame's region doubt:
+///  - UnsureShare: the share of pixels with |P(safe) − 0.5| < unsureBand (the workbench's review queue, regionDoubt());
+///  - ExpectedError: the mean of min(P, 1 − P), the errors a calibrated annotator expects to make there.
+enum class RegionDoubt { UnsureShare, ExpectedError };
+std::string regionDoubtName(RegionDoubt measure);
+/// @throws std::invalid_argument for anything but "unsure", "expected-error"
+RegionDoubt parseRegionDoubt(const std::string& name);
+
 struct ReviewCurveOptions {
   Annotator annotator = Annotator::Classifier;
   std::vector<ReviewOrderKind> orders{ReviewOrderKind::Doubt, ReviewOrderKind::Sequential};
@@ -35,9 +43,12 @@ struct ReviewCurveOptions {
   double threshold = 0.9;  ///< the fixed-threshold tally (ThresholdRule)
   /// The goal: the hand frames an order needs until accuracy at `targetCompleteness` reaches `targetAccuracy`.
   double targetAccuracy = 0.97, targetCompleteness = 0.7;
+  /// More accuracies at the target completeness whose hand frames each order reports (ReviewCurve::handFramesToReach).
+  std::vector<double> reachLevels{0.97, 0.98, 0.99, 0.995, 0.999};
   AppearanceOptions appearance;        ///< the classifier's training (block = the sweep's cell)
   GridMode gridMode = GridMode::Shrink;  ///< the grids' mode (Annotator::Grid)
   ReviewOrderOptions doubt;            ///< the doubt score of the Doubt order
+  RegionDoubt regionDoubt = RegionDoubt::UnsureShare;
   std::uint64_t seed = 1;              ///< the Random order's shuffle
 };
 
@@ -62,11 +73,15 @@ struct ReviewCurve {
   std::vector<ReviewCurvePoint> points;  ///< handFrames 1, 2, …
   /// The fewest hand frames whose accuracyAtTarget ≥ targetAccuracy; none if never.
   std::optional<int> handFramesToTarget;
+  /// The same for each of ReviewCurves::reachLevels.
+  std::vector<std::optional<int>> handFramesToReach;
 };
 
 struct ReviewCurves {
   std::string annotator;
+  std::string regionDoubt;  ///< regionDoubtName() of the measure the Doubt order used
   std::vector<double> levels;
+  std::vector<double> reachLevels;
   double targetAccuracy = 0, targetCompleteness = 0, threshold = 0;
   std::size_t frames = 0;  ///< frames with a gold mask (all scored)
   std::size_t pool = 0;    ///< frames the orders may paint
@@ -93,8 +108,8 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
                              const std::vector<SweepTestDrive>& test, const SweepOptions& sweep,
                              const ReviewCurveOptions& options, const JobControl& job = {});
 
-/// The curves as a plot: accuracy at the target completeness against hand
-/// frames, one colour per order, the target accuracy dashed.
+/// The curves as a plot: the error (1 − accuracy, log axis) at the target
+/// completeness against hand frames, one colour per order, the target dashed.
 cv::Mat plotReviewCurves(const ReviewCurves& curves);
 
 }  // namespace digihead

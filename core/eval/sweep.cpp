@@ -160,14 +160,10 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
     }
     if (jb.isTrain) {
       TrainFrame& tf = d.m_train[jb.index];
-      tf.safe = std::move(s);
-      tf.unsafe = std::move(u);
-      tf.roiSafe = std::move(rs);
-      tf.roiUnsafe = std::move(ru);
+      tf.counts = CellCountRuns(s.data(), u.data(), n);
+      tf.roiCounts = s == rs && u == ru ? tf.counts : CellCountRuns(rs.data(), ru.data(), n);
     } else {
-      TestFrame& tf = d.m_test[jb.index];
-      tf.goldSafe = std::move(rs);
-      tf.goldUnsafe = std::move(ru);
+      d.m_test[jb.index].gold = CellCountRuns(rs.data(), ru.data(), n);
     }
   });
   return d;
@@ -250,12 +246,7 @@ SweepEvaluator::ClassSums SweepEvaluator::sumTraining(const std::vector<std::siz
       std::fill(ua.begin(), ua.end(), 0);
       for (std::size_t f : byClass[c]) {
         const auto& tf = m_data.trainFrames()[f];
-        const std::uint16_t* ps = (clipped ? tf.roiSafe : tf.safe).data() + r.begin();
-        const std::uint16_t* pu = (clipped ? tf.roiUnsafe : tf.unsafe).data() + r.begin();
-        for (std::size_t i = 0; i < r.size(); ++i) {
-          sa[i] += ps[i];
-          ua[i] += pu[i];
-        }
+        (clipped ? tf.roiCounts : tf.counts).addTo(r.begin(), r.end(), sa.data(), ua.data());
       }
       const std::uint64_t fr = byClass[c].size();
       for (std::size_t i = 0; i < r.size(); ++i) {
@@ -327,11 +318,7 @@ SweepEvaluator::GoldSums SweepEvaluator::sumGold(const std::vector<std::size_t>&
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t c = 0; c < nc; ++c)
       for (std::size_t t : byClass[c]) {
-        const auto& tf = m_data.testFrames()[t];
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          g.safe[c][i] += tf.goldSafe[i];
-          g.unsafe[c][i] += tf.goldUnsafe[i];
-        }
+        m_data.testFrames()[t].gold.addTo(r.begin(), r.end(), g.safe[c].data() + r.begin(), g.unsafe[c].data() + r.begin());
       }
   });
   return g;

@@ -10,6 +10,7 @@
 
 #include "common/progress.h"
 #include "drive/camera_geometry.h"
+#include "eval/cell_count_runs.h"
 #include "eval/region_evaluation.h"
 #include "movement/movement_classifier.h"
 #include "pgrid/frame_classes.h"
@@ -48,6 +49,8 @@ struct SweepOptions {
 
 /// Cell-level counts of every frame, computed once (the slow part: reading
 /// masks), so that any (mode, sub-sample, threshold) point is a few sums.
+/// Stored run-length encoded (CellCountRuns): memory grows by ≈ 2–5 kB a
+/// frame, not the 24–48 kB of plain counts.
 class SweepData {
  public:
   /// Reads all masks (in parallel). @throws InputError for a bad mask or size
@@ -58,15 +61,15 @@ class SweepData {
     int drive = 0;
     int frame = 0;
     MovementClass cls = 0;
-    std::vector<std::uint16_t> safe, unsafe;          ///< whole-cell counts of the ROI cells
-    std::vector<std::uint16_t> roiSafe, roiUnsafe;    ///< same, clipped to the ROI (for cross-validation)
+    CellCountRuns counts;     ///< whole-cell safe and unsafe counts of the ROI cells
+    CellCountRuns roiCounts;  ///< same, clipped to the ROI (for cross-validation; shares `counts` when equal)
   };
   struct TestFrame {
     int drive = 0;
     int frame = 0;
     MovementClass cls = 0;
     int trainIndex = -1;  ///< the same frame in the training set, or −1
-    std::vector<std::uint16_t> goldSafe, goldUnsafe;  ///< gold pixels per ROI cell (clipped to the ROI)
+    CellCountRuns gold;  ///< gold safe and unsafe pixels per ROI cell (clipped to the ROI)
   };
 
   /// Where one drive's camera was found, for the report of a sweep across cameras.

@@ -108,6 +108,8 @@ TEST(ReviewCurve, GridsOnAHandWorkedDrive) {
   EXPECT_EQ(doubt.handFramesToTarget, 2);
   EXPECT_EQ(seq.handFramesToTarget, 2);
   EXPECT_DOUBLE_EQ(r.doubtOverSequential().value(), 1.0);
+  // Reach levels: 97 % at 2 frames (100 % then); 100 % also at 2 for both.
+  EXPECT_EQ(doubt.handFramesToReach, (std::vector<std::optional<int>>{2, 2, 2, 2, 2}));
   // Every frame painted: the drive is its hand masks.
   EXPECT_DOUBLE_EQ(doubt.points[3].accuracyAt[1], 1.0);
   EXPECT_TRUE(std::isnan(doubt.points[3].autoAccuracyAtTarget));
@@ -118,6 +120,28 @@ TEST(ReviewCurve, GridsOnAHandWorkedDrive) {
   EXPECT_TRUE(j["curves"][1]["points"][0]["added"].is_null());
   EXPECT_EQ(j["curves"][1]["hand_frames_to_target"], 2);
   EXPECT_TRUE(j["curves"][0]["points"][3]["auto_accuracy_at_target"].is_null());
+  EXPECT_EQ(j["curves"][0]["hand_frames_to_reach"][4]["accuracy"], 0.999);
+  EXPECT_EQ(j["curves"][0]["hand_frames_to_reach"][4]["hand_frames"], 2);
+}
+
+TEST(ReviewCurve, ExpectedErrorRanksByHowWrongTheAnnotatorExpectsToBe) {
+  test::TempDir dir;
+  writeHalvesDrive(dir / "d");
+  const Simulation sim(dir / "d");
+  ReviewCurveOptions o = gridOptions();
+  o.orders = {ReviewOrderKind::Doubt};
+  o.regionDoubt = RegionDoubt::ExpectedError;
+  o.doubt.distanceWeight = 0;  // the region doubt alone (ties in frame order)
+  const ReviewCurves r = sim.run(o);
+  EXPECT_EQ(r.regionDoubt, "expected-error");
+  // After frame 2 the grid is sure (P = 1): no doubt anywhere, frame 0 first.
+  // After 0 and 2 the right cells are P = 0.5 (expected error 0.5 on half the
+  // frame) for both remaining frames: frame 1 first.
+  std::vector<int> added;
+  for (const ReviewCurvePoint& p : r.curves[0].points) added.push_back(p.added);
+  EXPECT_EQ(added, (std::vector<int>{2, 0, 1, 3}));
+  EXPECT_EQ(parseRegionDoubt("unsure"), RegionDoubt::UnsureShare);
+  EXPECT_THROW(parseRegionDoubt("maybe"), std::invalid_argument);
 }
 
 TEST(ReviewCurve, ThePoolIsEveryKthFrameAndEveryFrameIsScored) {
