@@ -24,6 +24,7 @@ qt_add_library(digihead_widgets STATIC
   grids_pane.cpp grids_pane.h
   record_dialog.cpp record_dialog.h
   label_interop_dialog.cpp label_interop_dialog.h
+  session/drive_session.cpp session/drive_session.h
   main_window.cpp main_window.h
   commands/movement_dot_command.cpp commands/movement_dot_command.h
   commands/mask_stroke_command.cpp commands/mask_stroke_command.h

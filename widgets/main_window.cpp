@@ -13,11 +13,7 @@
 #include <QEventLoop>
 #include <QTimer>
 #include <QFileDialog>
-#include <QFile>
 #include <QFileInfo>
-#include <QJsonDocument>
-#include <QJsonObject>
-#include <QSaveFile>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMimeData>
@@ -41,8 +37,6 @@
 #include "evaluate_pane.h"
 #include "grids_pane.h"
 #include "movement/calibrated_drive_movement.h"
-#include "movement/detection_file.h"
-#include "movement/drive_movement_detection.h"
 #include "frame_loader.h"
 #include "frame_view.h"
 #include "image_convert.h"
@@ -52,6 +46,7 @@
 #include "record_dialog.h"
 #include "label_interop_dialog.h"
 #include "review_queue.h"
+#include "session/drive_session.h"
 #include "suggestion_loader.h"
 #include "timeline_widget.h"
 #include "workbench_actions.h"
@@ -65,48 +60,6 @@ constexpr std::size_t kCacheFrames = 64;  // ~60 MB of 640×480 colour frames
 constexpr int kAcceptStep = 10;
 constexpr int kGrabWidth = 960;
 
-/// Where a drive-wide detection is kept between sessions: the drive's cache/
-/// (outside annotations/ and truth/), in `digihead-cli detect --out`'s format,
-/// beside a key saying what it was detected from.
-std::filesystem::path keptDetectionPath(const Drive& drive, const std::string& detector) {
-  return drive.dir() / "cache" / ("detection_" + detector + ".csv");
-}
-std::filesystem::path keptDetectionKeyPath(std::filesystem::path csv) { return csv.replace_extension(".json"); }
-
-/// What a kept detection must match to be used again: the detector and the
-/// frames it saw (lag, first and last frame, how many, their size).
-QJsonObject detectionKey(const Drive& drive, const FrameSource& src, const std::string& detector) {
-  const cv::Size size = src.frameSize();
-  return QJsonObject{{"version", 1},
-                     {"detector", QString::fromStdString(detector)},
-                     {"lag", drive.movementLag()},
-                     {"first_frame", src.firstFrame()},
-                     {"last_frame", src.lastFrame()},
-                     {"frames", static_cast<qint64>(src.presentFrames().size())},
-                     {"width", size.width},
-                     {"height", size.height}};
-}
-
-/// Writes the detection and then its key, each atomically (a key never
-/// describes a half-written file). @throws std::exception on failure
-void keepDetection(const std::filesystem::path& csv, const std::vector<MovementEstimate>& estimates, int width,
-                   const QJsonObject& key) {
-  std::filesystem::create_directories(csv.parent_path());
-  writeDetections(csv, estimates, width);
-  QSaveFile file(QString::fromStdString(keptDetectionKeyPath(csv).string()));
-  if (!file.open(QIODevice::WriteOnly) || file.write(QJsonDocument(key).toJson()) < 0 || !file.commit())
-    throw std::runtime_error("cannot write " + keptDetectionKeyPath(csv).string() + ": " + file.errorString().toStdString());
-}
-
-/// The kept detection if its key matches `key`; none otherwise (or if unreadable).
-std::optional<std::vector<MovementEstimate>> keptDetection(const std::filesystem::path& csv, const QJsonObject& key) {
-  QFile file(QString::fromStdString(keptDetectionKeyPath(csv).string()));
-  if (!std::filesystem::exists(csv) || !file.open(QIODevice::ReadOnly)) return std::nullopt;
-  if (QJsonDocument::fromJson(file.readAll()).object() != key) return std::nullopt;
-  std::vector<MovementEstimate> estimates;
-  for (const DetectionRow& row : readDetections(csv)) estimates.push_back(row.estimate);
-  return estimates;
-}
 }  // namespace
 
 MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
@@ -122,7 +75,8 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_jobs = new JobRunner(this);
   m_loader = new FrameLoader(kCacheFrames, this);
   auto arrived = [this](int f) {
-    if (m_cache && m_shownFrame != m_frame && (f == m_frame || f == m_frame - m_drive->movementLag())) refreshFrames();
+    if (m_session->isOpen() && m_shownFrame != m_frame && (f == m_frame || f == m_frame - m_session->drive()->movementLag()))
+      refreshFrames();
   };
   connect(m_loader, &FrameLoader::frameReady, this, arrived);
   connect(m_loader, &FrameLoader::frameFailed, this, [this, arrived](int f, const QString& message) {
@@ -133,11 +87,9 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_assistant = new AppearanceAssistant(m_jobs, this);
   m_review = new ReviewQueue(m_jobs, this);
   m_suggester = new SuggestionLoader(this);
-  // Dots come in bursts (accept, step, accept): refit once they pause.
-  m_recalibrateTimer = new QTimer(this);
-  m_recalibrateTimer->setSingleShot(true);
-  m_recalibrateTimer->setInterval(400);
-  connect(m_recalibrateTimer, &QTimer::timeout, this, &MainWindow::recalibrateDetection);
+  // After m_jobs, so deleted after it: the runner's destructor waits for the
+  // session's jobs, whose callbacks hold the session.
+  m_session = new DriveSession(m_jobs, this);
   connect(m_suggester, &SuggestionLoader::suggestionReady, this, &MainWindow::applySuggestion);
 
   auto* central = new QWidget(this);
@@ -199,6 +151,10 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
 }
 
 MainWindow::~MainWindow() = default;
+
+const Drive* MainWindow::drive() const { return m_session->drive(); }
+
+bool MainWindow::framePending() const { return m_session->isOpen() && m_shownFrame != m_frame; }
 
 void MainWindow::createMenus() {
   WorkbenchActions* a = m_actions;
@@ -288,13 +244,13 @@ void MainWindow::wireActions() {
     d->raise();
   });
   connect(a->exportLabels, &QAction::triggered, this, [this] {
-    if (!m_drive) return reportError(tr("Open a drive first: labels are exported from a drive."));
+    if (!m_session->isOpen()) return reportError(tr("Open a drive first: labels are exported from a drive."));
     LabelExportDialog* d = labelExportDialog();
     d->show();
     d->raise();
   });
   connect(a->importLabels, &QAction::triggered, this, [this] {
-    if (!m_drive) return reportError(tr("Open a drive first: labels are imported into a drive."));
+    if (!m_session->isOpen()) return reportError(tr("Open a drive first: labels are imported into a drive."));
     LabelImportDialog* d = labelImportDialog();
     d->show();
     d->raise();
@@ -307,10 +263,10 @@ void MainWindow::wireActions() {
   connect(a->forward100, &QAction::triggered, this, [this] { step(100); });
   connect(a->back100, &QAction::triggered, this, [this] { step(-100); });
   connect(a->firstFrame, &QAction::triggered, this, [this] {
-    if (m_cache) showFrame(m_cache->source().firstFrame());
+    if (m_session->isOpen()) showFrame(m_session->frames().firstFrame());
   });
   connect(a->lastFrame, &QAction::triggered, this, [this] {
-    if (m_cache) showFrame(m_cache->source().lastFrame());
+    if (m_session->isOpen()) showFrame(m_session->frames().lastFrame());
   });
   connect(a->nextAnnotated, &QAction::triggered, this, [this] { jumpAnnotated(1); });
   connect(a->previousAnnotated, &QAction::triggered, this, [this] { jumpAnnotated(-1); });
@@ -318,7 +274,7 @@ void MainWindow::wireActions() {
   connect(a->showRegionsPane, &QAction::triggered, this, [this] { showPane(1); });
   connect(a->showGridsPane, &QAction::triggered, this, [this] { showPane(kGridsPane); });
   connect(a->showEvaluatePane, &QAction::triggered, this, [this] { showPane(kEvaluatePane); });
-  connect(a->detectMovement, &QAction::triggered, this, [this] { detectMovement(); });
+  connect(a->detectMovement, &QAction::triggered, m_session, [this] { m_session->detectMovement(); });
   connect(a->cancelJobs, &QAction::triggered, m_jobs, &JobRunner::cancelAll);
   connect(a->shortcutSheet, &QAction::triggered, this, &MainWindow::showShortcutSheet);
   connect(a->about, &QAction::triggered, this, [this] {
@@ -334,10 +290,10 @@ void MainWindow::wireActions() {
   connect(a->carryMask, &QAction::triggered, this, [this] {
     // Without a detection there is no movement to shift by: carrying would be
     // a plain copy that looks like a carry.
-    if (m_detected.empty())
+    if (m_session->detectedMovement().empty())
       statusBar()->showMessage(
           tr("No detected movement to carry the mask by: detect movement (Ctrl+D) first, or copy it unshifted (P)."), 5000);
-    else if (!m_crayon->carryPreviousMask([this](int from, int to) { return shiftBetween(from, to); }))
+    else if (!m_crayon->carryPreviousMask([this](int from, int to) { return m_session->shiftBetween(from, to); }))
       statusBar()->showMessage(tr("No earlier region mask to carry."), 5000);
   });
   connect(a->startFromGrid, &QAction::triggered, this, [this] {
@@ -346,14 +302,14 @@ void MainWindow::wireActions() {
   connect(a->classifierAssist, &QAction::toggled, this, [this](bool on) {
     m_assistant->setEnabled(on);
     if (!on) m_crayon->canvas()->setPrediction({});
-    else if (m_cache && m_tabs->currentIndex() == kRegionsPane) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
+    else if (m_session->isOpen() && m_tabs->currentIndex() == kRegionsPane) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
   });
   connect(a->acceptPrediction, &QAction::triggered, this, [this] {
     if (!m_crayon->canvas()->acceptPrediction(tr("Accept classifier prediction")))
       statusBar()->showMessage(tr("No classifier prediction for this frame: switch on Classifier Assist and paint."), 5000);
   });
   connect(m_assistant, &AppearanceAssistant::predictionReady, this, [this](int frame, const cv::Mat& labels) {
-    if (m_cache && frame == m_crayon->frame()) m_crayon->canvas()->setPrediction(labels);
+    if (m_session->isOpen() && frame == m_crayon->frame()) m_crayon->canvas()->setPrediction(labels);
   });
   connect(m_assistant, &AppearanceAssistant::statusChanged, this, [this](const QString& text) {
     if (!text.isEmpty()) statusBar()->showMessage(text, 8000);
@@ -376,7 +332,8 @@ void MainWindow::wireActions() {
   connect(a->learnFromCorrections, &QAction::toggled, m_review, &ReviewQueue::setLearnFromCorrections);
   // Learn from corrections: rebuild the grids from the hand masks (a job), then re-annotate (a job).
   connect(m_review, &ReviewQueue::relearnRequested, this, [this] {
-    if (!m_drive || m_grids->buildFromDrive(QString::fromStdString(m_drive->dir().string())) == 0) m_review->relearnHandled();
+    if (!m_session->isOpen() || m_grids->buildFromDrive(QString::fromStdString(m_session->drive()->dir().string())) == 0)
+      m_review->relearnHandled();
     else statusBar()->showMessage(tr("Learning from the corrections: rebuilding the grids…"), 5000);
   });
   connect(m_grids, &GridsPane::gridsChanged, this, [this] {
@@ -400,12 +357,7 @@ void MainWindow::wireActions() {
   connect(a->acceptSuggestion, &QAction::triggered, m_movement, &MovementPane::acceptSuggestion);
   connect(a->showBands, &QAction::toggled, m_movement, &MovementPane::setShowBands);
   connect(m_movement, &MovementPane::advanceRequested, this, [this] { step(kAcceptStep); });
-  connect(m_movement, &MovementPane::dotsChanged, this, [this] {
-    updateMarkers();
-    updateStatus();
-    updateGuidance();
-    if (m_detectedBase) m_recalibrateTimer->start();
-  });
+  connect(m_movement, &MovementPane::dotsChanged, this, [this] { m_session->setMovementDots(m_movement->dots()); });
   connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
   connect(m_movement, &MovementPane::dotRefused, this, [this](const QString& why) { statusBar()->showMessage(why, 5000); });
   connect(m_movement, &MovementPane::showSuggestionChanged, this, [this] { requestSuggestion(); });
@@ -424,13 +376,24 @@ void MainWindow::wireActions() {
     if (m_crayon->previousMaskFrame() < 0) statusBar()->showMessage(tr("No earlier region mask to copy."), 5000);
     else m_crayon->copyPreviousMask();
   });
-  connect(m_crayon, &CrayonPane::masksChanged, this, [this] {
-    updateMarkers();
-    updateGuidance();
-  });
+  connect(m_crayon, &CrayonPane::masksChanged, m_session, &DriveSession::masksChanged);
   connect(m_crayon, &CrayonPane::saveFailed, this, &MainWindow::reportError);
   connect(m_crayon, &CrayonPane::brushSizeChanged, m_settings, &WorkbenchSettings::setBrushSize);
   connect(m_crayon, &CrayonPane::overlayOpacityChanged, m_settings, &WorkbenchSettings::setOverlayOpacity);
+
+  connect(m_session, &DriveSession::driveOpened, this, &MainWindow::showOpenedDrive);
+  connect(m_session, &DriveSession::detectionChanged, this, &MainWindow::showDetection);
+  connect(m_session, &DriveSession::detectionMethodChanged, this, [this] {
+    m_suggester->setDrive(*m_session->drive(), m_session->frames(), detectorOfVisualMethod(m_session->detectionMethod()));
+    m_vectorFrame.reset();
+  });
+  connect(m_session, &DriveSession::annotationsChanged, this, [this] {
+    updateMarkers();
+    updateStatus();
+    updateGuidance();
+  });
+  connect(m_session, &DriveSession::message, statusBar(), &QStatusBar::showMessage);
+  connect(m_session, &DriveSession::failed, this, &MainWindow::reportError);
 
   connect(m_tabs, &QTabWidget::currentChanged, this, &MainWindow::showPane);
   connect(m_timeline, &TimelineWidget::frameRequested, this, &MainWindow::showFrame);
@@ -442,8 +405,8 @@ void MainWindow::wireActions() {
 }
 
 void MainWindow::applySettings() {
-  m_classifier = MovementClassifier(m_settings->classBands());
-  m_movement->setClassifier(m_classifier);
+  m_session->setClassifier(MovementClassifier(m_settings->classBands()));
+  m_movement->setClassifier(m_session->classifier());
   m_crayon->setBrushSize(m_settings->brushSize());
   m_crayon->setOverlayOpacity(m_settings->overlayOpacity());
   updateStatus();
@@ -459,7 +422,7 @@ void MainWindow::showPane(int index) {
   updateSidePanes();
   updateGuidance();
   requestSuggestion();
-  if (regions && m_cache && m_assistant->isEnabled()) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
+  if (regions && m_session->isOpen() && m_assistant->isEnabled()) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
 }
 
 void MainWindow::showShortcutSheet() {
@@ -525,94 +488,90 @@ void MainWindow::chooseDrive() {
 }
 
 bool MainWindow::openDrive(const QString& dir, bool quiet) {
-  std::optional<Drive> drive;
-  std::unique_ptr<FrameCache> cache;
+  std::optional<PendingDrive> pending = readDrive(dir, quiet);
+  if (!pending || !lockDrive(*pending, quiet) || !resolveUnsavedBeforeOpening(quiet)) return false;
+  setAnnotationStores(*pending);
+  m_lastError.clear();
+  m_settings->addRecentDrive(dir);
+  m_session->adopt(std::move(*pending));  // the panes follow through driveOpened()
+  offerRecovery(quiet);
+  return true;
+}
+
+std::optional<PendingDrive> MainWindow::readDrive(const QString& dir, bool quiet) {
   try {
-    drive = Drive::open(dir.toStdString());
-    cache = std::make_unique<FrameCache>(drive->openFrames(), kCacheFrames);
-    // Read movement.csv now, so a malformed file is reported before any pane changes.
-    const cv::Size size = cache->source().frameSize();
-    AnnotationStore(drive->annotationsDir()).readMovement(size);
+    return m_session->load(dir);
   } catch (const std::exception& e) {
     m_lastError = QString::fromLocal8Bit(e.what());
     statusBar()->showMessage(tr("Cannot open drive: %1").arg(m_lastError), 10000);
     if (!quiet) QMessageBox::critical(this, tr("Cannot open drive"), m_lastError);
-    return false;
+    return std::nullopt;
   }
-  // The drive lock: another live workbench holding it is asked about (quiet: refused).
-  std::optional<DriveLock> lock;
-  std::error_code ec;
-  const bool sameDrive = m_drive && std::filesystem::equivalent(m_drive->dir(), drive->dir(), ec);
-  if (!sameDrive) {
-    try {
-      DriveLock l = DriveLock::acquire(drive->dir(), "digihead workbench");
-      if (!l.held()) {
-        const QString who = l.holder() ? QString::fromStdString(l.holder()->describe()) : tr("another program");
-        m_lastError = tr("The drive is open in another workbench: %1.").arg(who);
-        if (quiet || QMessageBox::question(this, tr("Drive in use"),
-                                           tr("%1\nOpen it anyway? Two workbenches saving the same annotations "
-                                              "overwrite each other's work.")
-                                               .arg(m_lastError)) != QMessageBox::Yes) {
-          statusBar()->showMessage(m_lastError, 10000);
-          return false;
-        }
-        l = DriveLock::acquire(drive->dir(), "digihead workbench", true);
+}
+
+bool MainWindow::lockDrive(PendingDrive& pending, bool quiet) {
+  // Another live workbench holding the lock is asked about (quiet: refused).
+  try {
+    if (const std::optional<QString> holder = m_session->lock(pending, false)) {
+      m_lastError = tr("The drive is open in another workbench: %1.").arg(*holder);
+      if (quiet || QMessageBox::question(this, tr("Drive in use"),
+                                         tr("%1\nOpen it anyway? Two workbenches saving the same annotations "
+                                            "overwrite each other's work.")
+                                             .arg(m_lastError)) != QMessageBox::Yes) {
+        statusBar()->showMessage(m_lastError, 10000);
+        return false;
       }
-      lock = std::move(l);
-    } catch (const std::exception& e) {  // a read-only folder: open it unlocked
-      statusBar()->showMessage(tr("Opened without a lock: %1").arg(QString::fromLocal8Bit(e.what())), 10000);
+      m_session->lock(pending, true);
     }
+  } catch (const std::exception& e) {  // a read-only folder: open it unlocked
+    statusBar()->showMessage(tr("Opened without a lock: %1").arg(QString::fromLocal8Bit(e.what())), 10000);
   }
+  return true;
+}
+
+bool MainWindow::resolveUnsavedBeforeOpening(bool quiet) {
   // Unsaved painting is asked about as on closing (Save / Discard / Cancel),
   // once the new drive is known to open. Quiet with no prompt set (the
   // command line, grabs): saved without asking.
-  if (!quiet || m_unsavedPrompt) {
-    if (!resolveUnsaved()) return false;
-  } else {
-    m_crayon->saveIfModified();
-  }
-  const cv::Size size = cache->source().frameSize();
+  if (!quiet || m_unsavedPrompt) return resolveUnsaved();
+  m_crayon->saveIfModified();
+  return true;
+}
+
+void MainWindow::setAnnotationStores(const PendingDrive& pending) {
+  const Drive& drive = pending.drive;
+  const cv::Size size = pending.frames->source().frameSize();
   const QSize qsize(size.width, size.height);
-  const AnnotationStore store(drive->annotationsDir());
+  const AnnotationStore store(drive.annotationsDir());
   try {
-    m_movement->setStore(store, qsize, drive->movementLag());
-  } catch (const std::exception& e) {  // changed on disk since the check above
-    m_movement->setStore(std::nullopt, {}, drive->movementLag());
+    m_movement->setStore(store, qsize, drive.movementLag());
+  } catch (const std::exception& e) {  // changed on disk since the session read it
+    m_movement->setStore(std::nullopt, {}, drive.movementLag());
     reportError(QString::fromLocal8Bit(e.what()));
   }
-  m_crayon->setStore(store, AnnotationStore(drive->annotationsDir() / "recovery"), qsize);
+  m_crayon->setStore(store, AnnotationStore(drive.annotationsDir() / "recovery"), qsize);
   resetCrayonModes();
-  m_lastError.clear();
-  m_drive = std::move(drive);
-  m_cache = std::move(cache);
-  if (!sameDrive) m_lock = std::move(lock);  // releases the previous drive's lock
-  m_loader->setSource(m_cache->source());
-  m_suggester->setDrive(*m_drive, m_cache->source(), detectorOfVisualMethod(m_detectMethod));
+}
+
+void MainWindow::showOpenedDrive() {
+  const Drive& drive = *m_session->drive();
+  const FrameSource& src = m_session->frames();
+  m_loader->setSource(src);
+  m_suggester->setDrive(drive, src, detectorOfVisualMethod(m_session->detectionMethod()));
   m_vectorFrame.reset();
-  m_assistant->setDrive(*m_drive, [this](int f) {
-    const int width = m_cache ? m_cache->source().frameSize().width : 640;
-    return m_classifier.classify(shiftOf(f).value_or(0.0), width);
+  m_assistant->setDrive(drive, [this](int f) {
+    const int width = m_session->isOpen() ? m_session->frames().frameSize().width : 640;
+    return m_session->classifier().classify(m_session->shiftOf(f).value_or(0.0), width);
   });
-  m_review->setDrive(*m_drive);
-  m_settings->addRecentDrive(dir);
-  m_detected.clear();
-  m_detectedBase.reset();
-  m_detectionCalibration.reset();
-  m_recalibrateTimer->stop();
-  if (m_detectJob) m_jobs->cancel(m_detectJob);
-  m_detectJob = 0;
-  if (m_recalibrateJob) m_jobs->cancel(m_recalibrateJob);
-  m_recalibrateJob = 0;
+  m_review->setDrive(drive);
   m_movement->clearSuggestions();
-  m_timeline->setDetectedClasses({}, m_classifier.bandsPerSide());
-  m_skippedNote.clear();
-  loadKeptDetection();
-  m_grids->setDrive(QString::fromStdString(m_drive->dir().string()));
+  m_timeline->setDetectedClasses({}, m_session->classifier().bandsPerSide());
+  const QString dir = QString::fromStdString(drive.dir().string());
+  m_grids->setDrive(dir);
   for (const QString& d : m_settings->recentDrives()) m_evaluate->addDriveChoice(d);
-  m_evaluate->setTrainDrive(QString::fromStdString(m_drive->dir().string()));
-  m_evaluate->setTestDrive(QString::fromStdString(m_drive->dir().string()));
-  setWindowTitle(tr("DigiHead Workbench — %1").arg(QString::fromStdString(m_drive->name())));
-  const FrameSource& src = m_cache->source();
+  m_evaluate->setTrainDrive(dir);
+  m_evaluate->setTestDrive(dir);
+  setWindowTitle(tr("DigiHead Workbench — %1").arg(QString::fromStdString(drive.name())));
   m_timeline->setRange(src.firstFrame(), src.lastFrame());
   m_accel->clear(tr("Loading the accelerometer (accel.csv)…"));
   loadAccelerometer();
@@ -620,30 +579,30 @@ bool MainWindow::openDrive(const QString& dir, bool quiet) {
   showFrame(src.firstFrame());
   updateMarkers();
   updateGuidance();
+}
 
+void MainWindow::offerRecovery(bool quiet) {
   const std::vector<int> recoverable = m_crayon->recoverableFrames();
-  if (!recoverable.empty() && !quiet) {
-    const int f = recoverable.front();
-    // Name every frame: "No" discards them all.
-    QStringList frames;
-    for (int r : recoverable) frames << QString::number(r);
-    const QString question =
-        recoverable.size() == 1
-            ? tr("Region painting on frame %1 was not saved when the workbench last closed. Restore it?").arg(f)
-            : tr("Region painting on frames %1 was not saved when the workbench last closed. Restore frame %2? "
-                 "No discards all of them.")
-                  .arg(frames.join(", "))
-                  .arg(f);
-    if (QMessageBox::question(this, tr("Recover unsaved work"), question) == QMessageBox::Yes) {
-      showPane(1);
-      showFrame(f);
-      waitForFrame();  // the pane must be on frame f before the recovery copy is loaded
-      m_crayon->restoreRecovery();
-    } else {
-      m_crayon->discardRecovery();
-    }
+  if (recoverable.empty() || quiet) return;
+  const int f = recoverable.front();
+  // Name every frame: "No" discards them all.
+  QStringList frames;
+  for (int r : recoverable) frames << QString::number(r);
+  const QString question =
+      recoverable.size() == 1
+          ? tr("Region painting on frame %1 was not saved when the workbench last closed. Restore it?").arg(f)
+          : tr("Region painting on frames %1 was not saved when the workbench last closed. Restore frame %2? "
+               "No discards all of them.")
+                .arg(frames.join(", "))
+                .arg(f);
+  if (QMessageBox::question(this, tr("Recover unsaved work"), question) == QMessageBox::Yes) {
+    showPane(1);
+    showFrame(f);
+    waitForFrame();  // the pane must be on frame f before the recovery copy is loaded
+    m_crayon->restoreRecovery();
+  } else {
+    m_crayon->discardRecovery();
   }
-  return true;
 }
 
 void MainWindow::resetCrayonModes() {
@@ -660,7 +619,7 @@ void MainWindow::resetCrayonModes() {
 
 void MainWindow::loadAccelerometer() {
   const int generation = ++m_accelJob;
-  const std::filesystem::path path = m_drive->accelPath();
+  const std::filesystem::path path = m_session->drive()->accelPath();
   if (!std::filesystem::exists(path)) {
     m_accel->setStream(AccelStream{});  // says the drive has none
     return;
@@ -682,8 +641,8 @@ void MainWindow::loadAccelerometer() {
 }
 
 void MainWindow::showFrame(int frame) {
-  if (!m_cache) return;
-  const FrameSource& src = m_cache->source();
+  if (!m_session->isOpen()) return;
+  const FrameSource& src = m_session->frames();
   frame = std::clamp(frame, src.firstFrame(), src.lastFrame());
   if (frame == m_frame) return;
   m_frame = frame;
@@ -694,9 +653,9 @@ void MainWindow::showFrame(int frame) {
 }
 
 void MainWindow::refreshFrames() {
-  const FrameSource& src = m_cache->source();
+  const FrameSource& src = m_session->frames();
   const int frame = m_frame;
-  const int lag = m_drive->movementLag();
+  const int lag = m_session->drive()->movementLag();
   const int before = frame - lag;
   // A frame is ready when it is decoded, absent from the drive, or failed to decode (shown blank).
   auto ready = [&](int f) { return f < src.firstFrame() || !src.has(f) || m_loader->isCached(f) || !m_loader->error(f).isEmpty(); };
@@ -724,45 +683,26 @@ void MainWindow::refreshFrames() {
 }
 
 void MainWindow::updateSidePanes() {
-  if (!m_cache) return;
+  if (!m_session->isOpen()) return;
   // Only the visible one: recolouring a grid costs a few milliseconds.
-  if (m_tabs->currentIndex() == kGridsPane) m_grids->setCurrentFrame(m_shownFrame, m_shownImage, shiftOf(m_shownFrame));
-  if (m_tabs->currentIndex() == kEvaluatePane) m_evaluate->setPreviewFrame(m_shownFrame, m_shownImage, shiftOf(m_shownFrame));
+  if (m_tabs->currentIndex() == kGridsPane) m_grids->setCurrentFrame(m_shownFrame, m_shownImage, m_session->shiftOf(m_shownFrame));
+  if (m_tabs->currentIndex() == kEvaluatePane) m_evaluate->setPreviewFrame(m_shownFrame, m_shownImage, m_session->shiftOf(m_shownFrame));
 }
 
-std::optional<double> MainWindow::shiftOf(int frame) const {
-  if (!m_cache) return std::nullopt;
-  if (const MovementDot* d = m_movement->dots().find(frame)) return d->x - imageCentre(m_cache->source().frameSize()).x;
-  const auto it = m_detected.find(frame);
-  if (it != m_detected.end() && it->second.valid()) return it->second.shiftX;
-  return std::nullopt;
-}
-
-double MainWindow::shiftBetween(int from, int to) const {
-  if (!m_drive || to <= from) return 0;
-  const double lag = std::max(1, m_drive->movementLag());
-  double dx = 0;
-  for (auto it = m_detected.upper_bound(from); it != m_detected.end() && it->first <= to; ++it)
-    if (it->second.valid()) dx += it->second.shiftX / lag;
-  return dx;
-}
-
-void MainWindow::setDetectedMovement(const std::vector<MovementEstimate>& estimates) {
-  m_detected.clear();
+void MainWindow::showDetection() {
   m_movement->clearSuggestions();
   m_vectorFrame.reset();
+  const MovementClassifier& classifier = m_session->classifier();
+  const int width = m_session->isOpen() ? m_session->frames().frameSize().width : 640;
   std::map<int, MovementClass> classes;
-  const int width = m_cache ? m_cache->source().frameSize().width : 640;
-  for (const MovementEstimate& e : estimates) {
-    m_detected[e.frame] = e;
-    if (!e.valid()) continue;
-    classes[e.frame] = m_classifier.classify(e.shiftX, width);
-    m_movement->setSuggestion(e.frame, MovementSuggestion{e, {}});
-  }
-  m_timeline->setDetectedClasses(std::move(classes), m_classifier.bandsPerSide());
   std::map<int, double> confidence;
-  for (const auto& [f, e] : m_detected)
-    if (e.valid()) confidence.emplace(f, e.confidence);
+  for (const auto& [f, e] : m_session->detectedMovement()) {
+    if (!e.valid()) continue;
+    classes[f] = classifier.classify(e.shiftX, width);
+    m_movement->setSuggestion(f, MovementSuggestion{e, {}});
+    confidence.emplace(f, e.confidence);
+  }
+  m_timeline->setDetectedClasses(std::move(classes), classifier.bandsPerSide());
   m_review->setMovementConfidence(std::move(confidence));
   updateGuidance();
   updateStatus();
@@ -772,18 +712,19 @@ void MainWindow::setDetectedMovement(const std::vector<MovementEstimate>& estima
 
 void MainWindow::requestSuggestion() {
   // Only the movement pane draws vectors; painting regions costs no detection.
-  if (!m_cache || m_tabs->currentIndex() != kMovementPane || !m_movement->showSuggestion()) return;
+  if (!m_session->isOpen() || m_tabs->currentIndex() != kMovementPane || !m_movement->showSuggestion()) return;
   if (m_vectorFrame == m_shownFrame) return;
   m_suggester->request(m_shownFrame);
 }
 
 void MainWindow::applySuggestion(int frame, const MovementSuggestion& s) {
-  if (!m_cache) return;
+  if (!m_session->isOpen()) return;
+  const std::map<int, MovementEstimate>& detected = m_session->detectedMovement();
   // Vectors are kept for one frame only (a few hundred per frame add up over a
   // drive); the others keep their estimate, which is all accepting needs.
   if (m_vectorFrame && *m_vectorFrame != frame) {
-    const auto it = m_detected.find(*m_vectorFrame);
-    if (it != m_detected.end() && it->second.valid())
+    const auto it = detected.find(*m_vectorFrame);
+    if (it != detected.end() && it->second.valid())
       m_movement->setSuggestion(*m_vectorFrame, MovementSuggestion{it->second, {}});
     else
       m_movement->clearSuggestion(*m_vectorFrame);
@@ -792,177 +733,12 @@ void MainWindow::applySuggestion(int frame, const MovementSuggestion& s) {
   // A drive-wide detection's estimate stays the suggestion (the same value when
   // the same detector made it); this adds the vectors behind it.
   MovementSuggestion shown = s;
-  if (const auto it = m_detected.find(frame); it != m_detected.end()) shown.estimate = it->second;
+  if (const auto it = detected.find(frame); it != detected.end()) shown.estimate = it->second;
   if (shown.estimate.valid()) m_movement->setSuggestion(frame, shown);
 }
 
-int MainWindow::detectMovement(const std::string& method) {
-  if (!m_drive) return 0;
-  if (method != m_detectMethod) {
-    m_detectMethod = method;
-    m_suggester->setDrive(*m_drive, m_cache->source(), detectorOfVisualMethod(method));
-    m_vectorFrame.reset();
-  }
-  if (m_detectJob) m_jobs->cancel(m_detectJob);
-  const Drive drive = *m_drive;
-  CalibratedMethodOptions options;
-  options.detection.workers = m_jobs->maxWorkers();  // the GUI thread keeps a core of its own
-  // As the CLI does: an unreadable frame is skipped (no estimate) and
-  // reported, instead of failing the whole drive.
-  auto unreadable = std::make_shared<UnreadableFrames>(UnreadableFramePolicy::Skip);
-  options.detection.unreadable = unreadable.get();
-  m_skippedNote.clear();
-  // Kept in the drive's cache/ for the next session (openDrive reloads it while its key matches).
-  const std::filesystem::path kept = keptDetectionPath(*m_drive, detectorOfVisualMethod(method));
-  const QJsonObject key = detectionKey(*m_drive, m_cache->source(), detectorOfVisualMethod(method));
-  const int width = m_cache->source().frameSize().width;
-  auto keepError = std::make_shared<QString>();
-  auto out = std::make_shared<std::vector<MovementEstimate>>();
-  const std::filesystem::path dir = m_drive->dir();
-  // A calibrated method runs its base detector; the gains are fitted
-  // afterwards, and again whenever the dots change (recalibrateDetection).
-  const bool calibrated = isCalibratedMethod(method);
-  const std::string detector = detectorOfVisualMethod(method);
-  m_detectJob = m_jobs->start(
-      tr("Detecting movement"),
-      [drive, detector, options, out, unreadable, kept, key, width, keepError](const JobControl& job) {
-        *out = visualMethodEstimates(drive, detector, FrameRange{}, options, job);
-        try {
-          keepDetection(kept, *out, width, key);
-        } catch (const std::exception& e) {  // the detection stands; only the next session detects again
-          *keepError = QString::fromLocal8Bit(e.what());
-        }
-        return QVariant(static_cast<qulonglong>(out->size()));
-      },
-      [this, out, dir, method, calibrated, unreadable, keepError](const JobResult& r) {
-        m_detectJob = 0;
-        if (!m_drive || m_drive->dir() != dir) return;  // another drive was opened meanwhile
-        if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
-        if (r.outcome != JobResult::Outcome::Finished) return;
-        m_skippedNote = skippedFramesNote(*unreadable);
-        if (!keepError->isEmpty()) m_skippedNote += tr(" — not kept for the next session: %1").arg(*keepError);
-        m_detectionCalibration.reset();
-        m_detectedBase.reset();
-        if (calibrated) {
-          m_detectedBase = std::move(out);
-          recalibrateDetection();
-          return;
-        }
-        setDetectedMovement(*out);
-        statusBar()->showMessage(
-            tr("Movement detected on %1 frames (%2).").arg(out->size()).arg(QString::fromStdString(method)) + m_skippedNote,
-            m_skippedNote.isEmpty() ? 5000 : 15000);
-      });
-  return m_detectJob;
-}
-
-QString MainWindow::skippedFramesNote(const UnreadableFrames& unreadable) {
-  const std::vector<SkippedFrame> skipped = unreadable.skipped();
-  if (skipped.empty()) return {};
-  constexpr std::size_t kListed = 10;
-  QStringList frames;
-  for (std::size_t i = 0; i < skipped.size() && i < kListed; ++i) frames << QString::number(skipped[i].frame);
-  if (skipped.size() > kListed) frames << QStringLiteral("…");
-  if (skipped.size() == 1) return tr(" — skipped 1 unreadable frame: %1").arg(frames.join(", "));
-  return tr(" — skipped %1 unreadable frames: %2").arg(skipped.size()).arg(frames.join(", "));
-}
-
-void MainWindow::loadKeptDetection() {
-  const std::string detector = detectorOfVisualMethod(m_detectMethod);
-  const std::filesystem::path csv = keptDetectionPath(*m_drive, detector);
-  if (!std::filesystem::exists(csv)) return;
-  const QJsonObject key = detectionKey(*m_drive, m_cache->source(), detector);
-  auto out = std::make_shared<std::optional<std::vector<MovementEstimate>>>();
-  const std::filesystem::path dir = m_drive->dir();
-  const std::string method = m_detectMethod;
-  m_jobs->start(
-      tr("Loading the kept detection"),
-      [csv, key, out](const JobControl&) {
-        *out = keptDetection(csv, key);
-        return QVariant(static_cast<qulonglong>(*out ? (*out)->size() : 0));
-      },
-      [this, out, dir, method, csv](const JobResult& r) {
-        // Not if another drive was opened, a detection started or the method changed meanwhile.
-        if (!m_drive || m_drive->dir() != dir || m_detectJob || method != m_detectMethod || !m_detected.empty()) return;
-        if (r.outcome == JobResult::Outcome::Failed) {  // a damaged file: detect again
-          statusBar()->showMessage(tr("The kept detection cannot be read (%1): detect movement again.").arg(r.error), 10000);
-          return;
-        }
-        if (r.outcome != JobResult::Outcome::Finished || !*out) return;
-        if (isCalibratedMethod(method)) {
-          m_detectedBase = std::make_shared<const std::vector<MovementEstimate>>(std::move(**out));
-          recalibrateDetection();
-          return;
-        }
-        setDetectedMovement(**out);
-        statusBar()->showMessage(tr("Movement detection of the last session (%1).").arg(QString::fromStdString(csv.string())), 5000);
-      });
-}
-
-void MainWindow::recalibrateDetection() {
-  if (!m_drive || !m_cache || !m_detectedBase) return;
-  if (m_recalibrateJob) m_jobs->cancel(m_recalibrateJob);
-  // The dots as they are now (the pane may change them while the job runs);
-  // the base is shared, never changed.
-  const std::vector<GoldMovement> gold = goldFromDots(m_movement->dots(), m_cache->source().frameSize());
-  const auto base = m_detectedBase;
-  auto result = std::make_shared<std::pair<MovementCalibration, std::vector<MovementEstimate>>>();
-  const std::filesystem::path dir = m_drive->dir();
-  // Fitted on all dots (no folds: these are suggestions, not scores), so on
-  // every frame without a dot it is exactly core's klt-cal.
-  m_recalibrateJob = m_jobs->start(
-      tr("Recalibrating movement"),
-      [gold, base, result](const JobControl&) {  // milliseconds even on an hour-long drive
-        result->first = MovementCalibration::fit(gold, *base);
-        result->second = result->first.apply(*base);
-        return QVariant(static_cast<qulonglong>(result->second.size()));
-      },
-      [this, result, dir](const JobResult& r) {
-        m_recalibrateJob = 0;
-        if (!m_drive || m_drive->dir() != dir || !m_detectedBase) return;
-        if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
-        if (r.outcome != JobResult::Outcome::Finished) return;
-        m_detectionCalibration = result->first;
-        ++m_recalibrations;
-        setDetectedMovement(result->second);
-        const MovementCalibration& c = result->first;
-        statusBar()->showMessage(tr("Movement on %1 frames (%2: gains %3 / %4 from %5 dots).")
-                                     .arg(result->second.size())
-                                     .arg(QString::fromStdString(m_detectMethod))
-                                     .arg(c.rotationGain(), 0, 'f', 3)
-                                     .arg(c.parallaxGain(), 0, 'f', 3)
-                                     .arg(c.dots()) +
-                                     m_skippedNote,
-                                 m_skippedNote.isEmpty() ? 5000 : 15000);
-      });
-}
-
-std::vector<int> MainWindow::framesDue(bool regions) const {
-  if (!m_cache) return {};
-  std::map<int, MovementClass> classes;
-  const int width = m_cache->source().frameSize().width;
-  for (const auto& [f, e] : m_detected)
-    if (e.valid()) classes[f] = m_classifier.classify(e.shiftX, width);
-  const std::vector<int> due = m_schedule.dueFrames(m_cache->source().presentFrames(), m_cache->source().firstFrame(), classes);
-  std::set<int> done;
-  if (regions) {
-    const std::vector<int> masks = AnnotationStore(m_drive->annotationsDir()).maskFrames();
-    done.insert(masks.begin(), masks.end());
-    return AnnotationSchedule::remaining(due, done);
-  }
-  // A dot needs frame t − lag: where it is not in the drive (the first lag
-  // frames, a gap) no dot can be placed, so none is due.
-  const FrameSource& src = m_cache->source();
-  const int lag = m_drive->movementLag();
-  std::vector<int> placeable;
-  for (int f : due)
-    if (f - lag >= src.firstFrame() && src.has(f - lag)) placeable.push_back(f);
-  for (const auto& [f, d] : m_movement->dots().dots()) done.insert(f);
-  return AnnotationSchedule::remaining(placeable, done);
-}
-
 bool MainWindow::goToNextDue() {
-  const std::optional<int> f = AnnotationSchedule::next(framesDue(m_tabs->currentIndex() == kRegionsPane), m_frame);
+  const std::optional<int> f = AnnotationSchedule::next(m_session->framesDue(m_tabs->currentIndex() == kRegionsPane), m_frame);
   if (!f) return false;
   showFrame(*f);
   return true;
@@ -971,22 +747,22 @@ bool MainWindow::goToNextDue() {
 QString MainWindow::guidanceText() const { return m_dueLabel->text(); }
 
 void MainWindow::updateGuidance() {
-  if (!m_cache) {
+  if (!m_session->isOpen()) {
     m_dueLabel->clear();
     return;
   }
-  const std::size_t dots = framesDue(false).size(), regions = framesDue(true).size();
+  const std::size_t dots = m_session->framesDue(false).size(), regions = m_session->framesDue(true).size();
   m_dueLabel->setText(tr("Due: %1 dots, %2 regions%3")
                           .arg(dots)
                           .arg(regions)
-                          .arg(m_detected.empty() ? tr(" (detect movement for the turns)") : QString()));
+                          .arg(m_session->detectedMovement().empty() ? tr(" (detect movement for the turns)") : QString()));
 }
 
 bool MainWindow::startMaskFromGrid() {
   const std::optional<PGridSet>& set = m_grids->grids();
-  if (!m_cache || !set || set->empty() || set->size() != m_cache->source().frameSize()) return false;
+  if (!m_session->isOpen() || !set || set->empty() || set->size() != m_session->frames().frameSize()) return false;
   const cv::Size size = set->size();
-  const MovementClass c = set->classifier().classify(shiftOf(m_crayon->frame()).value_or(0.0), size.width);
+  const MovementClass c = set->classifier().classify(m_session->shiftOf(m_crayon->frame()).value_or(0.0), size.width);
   const CellLayout layout{size, m_grids->cellSize()};
   const cv::Mat labels =
       expandCells(classifyCells(set->effectiveCells(c, layout.cell), layout, ThresholdRule(0.9), GridWeights{}), layout);
@@ -1010,12 +786,12 @@ bool MainWindow::waitForFrame(int timeoutMs) {
 void MainWindow::step(int frames) { showFrame(m_frame + frames); }
 
 void MainWindow::jumpAnnotated(int direction) {
-  if (!m_drive) return;
+  if (!m_session->isOpen()) return;
   std::vector<int> frames;
   if (m_tabs->currentIndex() == 0) {
     for (const auto& [f, dot] : m_movement->dots().dots()) frames.push_back(f);
   } else {
-    frames = AnnotationStore(m_drive->annotationsDir()).maskFrames();
+    frames = m_session->annotations().maskFrames();
   }
   if (direction > 0) {
     auto it = std::upper_bound(frames.begin(), frames.end(), m_frame);
@@ -1027,11 +803,11 @@ void MainWindow::jumpAnnotated(int direction) {
 }
 
 void MainWindow::updateMarkers() {
-  if (!m_drive) return;
+  if (!m_session->isOpen()) return;
   std::set<int> dots;
   for (const auto& [f, d] : m_movement->dots().dots()) dots.insert(f);
   m_timeline->setMovementMarks(std::move(dots));
-  std::vector<int> masks = AnnotationStore(m_drive->annotationsDir()).maskFrames();
+  std::vector<int> masks = m_session->annotations().maskFrames();
   m_timeline->setRegionMarks(std::set<int>(masks.begin(), masks.end()));
   m_review->setHandFrames(std::move(masks));
 }
@@ -1040,8 +816,8 @@ void MainWindow::updateAutoLayer() {
   CrayonCanvas* canvas = m_crayon->canvas();
   const int frame = m_crayon->frame();
   // A hand mask always wins: where one is saved, the auto layer is not shown.
-  if (!m_drive || !m_actions->showAutoLayer->isChecked() || !m_review->hasAuto(frame) ||
-      std::filesystem::exists(AnnotationStore(m_drive->annotationsDir()).maskPath(frame))) {
+  if (!m_session->isOpen() || !m_actions->showAutoLayer->isChecked() || !m_review->hasAuto(frame) ||
+      std::filesystem::exists(m_session->annotations().maskPath(frame))) {
     canvas->setAutoLayer({}, {});
     return;
   }
@@ -1051,7 +827,7 @@ void MainWindow::updateAutoLayer() {
 std::vector<Annotator> MainWindow::availableAnnotators() const {
   std::vector<Annotator> out;
   const std::optional<PGridSet>& set = m_grids->grids();
-  if (m_cache && set && !set->empty() && set->size() == m_cache->source().frameSize()) out.push_back(Annotator::Grid);
+  if (m_session->isOpen() && set && !set->empty() && set->size() == m_session->frames().frameSize()) out.push_back(Annotator::Grid);
   if (const AppearanceModel* model = m_assistant->model()) {
     out.push_back(Annotator::Classifier);
     if (model->hasPrior()) out.push_back(Annotator::Combined);
@@ -1060,7 +836,7 @@ std::vector<Annotator> MainWindow::availableAnnotators() const {
 }
 
 void MainWindow::chooseAnnotator() {
-  if (!m_drive) return;
+  if (!m_session->isOpen()) return;
   const std::vector<Annotator> kinds = availableAnnotators();
   if (kinds.empty()) {
     statusBar()->showMessage(tr("Nothing to annotate with yet: build grids in the Grids tab, or paint with Classifier "
@@ -1083,7 +859,7 @@ void MainWindow::chooseAnnotator() {
 }
 
 int MainWindow::annotateDrive(Annotator kind) {
-  if (!m_drive || !m_cache) return 0;
+  if (!m_session->isOpen()) return 0;
   const std::vector<Annotator> kinds = availableAnnotators();
   if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
     statusBar()->showMessage(kind == Annotator::Grid
@@ -1110,18 +886,13 @@ int MainWindow::annotateDrive(Annotator kind) {
     return 0;
   }
   // The classes as shiftOf() gives them: a hand dot, else the detection.
-  FrameShifts shifts;
-  for (const auto& [f, e] : m_detected)
-    if (e.valid()) shifts[f] = e.shiftX;
-  const double centre = imageCentre(m_cache->source().frameSize()).x;
-  for (const auto& [f, dot] : m_movement->dots().dots()) shifts[f] = dot.x - centre;
-  return m_review->annotate(std::move(annotator), std::move(shifts));
+  return m_review->annotate(std::move(annotator), m_session->frameShifts());
 }
 
 bool MainWindow::acceptAutoMask() {
-  if (!m_drive) return false;
+  if (!m_session->isOpen()) return false;
   const int frame = m_crayon->frame();
-  if (std::filesystem::exists(AnnotationStore(m_drive->annotationsDir()).maskPath(frame))) {
+  if (std::filesystem::exists(m_session->annotations().maskPath(frame))) {
     statusBar()->showMessage(tr("Frame %1 already has a hand mask; it is kept.").arg(frame), 5000);
     return false;
   }
@@ -1134,7 +905,7 @@ bool MainWindow::acceptAutoMask() {
 }
 
 bool MainWindow::goToDoubtful(int direction) {
-  if (!m_drive) return false;
+  if (!m_session->isOpen()) return false;
   const int frame = m_review->step(m_frame, direction);
   if (frame < 0) {
     statusBar()->showMessage(m_review->queue().empty()
@@ -1156,12 +927,12 @@ bool MainWindow::goToDoubtful(int direction) {
 }
 
 void MainWindow::updateStatus() {
-  if (!m_cache) {
+  if (!m_session->isOpen()) {
     m_frameLabel->setText(tr("No drive open — File ▸ Open Drive, or drop a drive folder here"));
     m_classLabel->clear();
     return;
   }
-  const FrameSource& src = m_cache->source();
+  const FrameSource& src = m_session->frames();
   QString text = tr("Frame %1 / %2").arg(m_frame).arg(src.lastFrame());
   if (!src.has(m_frame)) text += tr(" — missing from the drive");
   m_frameLabel->setText(text);
@@ -1169,7 +940,8 @@ void MainWindow::updateStatus() {
   if (d) {
     const cv::Size size = src.frameSize();
     const double shift = d->x - imageCentre(size).x;
-    m_classLabel->setText(tr("Class %1 (dot)").arg(QString::fromStdString(m_classifier.name(m_classifier.classify(shift, size.width)))));
+    const MovementClassifier& classifier = m_session->classifier();
+    m_classLabel->setText(tr("Class %1 (dot)").arg(QString::fromStdString(classifier.name(classifier.classify(shift, size.width)))));
   } else {
     m_classLabel->setText(tr("Class —"));
   }
@@ -1194,7 +966,7 @@ LabelExportDialog* MainWindow::labelExportDialog() {
       }
     });
   }
-  if (m_drive) m_labelExport->setDrive(QString::fromStdString(m_drive->dir().string()));
+  if (m_session->isOpen()) m_labelExport->setDrive(QString::fromStdString(m_session->drive()->dir().string()));
   return m_labelExport;
 }
 
@@ -1209,7 +981,7 @@ LabelImportDialog* MainWindow::labelImportDialog() {
       }
     });
   }
-  if (m_drive) m_labelImport->setDrive(QString::fromStdString(m_drive->dir().string()));
+  if (m_session->isOpen()) m_labelImport->setDrive(QString::fromStdString(m_session->drive()->dir().string()));
   return m_labelImport;
 }
 
@@ -1228,10 +1000,10 @@ int MainWindow::startLabelExport(const LabelExportParams& params) {
 }
 
 int MainWindow::startLabelImport(const LabelImportParams& params) {
-  if (!m_drive) return 0;
+  if (!m_session->isOpen()) return 0;
   m_crayon->saveIfModified();  // the import may replace the current frame's mask (with overwrite)
   LabelImportParams p = params;
-  p.drive = m_drive->dir();
+  p.drive = m_session->drive()->dir();
   p.out.clear();
   p.lockDrive = false;  // this workbench holds the drive's lock
   p.workers = m_jobs->maxWorkers();
@@ -1280,7 +1052,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   m_jobs->cancelAll();
-  if (m_lock) m_lock->release();
+  m_session->releaseLock();
   m_settings->setWindowGeometry(saveGeometry());
   m_settings->setWindowState(saveState());
   m_settings->sync();

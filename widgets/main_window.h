@@ -12,13 +12,7 @@
 #include "annotate/frame_annotator.h"
 #include "drive/accel_stream.h"
 #include "drive/drive.h"
-#include "drive/drive_lock.h"
-#include "drive/frame_cache.h"
-#include "drive/unreadable_frames.h"
-#include "movement/annotation_schedule.h"
-#include "movement/movement_calibration.h"
-#include "movement/movement_classifier.h"
-#include "movement/movement_estimate.h"
+#include "session/drive_session.h"
 
 class QLabel;
 class QTabWidget;
@@ -79,13 +73,13 @@ class MainWindow : public QMainWindow {
   void showFrame(int frame);
   /// The frame the panes show (differs from currentFrame() while a decode is pending).
   int shownFrame() const { return m_shownFrame; }
-  bool framePending() const { return m_cache && m_shownFrame != m_frame; }
+  bool framePending() const;
   /// Runs the event loop until the current frame is shown (tests, grabs); false on timeout.
   bool waitForFrame(int timeoutMs = 5000);
   FrameLoader* frameLoader() const { return m_loader; }
   SuggestionLoader* suggestionLoader() const { return m_suggester; }
   AppearanceAssistant* appearanceAssistant() const { return m_assistant; }
-  const Drive* drive() const { return m_drive ? &*m_drive : nullptr; }
+  const Drive* drive() const;
   QString lastError() const { return m_lastError; }
 
   /// The image view of frame t (movement pane).
@@ -121,39 +115,13 @@ class MainWindow : public QMainWindow {
   /// Shows a tab (Pane).
   void showPane(int index);
 
-  /// Runs the movement detector over the whole drive in a background job:
-  /// fills the timeline's class strip, the movement pane's suggestions and the
-  /// "turning" part of the annotation schedule. Returns the job id (0: no drive).
-  /// `method` is any visual method: "klt-cal" (the default) is klt
-  /// recalibrated from the drive's hand dots (the same as klt until there are
-  /// some), "klt", "thesis", "thesis-cal". A calibrated method keeps the base
-  /// detector's estimates and refits its gains whenever the dots change, so
-  /// each dot placed sharpens the suggestions without detecting again. The
-  /// shown frame's point vectors always come from the base detector.
-  int detectMovement(const std::string& method = "klt-cal");
-  /// The detection is also kept in the drive's cache/ (detection_DETECTOR.csv,
-  /// `digihead-cli detect --out`'s format, with a key of the frames it saw)
-  /// and reloaded when the drive opens again while that key still matches.
-  /// Detected movement per frame (after detectMovement()).
-  const std::map<int, MovementEstimate>& detectedMovement() const { return m_detected; }
-  /// The gains behind the detection of a calibrated method (fitted on all the
-  /// dots at the time); none for a plain detector or before a detection.
-  const std::optional<MovementCalibration>& detectionCalibration() const { return m_detectionCalibration; }
-  /// How many times the calibrated detection has been refitted (tests).
-  int recalibrations() const { return m_recalibrations; }
-  /// Uses these estimates as the detection (tests; a detection loaded elsewhere).
-  void setDetectedMovement(const std::vector<MovementEstimate>& estimates);
-  /// The frame's shift (dot_x − centre_x): the hand dot, else the detection, else none.
-  std::optional<double> shiftOf(int frame) const;
-  /// Frames the sampling schedule still asks for: movement dots (pane 0) or region masks (pane 1).
-  std::vector<int> framesDue(bool regions) const;
+  /// The open drive, its detection and annotations (what the panes show).
+  DriveSession* session() const { return m_session; }
   /// Goes to the next frame due for the current pane's kind of annotation; false if none is left.
   bool goToNextDue();
   QString guidanceText() const;
   /// Fills the region mask with the grid suggestion for this frame's class (Grids pane's set, threshold 0.9).
   bool startMaskFromGrid();
-  /// Horizontal content shift (frame px) between two frames, from the detection (shiftX / lag per frame).
-  double shiftBetween(int from, int to) const;
   /// Saves a PNG of each pane (movement.png, regions.png, accelerometer.png,
   /// timeline.png, grids.png, evaluate.png, window.png) into `dir`, at most
   /// 960 px wide with an 8-bit palette; returns the files written.
@@ -189,6 +157,19 @@ class MainWindow : public QMainWindow {
 
  private:
   void createMenus();
+  /// openDrive()'s steps: read and check the drive, take its lock, settle
+  /// unsaved painting, load its annotations into the panes; each false/none
+  /// (with the reason shown) leaves the previous drive open.
+  std::optional<PendingDrive> readDrive(const QString& dir, bool quiet);
+  bool lockDrive(PendingDrive& pending, bool quiet);
+  bool resolveUnsavedBeforeOpening(bool quiet);
+  void setAnnotationStores(const PendingDrive& pending);
+  /// The panes onto the session's new drive (driveOpened()).
+  void showOpenedDrive();
+  /// Offers to restore region painting left unsaved by a crash (not quiet).
+  void offerRecovery(bool quiet);
+  /// The session's detection into the panes: suggestions, timeline classes, review queue (detectionChanged()).
+  void showDetection();
   /// The Keyboard Shortcuts sheet (F1), filled from the window's actions each time it is shown.
   void showShortcutSheet();
   void wireActions();
@@ -208,6 +189,12 @@ class MainWindow : public QMainWindow {
   void reportError(const QString& message);
   bool resolveUnsaved();
   static QString driveDirOf(const QMimeData* mime);
+  /// Shows the review queue's auto mask under the painting when the frame has no hand mask.
+  void updateAutoLayer();
+  /// The Annotate Drive action: asks which annotator when more than one is ready.
+  void chooseAnnotator();
+  void requestSuggestion();
+  void applySuggestion(int frame, const MovementSuggestion& s);
 
   WorkbenchSettings* m_settings;
   WorkbenchActions* m_actions = nullptr;
@@ -216,10 +203,7 @@ class MainWindow : public QMainWindow {
   JobStatusWidget* m_jobStatus = nullptr;
   QMenu* m_recentMenu = nullptr;
 
-  std::optional<Drive> m_drive;
-  std::optional<DriveLock> m_lock;  // so two workbenches do not edit one drive
-  std::unique_ptr<FrameCache> m_cache;
-  MovementClassifier m_classifier;
+  DriveSession* m_session = nullptr;
   QTabWidget* m_tabs = nullptr;
   MovementPane* m_movement = nullptr;
   CrayonPane* m_crayon = nullptr;
@@ -231,9 +215,6 @@ class MainWindow : public QMainWindow {
   QDialog* m_shortcutSheet = nullptr;
   LabelExportDialog* m_labelExport = nullptr;
   LabelImportDialog* m_labelImport = nullptr;
-  std::map<int, MovementEstimate> m_detected;
-  AnnotationSchedule m_schedule;
-  int m_detectJob = 0;
   QImage m_shownImage;
   QDockWidget* m_accelDock = nullptr;
   TimelineWidget* m_timeline = nullptr;
@@ -246,31 +227,9 @@ class MainWindow : public QMainWindow {
   UnsavedPrompt m_unsavedPrompt;
   FrameLoader* m_loader = nullptr;  // decodes frames off the GUI thread, prefetches neighbours
   SuggestionLoader* m_suggester = nullptr;
-  AppearanceAssistant* m_assistant = nullptr;  // the interactive appearance classifier (Classifier Assist)  // the shown frame's detection with its point vectors
-  std::optional<int> m_vectorFrame;         // the one frame whose suggestion holds vectors
-  std::string m_detectMethod = "klt-cal";
-  // A calibrated detection: the base detector's estimates, refitted on the
-  // dots (debounced, in a job) each time they change. Immutable once
-  // detected, so each refit's job shares it instead of copying it.
-  std::shared_ptr<const std::vector<MovementEstimate>> m_detectedBase;
-  std::optional<MovementCalibration> m_detectionCalibration;
-  QTimer* m_recalibrateTimer = nullptr;
-  int m_recalibrateJob = 0;
-  int m_recalibrations = 0;
-  void recalibrateDetection();
-  /// Reloads the detection kept in the drive's cache/ by an earlier
-  /// detectMovement(), in a job, if it is still valid for the drive's frames and the method.
-  void loadKeptDetection();
-  /// " — skipped 2 unreadable frames: 12, 40" for the status bar; empty if none was skipped.
-  static QString skippedFramesNote(const UnreadableFrames& unreadable);
-  QString m_skippedNote;  // the last detection's skipped frames, shown with each refit
-  /// Shows the review queue's auto mask under the painting when the frame has no hand mask.
-  void updateAutoLayer();
-  /// The Annotate Drive action: asks which annotator when more than one is ready.
-  void chooseAnnotator();
+  AppearanceAssistant* m_assistant = nullptr;  // the interactive appearance classifier (Classifier Assist)
+  std::optional<int> m_vectorFrame;            // the one frame whose suggestion holds vectors
   ReviewQueue* m_review = nullptr;
-  void requestSuggestion();
-  void applySuggestion(int frame, const MovementSuggestion& s);
 };
 
 }  // namespace digihead

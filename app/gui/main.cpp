@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     } else {
       src.trainClasses = src.testClasses = digihead::HandDots{};
     }
-    window.detectMovement();
+    window.session()->detectMovement();
     window.gridsPane()->setSources(src);
     window.gridsPane()->buildFromDrive(args.first());
     if (args.size() > 1) window.gridsPane()->buildFromDrive(args.at(1), true);

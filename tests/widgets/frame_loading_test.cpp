@@ -198,7 +198,7 @@ TEST(FrameLoading, Figure_LongestEventLoopStall) {
   const double steppingMs = meter.stop();
 
   meter.start();
-  const int job = w.detectMovement("klt");
+  const int job = w.session()->detectMovement("klt");
   ASSERT_GT(job, 0);
   QTimer stepper2;
   stepper2.setInterval(50);
@@ -221,11 +221,11 @@ TEST(FrameLoading, Figure_LongestEventLoopStall) {
   }
   QElapsedTimer apply;
   apply.start();
-  w.setDetectedMovement(result);
+  w.session()->setDetectedMovement(result);
   const double applyMs = static_cast<double>(apply.nsecsElapsed()) / 1e6;
   // And a job alone, nothing stepping.
   meter.start();
-  ASSERT_GT(w.detectMovement("klt"), 0);
+  ASSERT_GT(w.session()->detectMovement("klt"), 0);
   (void)QTest::qWaitFor([&] { return w.jobs()->runningCount() == 0; }, 600);
   const double jobAloneMs = meter.stop();
   w.jobs()->cancelAll();
@@ -290,7 +290,7 @@ TEST(FrameLoading, Figure_LongestStallOfEveryWorkbenchJob) {
   };
   w.showPane(MainWindow::kMovementPane);
   measure("stepping, point vectors of each shown frame", [] { return 0; });
-  measure("detect movement (klt, whole drive)", [&] { return w.detectMovement("klt"); });
+  measure("detect movement (klt, whole drive)", [&] { return w.session()->detectMovement("klt"); });
   measure("build grids", [&] { return w.gridsPane()->buildFromDrive(dir); });
   measure("evaluation: load and table sweep", [&] {
     w.evaluatePane()->setTrainDrive(dir);

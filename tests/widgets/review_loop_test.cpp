@@ -190,7 +190,7 @@ TEST(ReviewLoop, TheQueueGoesMostDoubtfulFirstAndAcceptMakesAHandMask) {
   // (frame 7 unsure) and the distance to the hand frame 3 tell them apart.
   std::vector<MovementEstimate> detection;
   for (int frame = 0; frame < kFrames; ++frame) detection.push_back(estimate(frame, frame == 7 ? 0.1 : 1.0));
-  f.w->setDetectedMovement(detection);
+  f.w->session()->setDetectedMovement(detection);
   f.annotate();
   std::vector<int> order;
   for (const FrameDoubt& d : f.w->reviewQueue()->queue()) order.push_back(d.frame);

@@ -82,14 +82,14 @@ TEST(WorkbenchGuidance, NextFrameDueFollowsTheThesisSamplingForDotsAndRegions) {
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   // Without a detection only every 100th frame is due: 0, 100, 200.
-  EXPECT_EQ(w.framesDue(false), (std::vector<int>{100, 200}));
-  EXPECT_EQ(w.framesDue(true), (std::vector<int>{0, 200}));
+  EXPECT_EQ(w.session()->framesDue(false), (std::vector<int>{100, 200}));
+  EXPECT_EQ(w.session()->framesDue(true), (std::vector<int>{0, 200}));
   EXPECT_TRUE(w.guidanceText().startsWith("Due: 2 dots, 2 regions"));
   // Turning (a non-Center class) between frames 30 and 60 adds every 10th frame there.
   std::vector<MovementEstimate> det;
   for (int t = 10; t < 250; ++t) det.push_back(estimate(t, t >= 30 && t <= 60 ? 8.0 : 0.0));
-  w.setDetectedMovement(det);
-  EXPECT_EQ(w.framesDue(false), (std::vector<int>{30, 40, 50, 60, 100, 200}));
+  w.session()->setDetectedMovement(det);
+  EXPECT_EQ(w.session()->framesDue(false), (std::vector<int>{30, 40, 50, 60, 100, 200}));
   EXPECT_EQ(w.guidanceText(), "Due: 6 dots, 6 regions");
   // N goes to the next due frame for the pane's kind of annotation.
   QTest::keyClick(&w, Qt::Key_N);
@@ -111,9 +111,9 @@ TEST(WorkbenchGuidance, NextFrameDueFollowsTheThesisSamplingForDotsAndRegions) {
   w.showFrame(45);
   ASSERT_TRUE(w.waitForFrame());
   EXPECT_TRUE(w.movementPane()->hasSuggestion());
-  ASSERT_TRUE(w.shiftOf(45).has_value());
-  EXPECT_DOUBLE_EQ(*w.shiftOf(45), 8.0);
-  EXPECT_DOUBLE_EQ(*w.shiftOf(30), 4.0);  // the hand dot wins over the detection
+  ASSERT_TRUE(w.session()->shiftOf(45).has_value());
+  EXPECT_DOUBLE_EQ(*w.session()->shiftOf(45), 8.0);
+  EXPECT_DOUBLE_EQ(*w.session()->shiftOf(30), 4.0);  // the hand dot wins over the detection
 }
 
 TEST(WorkbenchGuidance, DetectMovementRunsAsAJobAndCanBeCancelled) {
@@ -122,18 +122,18 @@ TEST(WorkbenchGuidance, DetectMovementRunsAsAJobAndCanBeCancelled) {
   MainWindow w(&f.settings);
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   w.jobs()->waitForAll();
-  const int id = w.detectMovement("klt");
+  const int id = w.session()->detectMovement("klt");
   ASSERT_GT(id, 0);
   EXPECT_EQ(w.jobs()->runningCount(), 1);
   w.jobs()->waitForAll();
-  EXPECT_EQ(w.detectedMovement().size(), 40u);  // every present frame gets an estimate (flagged if unusable)
+  EXPECT_EQ(w.session()->detectedMovement().size(), 40u);  // every present frame gets an estimate (flagged if unusable)
   // Cancel from the Jobs menu (Escape): the job ends as cancelled and the old detection stays.
   QAction* cancel = w.actions()->cancelJobs;
-  ASSERT_GT(w.detectMovement("klt"), 0);
+  ASSERT_GT(w.session()->detectMovement("klt"), 0);
   cancel->trigger();
   w.jobs()->waitForAll();
   EXPECT_EQ(w.jobs()->runningCount(), 0);
-  EXPECT_EQ(w.detectedMovement().size(), 40u);
+  EXPECT_EQ(w.session()->detectedMovement().size(), 40u);
   w.showFrame(20);
   EXPECT_TRUE(w.waitForFrame());  // the UI is still live
 }
@@ -151,7 +151,7 @@ TEST(WorkbenchGuidance, CarriesThePreviousMaskShiftedByTheDetectedMovement) {
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   std::vector<MovementEstimate> det;
   for (int t = 0; t < 30; ++t) det.push_back(estimate(t, 20.0));  // 2 px per frame (lag 10)
-  w.setDetectedMovement(det);
+  w.session()->setDetectedMovement(det);
   w.showPane(MainWindow::kRegionsPane);
   w.showFrame(8);
   ASSERT_TRUE(w.waitForFrame());
@@ -191,7 +191,7 @@ TEST(WorkbenchGuidance, StartsTheMaskFromTheGridOfTheFramesClass) {
   EXPECT_EQ(got.at<uchar>(30, 5), 1);
   EXPECT_EQ(got.at<uchar>(5, 5), 2);
   EXPECT_EQ(got.at<uchar>(21, 5), 0);  // cell rows 20–23 mix both: unsure at 0.9
-  w.setDetectedMovement({estimate(12, 6.0)});  // Right3 on a 64-px frame
+  w.session()->setDetectedMovement({estimate(12, 6.0)});  // Right3 on a 64-px frame
   QTest::keyClick(&w, Qt::Key_G);
   EXPECT_EQ(digihead::test::countValue(w.crayonPane()->canvas()->mask(), 2), kW * kH);
 }
@@ -299,16 +299,16 @@ TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDot
 
   MainWindow w(&f.settings);
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_GT(w.detectMovement(), 0);  // the default: klt-cal
-  ASSERT_TRUE(QTest::qWaitFor([&] { return w.recalibrations() == 1; }, 10000)) << w.recalibrations();
+  ASSERT_GT(w.session()->detectMovement(), 0);  // the default: klt-cal
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.session()->recalibrations() == 1; }, 10000)) << w.session()->recalibrations();
   w.jobs()->waitForAll();
-  ASSERT_TRUE(w.detectionCalibration().has_value()) << w.lastError().toStdString();
-  EXPECT_EQ(w.detectionCalibration()->rotationGain(), onAll.rotationGain());
-  EXPECT_EQ(w.detectionCalibration()->dots(), dots.size());
-  ASSERT_EQ(w.detectedMovement().size(), core.size());
+  ASSERT_TRUE(w.session()->detectionCalibration().has_value()) << w.lastError().toStdString();
+  EXPECT_EQ(w.session()->detectionCalibration()->rotationGain(), onAll.rotationGain());
+  EXPECT_EQ(w.session()->detectionCalibration()->dots(), dots.size());
+  ASSERT_EQ(w.session()->detectedMovement().size(), core.size());
   int moved = 0, withoutDot = 0;
   for (std::size_t i = 0; i < klt.size(); ++i) {
-    const MovementEstimate& shown = w.detectedMovement().at(klt[i].frame);
+    const MovementEstimate& shown = w.session()->detectedMovement().at(klt[i].frame);
     ASSERT_EQ(shown.valid(), klt[i].valid()) << klt[i].frame;
     if (!klt[i].valid()) continue;
     EXPECT_EQ(shown.shiftX, onAll.apply(klt[i]).shiftX) << klt[i].frame;  // klt through the gains of all dots
@@ -325,7 +325,7 @@ TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDot
 
   // Dots placed afterwards refit the gains with no new detection: three more
   // frames whose content went 2.5 × klt's shift pull the gain up.
-  const double before = w.detectionCalibration()->rotationGain();
+  const double before = w.session()->detectionCalibration()->rotationGain();
   int placed = 0;
   for (std::size_t i = 1; i < klt.size() && placed < 3; i += 2) {
     if (!klt[i].valid()) continue;
@@ -335,30 +335,30 @@ TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDot
     ++placed;
   }
   ASSERT_EQ(placed, 3);
-  ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectionCalibration()->dots() == dots.size() + 3; }, 10000)) << w.detectionCalibration()->dots();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.session()->detectionCalibration()->dots() == dots.size() + 3; }, 10000)) << w.session()->detectionCalibration()->dots();
   w.jobs()->waitForAll();
-  EXPECT_GE(w.recalibrations(), 2);
+  EXPECT_GE(w.session()->recalibrations(), 2);
   const MovementCalibration refit = MovementCalibration::fit(goldFromDots(w.movementPane()->dots(), {320, 240}), klt);
-  EXPECT_EQ(w.detectionCalibration()->rotationGain(), refit.rotationGain());
+  EXPECT_EQ(w.session()->detectionCalibration()->rotationGain(), refit.rotationGain());
   EXPECT_GT(refit.rotationGain(), before + 0.01);
   for (const MovementEstimate& e : klt) {
     if (!e.valid()) continue;
-    EXPECT_EQ(w.detectedMovement().at(e.frame).shiftX, refit.apply(e).shiftX) << e.frame;
+    EXPECT_EQ(w.session()->detectedMovement().at(e.frame).shiftX, refit.apply(e).shiftX) << e.frame;
   }
-  const int refits = w.recalibrations();
+  const int refits = w.session()->recalibrations();
 
   // Asking for plain klt gives klt, and dots no longer refit anything.
-  ASSERT_GT(w.detectMovement("klt"), 0);
+  ASSERT_GT(w.session()->detectMovement("klt"), 0);
   w.jobs()->waitForAll();
-  EXPECT_EQ(w.detectedMovement().at(klt[10].frame).shiftX, klt[10].shiftX);
-  EXPECT_FALSE(w.detectionCalibration().has_value());
+  EXPECT_EQ(w.session()->detectedMovement().at(klt[10].frame).shiftX, klt[10].shiftX);
+  EXPECT_FALSE(w.session()->detectionCalibration().has_value());
   w.showFrame(klt[5].frame);
   ASSERT_TRUE(w.waitForFrame());
   w.movementPane()->placeDot({cx + 3 * klt[5].shiftX, cy});
   QTest::qWait(600);  // longer than the refit's pause
   w.jobs()->waitForAll();
-  EXPECT_EQ(w.recalibrations(), refits);
-  EXPECT_EQ(w.detectedMovement().at(klt[5].frame).shiftX, klt[5].shiftX);
+  EXPECT_EQ(w.session()->recalibrations(), refits);
+  EXPECT_EQ(w.session()->detectedMovement().at(klt[5].frame).shiftX, klt[5].shiftX);
 }
 
 namespace {
@@ -403,12 +403,12 @@ TEST(WorkbenchGuidance, AnUnreadableFrameIsNamedOnTheMovementPaneAndTheDetection
 
   // Ctrl+D detects the rest of the drive and reports what it skipped.
   w.jobs()->waitForAll();
-  ASSERT_GT(w.detectMovement("klt"), 0);
+  ASSERT_GT(w.session()->detectMovement("klt"), 0);
   w.jobs()->waitForAll();
   EXPECT_TRUE(w.lastError().isEmpty()) << w.lastError().toStdString();
-  ASSERT_EQ(w.detectedMovement().size(), 24u);
-  EXPECT_TRUE(w.detectedMovement().at(10).valid());
-  EXPECT_FALSE(w.detectedMovement().at(12).valid());
+  ASSERT_EQ(w.session()->detectedMovement().size(), 24u);
+  EXPECT_TRUE(w.session()->detectedMovement().at(10).valid());
+  EXPECT_FALSE(w.session()->detectedMovement().at(12).valid());
   const QString status = w.statusBar()->currentMessage();
   EXPECT_TRUE(status.contains("skipped 1 unreadable frame: 12")) << status.toStdString();
 }
@@ -420,8 +420,8 @@ TEST(WorkbenchGuidance, AFrameWithoutItsPartnerTMinusLagIsNotDueAndRefusesADot) 
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   ASSERT_TRUE(w.waitForFrame());
-  EXPECT_EQ(w.framesDue(false), (std::vector<int>{100, 200}));  // frame 0 has no frame −10
-  EXPECT_EQ(w.framesDue(true), (std::vector<int>{0, 100, 200}));  // a mask needs no partner
+  EXPECT_EQ(w.session()->framesDue(false), (std::vector<int>{100, 200}));  // frame 0 has no frame −10
+  EXPECT_EQ(w.session()->framesDue(true), (std::vector<int>{0, 100, 200}));  // a mask needs no partner
   EXPECT_EQ(w.currentFrame(), 0);
   QTest::keyClick(&w, Qt::Key_N);
   EXPECT_EQ(w.currentFrame(), 100);
@@ -473,11 +473,11 @@ TEST(WorkbenchGuidance, TheDetectionIsKeptInTheDrivesCacheAndReloadedWhileStillV
     MainWindow w(&f.settings);
     ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
     w.jobs()->waitForAll();
-    ASSERT_GT(w.detectMovement(), 0);  // klt-cal: its base, klt, is what is kept
+    ASSERT_GT(w.session()->detectMovement(), 0);  // klt-cal: its base, klt, is what is kept
     w.jobs()->waitForAll();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectionCalibration().has_value(); }, 5000));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return w.session()->detectionCalibration().has_value(); }, 5000));
     w.jobs()->waitForAll();
-    detected = w.detectedMovement();
+    detected = w.session()->detectedMovement();
     ASSERT_EQ(detected.size(), 12u);
   }
   // In the format `digihead-cli detect --out` writes, outside annotations/ and truth/.
@@ -488,17 +488,17 @@ TEST(WorkbenchGuidance, TheDetectionIsKeptInTheDrivesCacheAndReloadedWhileStillV
   {
     MainWindow w(&f.settings);
     ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-    ASSERT_TRUE(QTest::qWaitFor([&] { return w.detectedMovement().size() == 12u; }, 5000));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return w.session()->detectedMovement().size() == 12u; }, 5000));
     w.jobs()->waitForAll();
     for (const auto& [frame, e] : detected) {
-      const MovementEstimate& got = w.detectedMovement().at(frame);
+      const MovementEstimate& got = w.session()->detectedMovement().at(frame);
       EXPECT_EQ(got.valid(), e.valid()) << frame;
       if (e.valid()) {
         EXPECT_EQ(got.shiftX, e.shiftX) << frame;
       }
       EXPECT_EQ(got.flags, e.flags) << frame;
     }
-    EXPECT_TRUE(w.detectionCalibration().has_value());  // refitted on the dots, as after Ctrl+D
+    EXPECT_TRUE(w.session()->detectionCalibration().has_value());  // refitted on the dots, as after Ctrl+D
     EXPECT_EQ(w.timeline()->detectedClasses().size(), 10u);
   }
   // Frames added since: the kept detection no longer covers the drive and is not used.
@@ -508,6 +508,6 @@ TEST(WorkbenchGuidance, TheDetectionIsKeptInTheDrivesCacheAndReloadedWhileStillV
     ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
     w.jobs()->waitForAll();
     QCoreApplication::processEvents();
-    EXPECT_TRUE(w.detectedMovement().empty());
+    EXPECT_TRUE(w.session()->detectedMovement().empty());
   }
 }
