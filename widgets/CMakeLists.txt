@@ -1,33 +1,39 @@
 # digihead_widgets: the Qt side. Panes and canvases that show and edit core
 # values, and the job runner that calls core off the GUI thread.
 qt_add_library(digihead_widgets STATIC
-  image_convert.cpp image_convert.h
-  overlay_colors.h
-  frame_view.cpp frame_view.h
-  frame_loader.cpp frame_loader.h
-  suggestion_loader.cpp suggestion_loader.h
-  appearance_assistant.cpp appearance_assistant.h
-  workbench_settings.cpp workbench_settings.h
-  workbench_actions.cpp workbench_actions.h
-  thread_priority.cpp thread_priority.h
-  review_queue.cpp review_queue.h
-  job_runner.cpp job_runner.h
-  job_status_widget.cpp job_status_widget.h
-  timeline_widget.cpp timeline_widget.h
-  movement_frame_view.cpp movement_frame_view.h
-  movement_pane.cpp movement_pane.h
-  crayon_canvas.cpp crayon_canvas.h
-  crayon_pane.cpp crayon_pane.h
-  accel_pane.cpp accel_pane.h
-  label_overlay.cpp label_overlay.h
-  evaluate_pane.cpp evaluate_pane.h
-  grids_pane.cpp grids_pane.h
-  record_dialog.cpp record_dialog.h
-  label_interop_dialog.cpp label_interop_dialog.h
+  # The open drive and what is known about it (detection, auto-annotations, the assist model).
   session/drive_session.cpp session/drive_session.h
-  main_window.cpp main_window.h
+  session/review_queue.cpp session/review_queue.h
+  session/appearance_assistant.cpp session/appearance_assistant.h
+  # The tabs and the dock, one per kind of work.
+  panes/movement_pane.cpp panes/movement_pane.h
+  panes/crayon_pane.cpp panes/crayon_pane.h
+  panes/grids_pane.cpp panes/grids_pane.h
+  panes/evaluate_pane.cpp panes/evaluate_pane.h
+  panes/accel_pane.cpp panes/accel_pane.h
+  # What the panes are built from: frame views, the crayon canvas, overlays, the timeline.
+  views/image_convert.cpp views/image_convert.h
+  views/overlay_colors.h
+  views/frame_view.cpp views/frame_view.h
+  views/movement_frame_view.cpp views/movement_frame_view.h
+  views/crayon_canvas.cpp views/crayon_canvas.h
+  views/label_overlay.cpp views/label_overlay.h
+  views/timeline_widget.cpp views/timeline_widget.h
+  # Work off the GUI thread.
+  jobs/job_runner.cpp jobs/job_runner.h
+  jobs/job_status_widget.cpp jobs/job_status_widget.h
+  jobs/frame_loader.cpp jobs/frame_loader.h
+  jobs/suggestion_loader.cpp jobs/suggestion_loader.h
+  jobs/thread_priority.cpp jobs/thread_priority.h
+  # The window's actions and the user's settings; the dialogs.
+  actions/workbench_actions.cpp actions/workbench_actions.h
+  actions/workbench_settings.cpp actions/workbench_settings.h
+  dialogs/record_dialog.cpp dialogs/record_dialog.h
+  dialogs/label_interop_dialog.cpp dialogs/label_interop_dialog.h
+  # One undo command per user action.
   commands/movement_dot_command.cpp commands/movement_dot_command.h
   commands/mask_stroke_command.cpp commands/mask_stroke_command.h
+  main_window.cpp main_window.h
 )
 set(digihead_icons
   accept cancel copy digihead dot eraser fill hide open redo safe save undo unsafe)

@@ -19,9 +19,9 @@
 #include "common/image_allocator.h"
 #include "common/opencv_threads.h"
 #include "drive/output_guard.h"
-#include "evaluate_pane.h"
-#include "grids_pane.h"
-#include "job_runner.h"
+#include "panes/evaluate_pane.h"
+#include "panes/grids_pane.h"
+#include "jobs/job_runner.h"
 #include "main_window.h"
 
 int main(int argc, char** argv) {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "accel_pane.h"
-#include "overlay_colors.h"
+#include "panes/accel_pane.h"
+#include "views/overlay_colors.h"
 #include "widget_test_support.h"
 
 using namespace digihead;

@@ -33,11 +33,11 @@
 #include <opencv2/core.hpp>
 
 #include "crash_painter.h"
-#include "crayon_canvas.h"
-#include "crayon_pane.h"
+#include "views/crayon_canvas.h"
+#include "panes/crayon_pane.h"
 #include "drive/annotation_store.h"
 #include "main_window.h"
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 

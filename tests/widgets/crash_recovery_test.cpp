@@ -20,13 +20,13 @@
 
 #include "common/error.h"
 #include "crash_painter.h"
-#include "crayon_canvas.h"
-#include "crayon_pane.h"
+#include "views/crayon_canvas.h"
+#include "panes/crayon_pane.h"
 #include "drive/annotation_store.h"
 #include "main_window.h"
 #include "test_support.h"
 #include "widget_test_support.h"
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -7,8 +7,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands/mask_stroke_command.h"
-#include "crayon_canvas.h"
-#include "overlay_colors.h"
+#include "views/crayon_canvas.h"
+#include "views/overlay_colors.h"
 #include "widget_test_support.h"
 
 using namespace digihead;

@@ -21,15 +21,15 @@
 #include "eval/sweep_drives.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/drive_movement_detection.h"
-#include "evaluate_pane.h"
-#include "frame_view.h"
-#include "image_convert.h"
-#include "job_runner.h"
+#include "panes/evaluate_pane.h"
+#include "views/frame_view.h"
+#include "views/image_convert.h"
+#include "jobs/job_runner.h"
 #include "main_window.h"
-#include "overlay_colors.h"
+#include "views/overlay_colors.h"
 #include "test_support.h"
 #include "widget_test_support.h"
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

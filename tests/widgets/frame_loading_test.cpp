@@ -9,20 +9,20 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "evaluate_pane.h"
-#include "frame_loader.h"
+#include "panes/evaluate_pane.h"
+#include "jobs/frame_loader.h"
 #include "eval/sweep_drives.h"
-#include "grids_pane.h"
+#include "panes/grids_pane.h"
 #include "eval/grid_training.h"
-#include "frame_view.h"
-#include "job_runner.h"
+#include "views/frame_view.h"
+#include "jobs/job_runner.h"
 #include "main_window.h"
-#include "review_queue.h"
-#include "suggestion_loader.h"
+#include "session/review_queue.h"
+#include "jobs/suggestion_loader.h"
 #include "test_support.h"
-#include "timeline_widget.h"
+#include "views/timeline_widget.h"
 #include "widget_test_support.h"
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -3,10 +3,10 @@
 #include <QSpinBox>
 
 #include "drive/annotation_store.h"
-#include "frame_view.h"
-#include "grids_pane.h"
-#include "image_convert.h"
-#include "job_runner.h"
+#include "views/frame_view.h"
+#include "panes/grids_pane.h"
+#include "views/image_convert.h"
+#include "jobs/job_runner.h"
 #include "pgrid/grid_comparison.h"
 #include "test_support.h"
 #include "widget_test_support.h"

@@ -9,8 +9,8 @@
 #include <chrono>
 #include <thread>
 
-#include "job_runner.h"
-#include "job_status_widget.h"
+#include "jobs/job_runner.h"
+#include "jobs/job_status_widget.h"
 #include "widget_test_support.h"
 
 using namespace digihead;

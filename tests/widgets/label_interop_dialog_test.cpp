@@ -9,13 +9,13 @@
 #include <QPushButton>
 
 #include "drive/annotation_store.h"
-#include "job_runner.h"
-#include "label_interop_dialog.h"
+#include "jobs/job_runner.h"
+#include "dialogs/label_interop_dialog.h"
 #include "main_window.h"
 #include "test_support.h"
 #include "widget_test_support.h"
-#include "workbench_actions.h"
-#include "workbench_settings.h"
+#include "actions/workbench_actions.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -4,11 +4,11 @@
 
 #include "drive/annotation_store.h"
 #include "main_window.h"
-#include "movement_pane.h"
-#include "overlay_colors.h"
+#include "panes/movement_pane.h"
+#include "views/overlay_colors.h"
 #include "test_support.h"
 #include "widget_test_support.h"
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

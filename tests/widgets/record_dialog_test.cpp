@@ -3,8 +3,8 @@
 #include <QPushButton>
 
 #include "drive/drive.h"
-#include "frame_view.h"
-#include "record_dialog.h"
+#include "views/frame_view.h"
+#include "dialogs/record_dialog.h"
 #include "test_support.h"
 #include "widget_test_support.h"
 

@@ -15,20 +15,20 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "annotate/frame_annotator.h"
-#include "crayon_canvas.h"
-#include "crayon_pane.h"
+#include "views/crayon_canvas.h"
+#include "panes/crayon_pane.h"
 #include "drive/annotation_store.h"
 #include "eval/sweep_drives.h"
-#include "grids_pane.h"
-#include "job_runner.h"
+#include "panes/grids_pane.h"
+#include "jobs/job_runner.h"
 #include "main_window.h"
-#include "overlay_colors.h"
-#include "review_queue.h"
+#include "views/overlay_colors.h"
+#include "session/review_queue.h"
 #include "test_support.h"
-#include "timeline_widget.h"
+#include "views/timeline_widget.h"
 #include "widget_test_support.h"
-#include "workbench_actions.h"
-#include "workbench_settings.h"
+#include "actions/workbench_actions.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -4,7 +4,7 @@
 
 #include "test_support.h"
 #include "widget_test_support.h"
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

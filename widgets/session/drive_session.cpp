@@ -13,7 +13,7 @@
 #include <system_error>
 
 #include "common/image_geometry.h"
-#include "job_runner.h"
+#include "jobs/job_runner.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"

@@ -1,4 +1,4 @@
-#include "record_dialog.h"
+#include "dialogs/record_dialog.h"
 
 #include <QCheckBox>
 #include <QDialogButtonBox>
@@ -15,8 +15,8 @@
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
-#include "frame_view.h"
-#include "image_convert.h"
+#include "views/frame_view.h"
+#include "views/image_convert.h"
 
 namespace digihead {
 

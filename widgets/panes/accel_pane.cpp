@@ -1,4 +1,4 @@
-#include "accel_pane.h"
+#include "panes/accel_pane.h"
 
 #include <QMouseEvent>
 #include <QPainter>
@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "overlay_colors.h"
+#include "views/overlay_colors.h"
 
 namespace digihead {
 

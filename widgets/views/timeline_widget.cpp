@@ -1,11 +1,11 @@
-#include "timeline_widget.h"
+#include "views/timeline_widget.h"
 
 #include <QMouseEvent>
 #include <QPainter>
 #include <algorithm>
 #include <cmath>
 
-#include "overlay_colors.h"
+#include "views/overlay_colors.h"
 
 namespace digihead {
 

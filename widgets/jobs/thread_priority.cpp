@@ -1,4 +1,4 @@
-#include "thread_priority.h"
+#include "jobs/thread_priority.h"
 
 #include <algorithm>
 #include <cerrno>

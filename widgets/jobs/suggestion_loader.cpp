@@ -1,9 +1,9 @@
-#include "suggestion_loader.h"
+#include "jobs/suggestion_loader.h"
 
 #include <QMetaObject>
 
 #include "movement/drive_movement_detection.h"
-#include "thread_priority.h"
+#include "jobs/thread_priority.h"
 
 namespace digihead {
 

@@ -1,9 +1,9 @@
-#include "frame_loader.h"
+#include "jobs/frame_loader.h"
 
 #include <QMetaObject>
 #include <algorithm>
 
-#include "image_convert.h"
+#include "views/image_convert.h"
 
 namespace digihead {
 

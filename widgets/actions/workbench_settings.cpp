@@ -1,4 +1,4 @@
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 #include <QDir>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "movement_pane.h"
+#include "panes/movement_pane.h"
 
 #include <QCheckBox>
 #include <QHBoxLayout>

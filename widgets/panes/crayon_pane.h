@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "crayon_canvas.h"
+#include "views/crayon_canvas.h"
 #include "drive/annotation_store.h"
 
 class QLabel;

@@ -1,4 +1,4 @@
-#include "review_queue.h"
+#include "session/review_queue.h"
 
 #include <QVariant>
 #include <algorithm>
@@ -17,7 +17,7 @@
 #include "drive/frame_source.h"
 #include "drive/output_guard.h"
 #include "drive/unreadable_frames.h"
-#include "job_runner.h"
+#include "jobs/job_runner.h"
 
 namespace digihead {
 

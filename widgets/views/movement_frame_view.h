@@ -4,7 +4,7 @@
 #include <optional>
 #include <vector>
 
-#include "frame_view.h"
+#include "views/frame_view.h"
 #include "movement/movement_classifier.h"
 #include "movement/movement_estimate.h"
 

@@ -1,4 +1,4 @@
-#include "grids_pane.h"
+#include "panes/grids_pane.h"
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -15,11 +15,11 @@
 #include <QSplitter>
 #include <QVBoxLayout>
 
-#include "frame_view.h"
-#include "image_convert.h"
-#include "job_runner.h"
-#include "label_overlay.h"
-#include "thread_priority.h"
+#include "views/frame_view.h"
+#include "views/image_convert.h"
+#include "jobs/job_runner.h"
+#include "views/label_overlay.h"
+#include "jobs/thread_priority.h"
 #include "eval/grid_training.h"
 
 namespace digihead {

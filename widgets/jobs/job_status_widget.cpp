@@ -1,11 +1,11 @@
-#include "job_status_widget.h"
+#include "jobs/job_status_widget.h"
 
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QProgressBar>
 #include <QToolButton>
 
-#include "job_runner.h"
+#include "jobs/job_runner.h"
 
 namespace digihead {
 

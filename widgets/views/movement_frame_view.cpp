@@ -1,4 +1,4 @@
-#include "movement_frame_view.h"
+#include "views/movement_frame_view.h"
 
 #include <QMouseEvent>
 #include <QPainter>
@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "common/image_geometry.h"
-#include "overlay_colors.h"
+#include "views/overlay_colors.h"
 
 namespace digihead {
 

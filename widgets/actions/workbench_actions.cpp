@@ -1,4 +1,4 @@
-#include "workbench_actions.h"
+#include "actions/workbench_actions.h"
 
 #include <QAction>
 #include <QActionGroup>

@@ -1,4 +1,4 @@
-#include "frame_view.h"
+#include "views/frame_view.h"
 
 #include <QMouseEvent>
 #include <QPaintEvent>

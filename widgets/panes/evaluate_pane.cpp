@@ -1,4 +1,4 @@
-#include "evaluate_pane.h"
+#include "panes/evaluate_pane.h"
 
 #include <QChart>
 #include <QChartView>
@@ -40,10 +40,10 @@
 #include "common/error.h"
 #include "drive/output_guard.h"
 #include "movement/movement_evaluation.h"
-#include "frame_view.h"
+#include "views/frame_view.h"
 #include "movement/calibrated_drive_movement.h"
-#include "job_runner.h"
-#include "label_overlay.h"
+#include "jobs/job_runner.h"
+#include "views/label_overlay.h"
 
 namespace digihead {
 

@@ -1,4 +1,4 @@
-#include "appearance_assistant.h"
+#include "session/appearance_assistant.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +9,7 @@
 #include "appearance/appearance_annotation.h"
 #include "common/error.h"
 #include "drive/annotation_store.h"
-#include "job_runner.h"
+#include "jobs/job_runner.h"
 
 namespace digihead {
 

@@ -1,4 +1,4 @@
-#include "image_convert.h"
+#include "views/image_convert.h"
 
 #include <stdexcept>
 

@@ -1,6 +1,6 @@
-#include "job_runner.h"
+#include "jobs/job_runner.h"
 
-#include "thread_priority.h"
+#include "jobs/thread_priority.h"
 
 #include <QCoreApplication>
 #include <QFutureWatcher>

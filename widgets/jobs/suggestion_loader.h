@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "drive/drive.h"
-#include "movement_frame_view.h"
+#include "views/movement_frame_view.h"
 
 namespace digihead {
 

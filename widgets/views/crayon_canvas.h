@@ -7,7 +7,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "drive/annotation_store.h"
-#include "frame_view.h"
+#include "views/frame_view.h"
 
 namespace digihead {
 

@@ -1,12 +1,12 @@
-#include "label_overlay.h"
+#include "views/label_overlay.h"
 
 #include <QColor>
 #include <algorithm>
 
 #include <opencv2/imgproc.hpp>
 
-#include "image_convert.h"
-#include "overlay_colors.h"
+#include "views/image_convert.h"
+#include "views/overlay_colors.h"
 
 namespace digihead {
 

@@ -7,7 +7,7 @@
 
 #include "drive/annotation_store.h"
 #include "movement/movement_classifier.h"
-#include "movement_frame_view.h"
+#include "views/movement_frame_view.h"
 
 class QCheckBox;
 class QLabel;

@@ -1,4 +1,4 @@
-#include "crayon_pane.h"
+#include "panes/crayon_pane.h"
 
 #include <QHBoxLayout>
 #include <QLabel>
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "workbench_settings.h"
+#include "actions/workbench_settings.h"
 
 namespace digihead {
 

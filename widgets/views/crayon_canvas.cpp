@@ -1,4 +1,4 @@
-#include "crayon_canvas.h"
+#include "views/crayon_canvas.h"
 
 #include <QMouseEvent>
 #include <QPainter>
@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands/mask_stroke_command.h"
-#include "overlay_colors.h"
+#include "views/overlay_colors.h"
 
 namespace digihead {
 

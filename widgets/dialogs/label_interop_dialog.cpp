@@ -1,4 +1,4 @@
-#include "label_interop_dialog.h"
+#include "dialogs/label_interop_dialog.h"
 
 #include <QCheckBox>
 #include <QComboBox>
