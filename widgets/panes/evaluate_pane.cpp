@@ -81,6 +81,48 @@ QComboBox* sourceBox(const QStringList& items, const QString& current, const QSt
   return b;
 }
 
+/// A chart of accuracy and completeness (%) against x, with a marker line at the chosen point.
+QChartView* makeChart(const QString& title, const QString& xTitle, double xMin, double xMax, QLineSeries*& acc,
+                      QLineSeries*& comp, QLineSeries*& marker) {
+  auto* chart = new QChart;
+  chart->setTitle(title);
+  acc = new QLineSeries;
+  acc->setName(QObject::tr("accuracy"));
+  acc->setColor(QColor(0, 80, 255));
+  comp = new QLineSeries;
+  comp->setName(QObject::tr("completeness"));
+  comp->setColor(QColor(235, 20, 20));
+  marker = new QLineSeries;
+  marker->setName(QObject::tr("chosen"));
+  marker->setColor(QColor(120, 120, 120));
+  for (QLineSeries* s : {acc, comp, marker}) chart->addSeries(s);
+  auto* x = new QValueAxis;
+  x->setRange(xMin, xMax);
+  x->setTitleText(xTitle);
+  x->setLabelFormat("%.2f");
+  auto* y = new QValueAxis;
+  // Padded beyond 0–100 so a line at 100 % (or 0 %) is drawn inside the
+  // plot, not on its border; the ticks stay at 0, 20, … 100.
+  y->setRange(-4, 104);
+  y->setTickType(QValueAxis::TicksDynamic);
+  y->setTickAnchor(0);
+  y->setTickInterval(20);
+  y->setTitleText(QObject::tr("%"));
+  y->setLabelFormat("%.0f");
+  chart->addAxis(x, Qt::AlignBottom);
+  chart->addAxis(y, Qt::AlignLeft);
+  for (QLineSeries* s : {acc, comp, marker}) {
+    s->attachAxis(x);
+    s->attachAxis(y);
+  }
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->setMargins(QMargins(4, 4, 4, 4));
+  auto* view = new QChartView(chart);
+  view->setRenderHint(QPainter::Antialiasing);
+  view->setMinimumSize(260, 200);  // two side by side still leave the controls their width at 1024 px
+  return view;
+}
+
 }  // namespace
 
 QColor EvaluatePane::scoreColor(double v) {
@@ -122,7 +164,58 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   m_options.modes = {GridMode::Thesis};
   m_options.repeats = 5;
 
-  // Drives and sources.
+  QGroupBox* drives = buildDrivesBox();
+  QGroupBox* point = buildPointBox();
+  buildCharts();
+  QTabWidget* tables = buildTables();
+  QHBoxLayout* buttons = buildExportButtons();
+  m_preview = new FrameView;
+  m_preview->setObjectName("evalPreview");
+  m_previewInfo = new QLabel(tr("The current frame, auto-annotated at the chosen point"));
+  m_previewInfo->setObjectName("evalPreviewInfo");
+  m_previewInfo->setWordWrap(true);
+
+  layOut(drives, point, tables, buttons);
+}
+
+void EvaluatePane::layOut(QGroupBox* drives, QGroupBox* point, QTabWidget* tables, QHBoxLayout* buttons) {
+  auto* left = new QWidget;
+  auto* lv = new QVBoxLayout(left);
+  lv->setContentsMargins(0, 0, 0, 0);
+  lv->addWidget(drives);
+  lv->addWidget(point);
+  lv->addWidget(m_preview, 1);
+  lv->addWidget(m_previewInfo);
+  auto* right = new QWidget;
+  auto* rv = new QVBoxLayout(right);
+  rv->setContentsMargins(0, 0, 0, 0);
+  auto* charts = new QHBoxLayout;
+  charts->addWidget(m_thresholdChartView);
+  charts->addWidget(m_subsampleChartView);
+  rv->addLayout(charts, 3);
+  rv->addWidget(tables, 2);
+  rv->addLayout(buttons);
+  // The controls scroll rather than shrink: on a short window (1024×700 with
+  // the accelerometer open) the layout would squeeze them below their minimum
+  // size, down to nothing. The scroll area is never narrower than they need.
+  auto* leftScroll = new QScrollArea;
+  leftScroll->setObjectName("evalControlsScroll");
+  leftScroll->setWidget(left);
+  leftScroll->setWidgetResizable(true);
+  leftScroll->setFrameShape(QFrame::NoFrame);
+  leftScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  leftScroll->setMinimumWidth(left->minimumSizeHint().width() + leftScroll->verticalScrollBar()->sizeHint().width());
+  auto* split = new QSplitter(Qt::Horizontal);
+  split->addWidget(leftScroll);
+  split->addWidget(right);
+  split->setStretchFactor(0, 2);
+  split->setStretchFactor(1, 3);
+  auto* top = new QVBoxLayout(this);
+  top->setContentsMargins(4, 4, 4, 4);
+  top->addWidget(split);
+}
+
+QGroupBox* EvaluatePane::buildDrivesBox() {
   m_train = new QComboBox;
   m_train->setObjectName("evalTrainDrive");
   m_test = new QComboBox;
@@ -194,8 +287,10 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   srcRow->addWidget(m_loadButton, 3, 3);
   form->addRow(srcRow);
   form->addRow(m_dataInfo);
+  return drives;
+}
 
-  // The live point.
+QGroupBox* EvaluatePane::buildPointBox() {
   m_thresholdSlider = new QSlider(Qt::Horizontal);
   m_thresholdSlider->setObjectName("evalThresholdSlider");
   m_thresholdSlider->setRange(50, 99);
@@ -251,48 +346,11 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   pg->addWidget(m_accuracy, 2, 1, 1, 2);
   pg->addWidget(new QLabel(tr("Completeness")), 3, 0);
   pg->addWidget(m_completeness, 3, 1, 1, 2);
+  return point;
+}
 
-  // Charts (Figures 48–50).
-  auto makeChart = [](const QString& title, const QString& xTitle, double xMin, double xMax, QLineSeries*& acc,
-                      QLineSeries*& comp, QLineSeries*& marker) {
-    auto* chart = new QChart;
-    chart->setTitle(title);
-    acc = new QLineSeries;
-    acc->setName(QObject::tr("accuracy"));
-    acc->setColor(QColor(0, 80, 255));
-    comp = new QLineSeries;
-    comp->setName(QObject::tr("completeness"));
-    comp->setColor(QColor(235, 20, 20));
-    marker = new QLineSeries;
-    marker->setName(QObject::tr("chosen"));
-    marker->setColor(QColor(120, 120, 120));
-    for (QLineSeries* s : {acc, comp, marker}) chart->addSeries(s);
-    auto* x = new QValueAxis;
-    x->setRange(xMin, xMax);
-    x->setTitleText(xTitle);
-    x->setLabelFormat("%.2f");
-    auto* y = new QValueAxis;
-    // Padded beyond 0–100 so a line at 100 % (or 0 %) is drawn inside the
-    // plot, not on its border; the ticks stay at 0, 20, … 100.
-    y->setRange(-4, 104);
-    y->setTickType(QValueAxis::TicksDynamic);
-    y->setTickAnchor(0);
-    y->setTickInterval(20);
-    y->setTitleText(QObject::tr("%"));
-    y->setLabelFormat("%.0f");
-    chart->addAxis(x, Qt::AlignBottom);
-    chart->addAxis(y, Qt::AlignLeft);
-    for (QLineSeries* s : {acc, comp, marker}) {
-      s->attachAxis(x);
-      s->attachAxis(y);
-    }
-    chart->legend()->setAlignment(Qt::AlignBottom);
-    chart->setMargins(QMargins(4, 4, 4, 4));
-    auto* view = new QChartView(chart);
-    view->setRenderHint(QPainter::Antialiasing);
-    view->setMinimumSize(260, 200);  // two side by side still leave the controls their width at 1024 px
-    return view;
-  };
+void EvaluatePane::buildCharts() {
+  // Figures 48–50.
   m_thresholdChartView =
       makeChart(tr("Against the threshold (chosen sub-sample)"), tr("threshold"), 0.5, 0.99, m_tAcc, m_tComp, m_tMarker);
   m_thresholdChartView->setObjectName("evalThresholdChart");
@@ -301,8 +359,10 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
       makeChart(tr("Against the sub-sample rate (chosen threshold)"), tr("sub-sample rate"), 0.0, 1.0, m_sAcc, m_sComp, m_sMarker);
   m_subsampleChartView->setObjectName("evalSubsampleChart");
   m_subsampleChart = m_subsampleChartView->chart();
+}
 
-  // Tables (Figures 44, 46).
+QTabWidget* EvaluatePane::buildTables() {
+  // Figures 44, 46 and 29.
   auto makeTable = [](const QString& name) {
     auto* t = new QTableWidget(static_cast<int>(tableSubsamples().size()), static_cast<int>(tableThresholds().size()));
     t->setObjectName(name);
@@ -338,7 +398,10 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   tables->addTab(m_accuracyTable, tr("Accuracy (Fig. 44)"));
   tables->addTab(m_completenessTable, tr("Completeness (Fig. 46)"));
   tables->addTab(movementBox, tr("Movement errors (Fig. 29)"));
+  return tables;
+}
 
+QHBoxLayout* EvaluatePane::buildExportButtons() {
   auto* exportCsv = new QPushButton(tr("Export tables (CSV)…"));
   exportCsv->setObjectName("evalExportCsv");
   connect(exportCsv, &QPushButton::clicked, this, [this] {
@@ -358,51 +421,11 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
     exportChart(m_subsampleChartView, other);
   });
 
-  // Preview.
-  m_preview = new FrameView;
-  m_preview->setObjectName("evalPreview");
-  m_previewInfo = new QLabel(tr("The current frame, auto-annotated at the chosen point"));
-  m_previewInfo->setObjectName("evalPreviewInfo");
-  m_previewInfo->setWordWrap(true);
-
-  auto* left = new QWidget;
-  auto* lv = new QVBoxLayout(left);
-  lv->setContentsMargins(0, 0, 0, 0);
-  lv->addWidget(drives);
-  lv->addWidget(point);
-  lv->addWidget(m_preview, 1);
-  lv->addWidget(m_previewInfo);
-  auto* right = new QWidget;
-  auto* rv = new QVBoxLayout(right);
-  rv->setContentsMargins(0, 0, 0, 0);
-  auto* charts = new QHBoxLayout;
-  charts->addWidget(m_thresholdChartView);
-  charts->addWidget(m_subsampleChartView);
-  rv->addLayout(charts, 3);
-  rv->addWidget(tables, 2);
   auto* buttons = new QHBoxLayout;
   buttons->addStretch();
   buttons->addWidget(exportCsv);
   buttons->addWidget(exportCharts);
-  rv->addLayout(buttons);
-  // The controls scroll rather than shrink: on a short window (1024×700 with
-  // the accelerometer open) the layout would squeeze them below their minimum
-  // size, down to nothing. The scroll area is never narrower than they need.
-  auto* leftScroll = new QScrollArea;
-  leftScroll->setObjectName("evalControlsScroll");
-  leftScroll->setWidget(left);
-  leftScroll->setWidgetResizable(true);
-  leftScroll->setFrameShape(QFrame::NoFrame);
-  leftScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  leftScroll->setMinimumWidth(left->minimumSizeHint().width() + leftScroll->verticalScrollBar()->sizeHint().width());
-  auto* split = new QSplitter(Qt::Horizontal);
-  split->addWidget(leftScroll);
-  split->addWidget(right);
-  split->setStretchFactor(0, 2);
-  split->setStretchFactor(1, 3);
-  auto* top = new QVBoxLayout(this);
-  top->setContentsMargins(4, 4, 4, 4);
-  top->addWidget(split);
+  return buttons;
 }
 
 void EvaluatePane::setJobRunner(JobRunner* jobs) { m_jobs = jobs; }

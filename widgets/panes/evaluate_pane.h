@@ -15,12 +15,15 @@
 #include "eval/sweep_drives.h"
 
 class QComboBox;
+class QGroupBox;
+class QHBoxLayout;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 class QSlider;
 class QSpinBox;
 class QTableWidget;
+class QTabWidget;
 class QTimer;
 
 class QChart;
@@ -136,6 +139,17 @@ class EvaluatePane : public QWidget {
   void loadFailed(const QString& message);
 
  private:
+  /// The constructor's parts, each creating its widgets (members included):
+  /// drives and sources with Load; the live point (threshold, sub-sample,
+  /// the two figures); the two charts; the accuracy, completeness and
+  /// movement tables; the export buttons.
+  QGroupBox* buildDrivesBox();
+  QGroupBox* buildPointBox();
+  void buildCharts();
+  QTabWidget* buildTables();
+  QHBoxLayout* buildExportButtons();
+  /// The controls and preview on the left (scrolling), charts, tables and exports on the right.
+  void layOut(QGroupBox* drives, QGroupBox* point, QTabWidget* tables, QHBoxLayout* buttons);
   /// Shows why an export to `path` is refused; true if it is.
   bool warnIfRefused(const QString& path);
   void updatePoint();
