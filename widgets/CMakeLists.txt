@@ -30,6 +30,7 @@ qt_add_library(digihead_widgets STATIC
   actions/workbench_settings.cpp actions/workbench_settings.h
   dialogs/record_dialog.cpp dialogs/record_dialog.h
   dialogs/label_interop_dialog.cpp dialogs/label_interop_dialog.h
+  dialogs/shortcut_sheet.cpp dialogs/shortcut_sheet.h
   # One undo command per user action.
   commands/movement_dot_command.cpp commands/movement_dot_command.h
   commands/mask_stroke_command.cpp commands/mask_stroke_command.h

@@ -6,7 +6,6 @@
 #include <QDir>
 #include <QDialog>
 #include <QDockWidget>
-#include <QHeaderView>
 #include <QInputDialog>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -19,7 +18,6 @@
 #include <QMimeData>
 #include <QStatusBar>
 #include <QTabWidget>
-#include <QTableWidget>
 #include <QThread>
 #include <QToolBar>
 #include <QUndoGroup>
@@ -44,6 +42,7 @@
 #include "jobs/job_status_widget.h"
 #include "panes/movement_pane.h"
 #include "dialogs/record_dialog.h"
+#include "dialogs/shortcut_sheet.h"
 #include "dialogs/label_interop_dialog.h"
 #include "session/review_queue.h"
 #include "session/drive_session.h"
@@ -302,7 +301,8 @@ void MainWindow::wireActions() {
   connect(a->classifierAssist, &QAction::toggled, this, [this](bool on) {
     m_assistant->setEnabled(on);
     if (!on) m_crayon->canvas()->setPrediction({});
-    else if (m_session->isOpen() && m_tabs->currentIndex() == kRegionsPane) m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
+    else if (m_session->isOpen() && m_tabs->currentIndex() == kRegionsPane)
+      m_assistant->frameShown(m_crayon->frame(), m_crayon->canvas()->mask());
   });
   connect(a->acceptPrediction, &QAction::triggered, this, [this] {
     if (!m_crayon->canvas()->acceptPrediction(tr("Accept classifier prediction")))
@@ -426,44 +426,10 @@ void MainWindow::showPane(int index) {
 }
 
 void MainWindow::showShortcutSheet() {
-  if (!m_shortcutSheet) {
-    m_shortcutSheet = new QDialog(this);
-    m_shortcutSheet->setObjectName("shortcutSheet");
-    m_shortcutSheet->setWindowTitle(tr("Keyboard Shortcuts"));
-    auto* table = new QTableWidget(0, 3, m_shortcutSheet);
-    table->setObjectName("shortcutTable");
-    table->setHorizontalHeaderLabels({tr("Keys"), tr("Action"), tr("Where")});
-    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    table->setSelectionMode(QAbstractItemView::NoSelection);
-    table->verticalHeader()->hide();
-    table->horizontalHeader()->setStretchLastSection(true);
-    auto* layout = new QVBoxLayout(m_shortcutSheet);
-    layout->addWidget(table);
-    layout->addWidget(new QLabel(tr("Mouse: wheel zooms about the cursor, middle-drag or Alt+drag pans, "
-                                    "Ctrl+wheel changes the brush size."),
-                                 m_shortcutSheet));
-    m_shortcutSheet->resize(620, 640);
-  }
+  if (!m_shortcutSheet) m_shortcutSheet = new ShortcutSheet(this);
   // Generated from the window's actions, so the sheet lists exactly the keys
   // that work, including any changed since the last time it was shown.
-  const QList<QAction*> movement = m_actions->movementActions();
-  const QList<QAction*> crayon = m_actions->crayonActions();
-  auto* table = m_shortcutSheet->findChild<QTableWidget*>("shortcutTable");
-  table->setRowCount(0);
-  for (QAction* x : findChildren<QAction*>()) {
-    if (x->shortcuts().isEmpty()) continue;
-    QStringList keys;
-    for (const QKeySequence& k : x->shortcuts()) keys << k.toString(QKeySequence::NativeText);
-    const QString where = movement.contains(x) ? tr("Movement tab") : crayon.contains(x) ? tr("Regions tab") : tr("Everywhere");
-    const int row = table->rowCount();
-    table->insertRow(row);
-    table->setItem(row, 0, new QTableWidgetItem(keys.join(", ")));
-    auto* name = new QTableWidgetItem(QString(x->text()).remove('&'));
-    name->setToolTip(x->statusTip());
-    table->setItem(row, 1, name);
-    table->setItem(row, 2, new QTableWidgetItem(where));
-  }
-  table->resizeColumnsToContents();
+  m_shortcutSheet->fill(findChildren<QAction*>(), m_actions->movementActions(), m_actions->crayonActions());
   m_shortcutSheet->show();
   m_shortcutSheet->raise();
   m_shortcutSheet->activateWindow();

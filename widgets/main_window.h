@@ -38,6 +38,7 @@ class JobRunner;
 class JobStatusWidget;
 class MovementPane;
 class RecordDialog;
+class ShortcutSheet;
 class LabelExportDialog;
 class LabelImportDialog;
 struct LabelExportParams;
@@ -212,7 +213,7 @@ class MainWindow : public QMainWindow {
   EvaluatePane* m_evaluate = nullptr;
   QLabel* m_dueLabel = nullptr;
   RecordDialog* m_record = nullptr;
-  QDialog* m_shortcutSheet = nullptr;
+  ShortcutSheet* m_shortcutSheet = nullptr;
   LabelExportDialog* m_labelExport = nullptr;
   LabelImportDialog* m_labelImport = nullptr;
   QImage m_shownImage;
