@@ -55,6 +55,7 @@ if(DIGIHEAD_BUILD_GUI)
     widgets/widgets_test_main.cpp
     widgets/widget_test_support.h
     widgets/main_window_test.cpp
+    widgets/drive_session_test.cpp
     widgets/movement_pane_test.cpp
     widgets/crayon_canvas_test.cpp
     widgets/crayon_pane_test.cpp
