@@ -19,10 +19,10 @@
 #include "common/image_allocator.h"
 #include "common/opencv_threads.h"
 #include "drive/output_guard.h"
-#include "panes/evaluate_pane.h"
-#include "panes/grids_pane.h"
 #include "jobs/job_runner.h"
 #include "main_window.h"
+#include "panes/evaluate_pane.h"
+#include "panes/grids_pane.h"
 
 int main(int argc, char** argv) {
   digihead::tuneAllocatorForImages();

@@ -10,16 +10,16 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "session/appearance_assistant.h"
-#include "views/crayon_canvas.h"
-#include "panes/crayon_pane.h"
+#include "actions/workbench_actions.h"
+#include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
 #include "jobs/job_runner.h"
 #include "main_window.h"
+#include "panes/crayon_pane.h"
+#include "session/appearance_assistant.h"
 #include "test_support.h"
+#include "views/crayon_canvas.h"
 #include "widget_test_support.h"
-#include "actions/workbench_actions.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

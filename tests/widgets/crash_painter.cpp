@@ -33,11 +33,11 @@
 #include <opencv2/core.hpp>
 
 #include "crash_painter.h"
-#include "views/crayon_canvas.h"
-#include "panes/crayon_pane.h"
+#include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
 #include "main_window.h"
-#include "actions/workbench_settings.h"
+#include "panes/crayon_pane.h"
+#include "views/crayon_canvas.h"
 
 using namespace digihead;
 

@@ -18,15 +18,15 @@
 #include <string>
 #include <thread>
 
+#include "actions/workbench_settings.h"
 #include "common/error.h"
 #include "crash_painter.h"
-#include "views/crayon_canvas.h"
-#include "panes/crayon_pane.h"
 #include "drive/annotation_store.h"
 #include "main_window.h"
+#include "panes/crayon_pane.h"
 #include "test_support.h"
+#include "views/crayon_canvas.h"
 #include "widget_test_support.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

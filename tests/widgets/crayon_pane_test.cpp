@@ -7,14 +7,14 @@
 #include <QToolBar>
 #include <QUndoStack>
 
-#include "session/appearance_assistant.h"
-#include "panes/crayon_pane.h"
-#include "drive/annotation_store.h"
-#include "main_window.h"
-#include "test_support.h"
-#include "widget_test_support.h"
 #include "actions/workbench_actions.h"
 #include "actions/workbench_settings.h"
+#include "drive/annotation_store.h"
+#include "main_window.h"
+#include "panes/crayon_pane.h"
+#include "session/appearance_assistant.h"
+#include "test_support.h"
+#include "widget_test_support.h"
 
 using namespace digihead;
 using digihead::test::qpath;

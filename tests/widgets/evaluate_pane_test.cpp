@@ -14,22 +14,22 @@
 #include <QTableWidget>
 #include <cmath>
 
+#include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
 #include "eval/sweep.h"
-#include "movement/movement_evaluation.h"
 #include "eval/sweep_drives.h"
-#include "movement/calibrated_drive_movement.h"
-#include "movement/drive_movement_detection.h"
-#include "panes/evaluate_pane.h"
-#include "views/frame_view.h"
-#include "views/image_convert.h"
 #include "jobs/job_runner.h"
 #include "main_window.h"
-#include "views/overlay_colors.h"
+#include "movement/calibrated_drive_movement.h"
+#include "movement/drive_movement_detection.h"
+#include "movement/movement_evaluation.h"
+#include "panes/evaluate_pane.h"
 #include "test_support.h"
+#include "views/frame_view.h"
+#include "views/image_convert.h"
+#include "views/overlay_colors.h"
 #include "widget_test_support.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

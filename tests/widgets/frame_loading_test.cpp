@@ -9,20 +9,20 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "panes/evaluate_pane.h"
-#include "jobs/frame_loader.h"
-#include "eval/sweep_drives.h"
-#include "panes/grids_pane.h"
+#include "actions/workbench_settings.h"
 #include "eval/grid_training.h"
-#include "views/frame_view.h"
+#include "eval/sweep_drives.h"
+#include "jobs/frame_loader.h"
 #include "jobs/job_runner.h"
-#include "main_window.h"
-#include "session/review_queue.h"
 #include "jobs/suggestion_loader.h"
+#include "main_window.h"
+#include "panes/evaluate_pane.h"
+#include "panes/grids_pane.h"
+#include "session/review_queue.h"
 #include "test_support.h"
+#include "views/frame_view.h"
 #include "views/timeline_widget.h"
 #include "widget_test_support.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -3,12 +3,12 @@
 #include <QSpinBox>
 
 #include "drive/annotation_store.h"
-#include "views/frame_view.h"
-#include "panes/grids_pane.h"
-#include "views/image_convert.h"
 #include "jobs/job_runner.h"
+#include "panes/grids_pane.h"
 #include "pgrid/grid_comparison.h"
 #include "test_support.h"
+#include "views/frame_view.h"
+#include "views/image_convert.h"
 #include "widget_test_support.h"
 
 using namespace digihead;

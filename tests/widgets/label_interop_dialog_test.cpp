@@ -8,14 +8,14 @@
 #include <QLineEdit>
 #include <QPushButton>
 
+#include "actions/workbench_actions.h"
+#include "actions/workbench_settings.h"
+#include "dialogs/label_interop_dialog.h"
 #include "drive/annotation_store.h"
 #include "jobs/job_runner.h"
-#include "dialogs/label_interop_dialog.h"
 #include "main_window.h"
 #include "test_support.h"
 #include "widget_test_support.h"
-#include "actions/workbench_actions.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

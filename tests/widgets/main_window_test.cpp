@@ -11,16 +11,16 @@
 #include <QTableWidget>
 #include <QUrl>
 
-#include "panes/crayon_pane.h"
+#include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
-#include "views/frame_view.h"
 #include "jobs/job_runner.h"
 #include "main_window.h"
+#include "panes/crayon_pane.h"
 #include "panes/movement_pane.h"
 #include "test_support.h"
+#include "views/frame_view.h"
 #include "views/timeline_widget.h"
 #include "widget_test_support.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -2,13 +2,13 @@
 
 #include <QUndoStack>
 
+#include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
 #include "main_window.h"
 #include "panes/movement_pane.h"
-#include "views/overlay_colors.h"
 #include "test_support.h"
+#include "views/overlay_colors.h"
 #include "widget_test_support.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -2,10 +2,10 @@
 
 #include <QPushButton>
 
-#include "drive/drive.h"
-#include "views/frame_view.h"
 #include "dialogs/record_dialog.h"
+#include "drive/drive.h"
 #include "test_support.h"
+#include "views/frame_view.h"
 #include "widget_test_support.h"
 
 using namespace digihead;

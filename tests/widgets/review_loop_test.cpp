@@ -14,21 +14,21 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "annotate/frame_annotator.h"
-#include "views/crayon_canvas.h"
-#include "panes/crayon_pane.h"
-#include "drive/annotation_store.h"
-#include "eval/sweep_drives.h"
-#include "panes/grids_pane.h"
-#include "jobs/job_runner.h"
-#include "main_window.h"
-#include "views/overlay_colors.h"
-#include "session/review_queue.h"
-#include "test_support.h"
-#include "views/timeline_widget.h"
-#include "widget_test_support.h"
 #include "actions/workbench_actions.h"
 #include "actions/workbench_settings.h"
+#include "annotate/frame_annotator.h"
+#include "drive/annotation_store.h"
+#include "eval/sweep_drives.h"
+#include "jobs/job_runner.h"
+#include "main_window.h"
+#include "panes/crayon_pane.h"
+#include "panes/grids_pane.h"
+#include "session/review_queue.h"
+#include "test_support.h"
+#include "views/crayon_canvas.h"
+#include "views/overlay_colors.h"
+#include "views/timeline_widget.h"
+#include "widget_test_support.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -9,27 +9,27 @@
 #include <QTabWidget>
 #include <QUndoStack>
 
-#include "panes/crayon_pane.h"
 #include "drive/annotation_store.h"
+#include "jobs/job_runner.h"
+#include "panes/crayon_pane.h"
 #include "panes/evaluate_pane.h"
 #include "panes/grids_pane.h"
-#include "jobs/job_runner.h"
 #include <opencv2/imgcodecs.hpp>
 
 #include "../core/movement/movement_test_images.h"
+#include "actions/workbench_actions.h"
+#include "actions/workbench_settings.h"
+#include "jobs/frame_loader.h"
+#include "jobs/suggestion_loader.h"
 #include "main_window.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
-#include "views/movement_frame_view.h"
-#include "jobs/frame_loader.h"
 #include "panes/movement_pane.h"
-#include "jobs/suggestion_loader.h"
 #include "test_support.h"
+#include "views/movement_frame_view.h"
 #include "views/timeline_widget.h"
 #include "widget_test_support.h"
-#include "actions/workbench_actions.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -2,9 +2,9 @@
 
 #include <QSignalSpy>
 
+#include "actions/workbench_settings.h"
 #include "test_support.h"
 #include "widget_test_support.h"
-#include "actions/workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;

@@ -2,8 +2,8 @@
 
 #include <QMetaObject>
 
-#include "movement/drive_movement_detection.h"
 #include "jobs/thread_priority.h"
+#include "movement/drive_movement_detection.h"
 
 namespace digihead {
 

@@ -5,8 +5,8 @@
 #include <optional>
 #include <vector>
 
-#include "views/crayon_canvas.h"
 #include "drive/annotation_store.h"
+#include "views/crayon_canvas.h"
 
 class QLabel;
 class QSlider;

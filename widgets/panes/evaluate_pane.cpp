@@ -39,10 +39,10 @@
 
 #include "common/error.h"
 #include "drive/output_guard.h"
+#include "jobs/job_runner.h"
+#include "movement/calibrated_drive_movement.h"
 #include "movement/movement_evaluation.h"
 #include "views/frame_view.h"
-#include "movement/calibrated_drive_movement.h"
-#include "jobs/job_runner.h"
 #include "views/label_overlay.h"
 
 namespace digihead {

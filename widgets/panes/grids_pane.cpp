@@ -15,12 +15,12 @@
 #include <QSplitter>
 #include <QVBoxLayout>
 
+#include "eval/grid_training.h"
+#include "jobs/job_runner.h"
+#include "jobs/thread_priority.h"
 #include "views/frame_view.h"
 #include "views/image_convert.h"
-#include "jobs/job_runner.h"
 #include "views/label_overlay.h"
-#include "jobs/thread_priority.h"
-#include "eval/grid_training.h"
 
 namespace digihead {
 

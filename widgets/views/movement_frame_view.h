@@ -4,9 +4,9 @@
 #include <optional>
 #include <vector>
 
-#include "views/frame_view.h"
 #include "movement/movement_classifier.h"
 #include "movement/movement_estimate.h"
+#include "views/frame_view.h"
 
 namespace digihead {
 
