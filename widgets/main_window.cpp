@@ -530,6 +530,7 @@ void MainWindow::showOpenedDrive() {
     return m_session->classifier().classify(m_session->shiftOf(f).value_or(0.0), width);
   });
   m_review->setDrive(drive);
+  m_session->loadKeptDetection();
   m_movement->clearSuggestions();
   m_timeline->setDetectedClasses({}, m_session->classifier().bandsPerSide());
   const QString dir = QString::fromStdString(drive.dir().string());

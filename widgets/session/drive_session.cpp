@@ -110,7 +110,6 @@ void DriveSession::adopt(PendingDrive pending) {
   m_recalibrateJob = 0;
   m_skippedNote.clear();
   emit driveOpened();
-  loadKeptDetection();
 }
 
 void DriveSession::releaseLock() {
@@ -195,7 +194,7 @@ int DriveSession::detectMovement(const std::string& method) {
   auto unreadable = std::make_shared<UnreadableFrames>(UnreadableFramePolicy::Skip);
   options.detection.unreadable = unreadable.get();
   m_skippedNote.clear();
-  // Kept in the drive's cache/ for the next session (adopt() reloads it while its key matches).
+  // Kept in the drive's cache/ for the next session (loadKeptDetection() reloads it while its key matches).
   const std::filesystem::path kept = keptDetectionPath(*m_drive, detectorOfVisualMethod(method));
   const QJsonObject key = detectionKey(*m_drive, frames(), detectorOfVisualMethod(method));
   const int width = frames().frameSize().width;
@@ -251,6 +250,7 @@ QString DriveSession::skippedFramesNote(const UnreadableFrames& unreadable) {
 }
 
 void DriveSession::loadKeptDetection() {
+  if (!isOpen()) return;
   const std::string detector = detectorOfVisualMethod(m_detectMethod);
   const std::filesystem::path csv = keptDetectionPath(*m_drive, detector);
   if (!std::filesystem::exists(csv)) return;

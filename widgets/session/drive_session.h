@@ -55,9 +55,14 @@ class DriveSession : public QObject {
   /// @throws std::exception if the folder cannot be locked (read-only): open it unlocked
   std::optional<QString> lock(PendingDrive& pending, bool force) const;
   /// Makes `pending` the session's drive: the previous drive's detection is
-  /// dropped (its jobs cancelled) and its lock released, driveOpened() is
-  /// emitted, then the detection kept by an earlier session is reloaded (a job).
+  /// dropped (its jobs cancelled) and its lock released; emits driveOpened().
   void adopt(PendingDrive pending);
+  /// Reloads the detection kept in the drive's cache/ by an earlier
+  /// detectMovement(), in a job, if it is still valid for the drive's frames
+  /// and the method. The window calls it while the panes follow the new
+  /// drive, so its job is queued where it always was (after the review
+  /// queue's, before the accelerometer's).
+  void loadKeptDetection();
   /// Lets another workbench open the drive (on closing).
   void releaseLock();
 
@@ -126,9 +131,6 @@ class DriveSession : public QObject {
 
  private:
   void recalibrateDetection();
-  /// Reloads the detection kept in the drive's cache/ by an earlier
-  /// detectMovement(), in a job, if it is still valid for the drive's frames and the method.
-  void loadKeptDetection();
   /// " — skipped 2 unreadable frames: 12, 40" for the status bar; empty if none was skipped.
   static QString skippedFramesNote(const UnreadableFrames& unreadable);
 
