@@ -19,10 +19,10 @@
 #include "common/image_allocator.h"
 #include "common/opencv_threads.h"
 #include "drive/output_guard.h"
-#include "evaluate_pane.h"
-#include "grids_pane.h"
-#include "job_runner.h"
+#include "jobs/job_runner.h"
 #include "main_window.h"
+#include "panes/evaluate_pane.h"
+#include "panes/grids_pane.h"
 
 int main(int argc, char** argv) {
   digihead::tuneAllocatorForImages();
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     } else {
       src.trainClasses = src.testClasses = digihead::HandDots{};
     }
-    window.detectMovement();
+    window.session()->detectMovement();
     window.gridsPane()->setSources(src);
     window.gridsPane()->buildFromDrive(args.first());
     if (args.size() > 1) window.gridsPane()->buildFromDrive(args.at(1), true);

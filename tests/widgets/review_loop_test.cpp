@@ -14,21 +14,21 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "actions/workbench_actions.h"
+#include "actions/workbench_settings.h"
 #include "annotate/frame_annotator.h"
-#include "crayon_canvas.h"
-#include "crayon_pane.h"
 #include "drive/annotation_store.h"
 #include "eval/sweep_drives.h"
-#include "grids_pane.h"
-#include "job_runner.h"
+#include "jobs/job_runner.h"
 #include "main_window.h"
-#include "overlay_colors.h"
-#include "review_queue.h"
+#include "panes/crayon_pane.h"
+#include "panes/grids_pane.h"
+#include "session/review_queue.h"
 #include "test_support.h"
-#include "timeline_widget.h"
+#include "views/crayon_canvas.h"
+#include "views/overlay_colors.h"
+#include "views/timeline_widget.h"
 #include "widget_test_support.h"
-#include "workbench_actions.h"
-#include "workbench_settings.h"
 
 using namespace digihead;
 using digihead::test::qpath;
@@ -190,7 +190,7 @@ TEST(ReviewLoop, TheQueueGoesMostDoubtfulFirstAndAcceptMakesAHandMask) {
   // (frame 7 unsure) and the distance to the hand frame 3 tell them apart.
   std::vector<MovementEstimate> detection;
   for (int frame = 0; frame < kFrames; ++frame) detection.push_back(estimate(frame, frame == 7 ? 0.1 : 1.0));
-  f.w->setDetectedMovement(detection);
+  f.w->session()->setDetectedMovement(detection);
   f.annotate();
   std::vector<int> order;
   for (const FrameDoubt& d : f.w->reviewQueue()->queue()) order.push_back(d.frame);
