@@ -3,6 +3,7 @@ add_executable(digihead-cli
   cli/interrupt_guard.cpp
   cli/command_progress.cpp
   cli/output_checks.cpp
+  cli/option_lists.cpp
   cli/appearance_forest_options.cpp
   cli/command_info.cpp
   cli/command_train_accel.cpp

@@ -2,13 +2,13 @@
 // modes at equal completeness, on the sweep's own draws (docs/appearance.md).
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
 #include "eval/appearance_evaluation.h"
 #include "appearance_forest_options.h"
 #include "command_progress.h"
 #include "commands.h"
+#include "option_lists.h"
 #include "drive/drive.h"
 #include "pgrid/class_source.h"
 
@@ -62,38 +62,12 @@ void addEvaluateAppearanceCommand(CLI::App& app) {
     so.roi.top = opt->roiTop;
     so.repeats = opt->repeats;
     so.seed = opt->seed;
-    so.modes.clear();
-    {
-      std::istringstream in(opt->modes);
-      std::string m;
-      while (std::getline(in, m, ',')) so.modes.push_back(gridModeFromName(m));
-    }
-    so.completenessLevels.clear();
-    {
-      std::istringstream in(opt->levels);
-      std::string l;
-      while (std::getline(in, l, ',')) {
-        const double v = std::stod(l);
-        if (!(v > 0 && v <= 1)) throw std::invalid_argument("--completeness levels must be in (0, 1]");
-        so.completenessLevels.push_back(v);
-      }
-    }
-    so.subsamples.clear();
-    {
-      std::istringstream in(opt->subsamples.empty() ? (opt->protocol == "honest" ? "0.2" : "1") : opt->subsamples);
-      std::string r;
-      while (std::getline(in, r, ',')) {
-        const double v = std::stod(r);
-        if (!(v > 0 && v <= 1)) throw std::invalid_argument("--subsample rates must be in (0, 1]");
-        so.subsamples.push_back(v);
-      }
-    }
+    so.modes = gridModeList(opt->modes);
+    so.completenessLevels = fractionList(opt->levels, "--completeness");
+    so.subsamples =
+        fractionList(opt->subsamples.empty() ? (opt->protocol == "honest" ? "0.2" : "1") : opt->subsamples, "--subsample");
     eo.appearance = opt->forest.appearance(opt->block, opt->seed);
-    {
-      std::istringstream in(opt->variants);
-      std::string v;
-      while (std::getline(in, v, ',')) eo.variants.push_back({v, opt->forest.variant(v, opt->block, opt->seed)});
-    }
+    for (const std::string& v : splitList(opt->variants)) eo.variants.push_back({v, opt->forest.variant(v, opt->block, opt->seed)});
     // Drives exactly as `sweep` reads them.
     const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<SweepTrainDrive> train;

@@ -3,10 +3,10 @@
 // completeness beside it.
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "command_progress.h"
 #include "commands.h"
+#include "option_lists.h"
 #include "drive/drive.h"
 #include "eval/results_table.h"
 #include "eval/sweep_drives.h"
@@ -16,19 +16,11 @@ namespace digihead::cli {
 
 namespace {
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string item;
-  while (std::getline(in, item, sep)) out.push_back(item);
-  return out;
-}
-
 // ".7/.98,.7/.9" → {{0.7, 0.98}, {0.7, 0.9}}
 std::vector<OperatingPoint> parsePoints(const std::string& text) {
   std::vector<OperatingPoint> out;
-  for (const std::string& item : split(text, ',')) {
-    const auto parts = split(item, '/');
+  for (const std::string& item : splitList(text, ',')) {
+    const auto parts = splitList(item, '/');
     try {
       if (parts.size() != 2) throw std::invalid_argument("");
       std::size_t n1 = 0, n2 = 0;
@@ -83,8 +75,7 @@ void addEvaluateGridsCommand(CLI::App& app) {
     ro.sweep.roi.top = opt->roiTop;
     ro.sweep.repeats = opt->repeats;
     ro.sweep.seed = opt->seed;
-    ro.sweep.modes.clear();
-    for (const std::string& m : split(opt->modes, ',')) ro.sweep.modes.push_back(gridModeFromName(m));
+    ro.sweep.modes = gridModeList(opt->modes);
     SweepSources sources;
     sources.gold = parseMaskSource(opt->gold);
     sources.testClasses = parseClassSource(opt->testClasses);
@@ -92,12 +83,12 @@ void addEvaluateGridsCommand(CLI::App& app) {
     const CommandProgress progress(CommandProgress::Style::Bar);
     std::vector<ResultsTest> tests;
     for (const std::string& spec : opt->tests) {
-      const auto sides = split(spec, ':');
+      const auto sides = splitList(spec, ':');
       if (sides.size() != 2 || sides[0].empty() || sides[1].empty())
         throw std::invalid_argument("--test '" + spec + "' is not TRAIN[+TRAIN...]:TEST");
       ResultsTest t;
       std::string trainNames;
-      for (const std::string& path : split(sides[0], '+')) {
+      for (const std::string& path : splitList(sides[0], '+')) {
         const Drive d = Drive::open(path);
         t.train.push_back(sweepTrainDrive(d, sources, progress.stage("train classes")));
         trainNames += (trainNames.empty() ? "" : "+") + d.name();

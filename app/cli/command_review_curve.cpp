@@ -3,7 +3,6 @@
 // random orders (docs/workbench.md, "review-curve").
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -15,22 +14,11 @@
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
 #include "eval/review_curve.h"
+#include "option_lists.h"
 #include "output_checks.h"
 #include "pgrid/class_source.h"
 
 namespace digihead::cli {
-namespace {
-
-std::vector<std::string> splitCommas(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(item);
-  return out;
-}
-
-}  // namespace
-
 void addReviewCurveCommand(CLI::App& app) {
   struct Options {
     std::string drive, gold = "annotations", classes = "klt", annotator = "classifier", orders = "doubt,sequential";
@@ -81,20 +69,10 @@ void addReviewCurveCommand(CLI::App& app) {
     ReviewCurveOptions ro;
     ro.annotator = annotatorFromName(opt->annotator);
     ro.orders.clear();
-    for (const std::string& o : splitCommas(opt->orders)) ro.orders.push_back(parseReviewOrderKind(o));
+    for (const std::string& o : splitList(opt->orders)) ro.orders.push_back(parseReviewOrderKind(o));
     if (ro.orders.empty()) throw std::invalid_argument("--order needs at least one order");
-    ro.completenessLevels.clear();
-    for (const std::string& l : splitCommas(opt->levels)) {
-      const double v = std::stod(l);
-      if (!(v > 0 && v <= 1)) throw std::invalid_argument("--completeness levels must be in (0, 1]");
-      ro.completenessLevels.push_back(v);
-    }
-    ro.reachLevels.clear();
-    for (const std::string& l : splitCommas(opt->reach)) {
-      const double v = std::stod(l);
-      if (!(v > 0 && v <= 1)) throw std::invalid_argument("--reach accuracies must be in (0, 1]");
-      ro.reachLevels.push_back(v);
-    }
+    ro.completenessLevels = fractionList(opt->levels, "--completeness");
+    ro.reachLevels = fractionList(opt->reach, "--reach");
     ro.regionDoubt = parseRegionDoubt(opt->regionDoubt);
     ro.maxHandFrames = opt->maxHand;
     ro.every = opt->every;

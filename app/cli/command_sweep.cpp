@@ -13,6 +13,7 @@
 #include "appearance_forest_options.h"
 #include "command_progress.h"
 #include "commands.h"
+#include "option_lists.h"
 #include "output_checks.h"
 #include "drive/atomic_file.h"
 #include "drive/drive.h"
@@ -36,9 +37,7 @@ std::vector<double> parseList(const std::string& text, const std::string& what) 
       const long n = std::lround((b - a) / s);
       for (long i = 0; i <= n; ++i) out.push_back(std::round((a + static_cast<double>(i) * s) * 1e6) / 1e6);
     } else {
-      std::istringstream in(text);
-      std::string item;
-      while (std::getline(in, item, ',')) out.push_back(std::stod(item));
+      for (const std::string& item : splitList(text)) out.push_back(std::stod(item));
     }
   } catch (const std::exception&) {
     throw std::invalid_argument(what + " '" + text + "' is not a list (x,y,z) or a range (from:to:step)");
@@ -96,13 +95,9 @@ void addSweepCommand(CLI::App& app) {
   cmd->callback([opt, cmd] {
     // Annotators first: a wrong combination is reported before any drive is read.
     AppearanceSweepOptions ap;
-    {
-      std::istringstream in(opt->annotator);
-      std::string a;
-      while (std::getline(in, a, ',')) {
-        const Annotator an = annotatorFromName(a);
-        if (an != Annotator::Grid) ap.annotators.push_back(an);
-      }
+    for (const std::string& a : splitList(opt->annotator)) {
+      const Annotator an = annotatorFromName(a);
+      if (an != Annotator::Grid) ap.annotators.push_back(an);
     }
     const bool trainingOptions = AppearanceForestOptions::given(cmd);
     if (ap.annotators.empty() && !opt->model.empty()) throw std::invalid_argument("--model needs --annotator classifier or combined");
@@ -125,12 +120,7 @@ void addSweepCommand(CLI::App& app) {
     so.subsamples = parseList(opt->subsamples, "--subsample");
     so.repeats = opt->repeats;
     so.seed = opt->seed;
-    so.modes.clear();
-    {
-      std::istringstream in(opt->modes);
-      std::string m;
-      while (std::getline(in, m, ',')) so.modes.push_back(gridModeFromName(m));
-    }
+    so.modes = gridModeList(opt->modes);
     SweepSources sources;
     sources.trainMasks = parseMaskSource(opt->trainMasks);
     sources.trainClasses = parseClassSource(opt->trainClasses);
