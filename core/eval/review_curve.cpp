@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -127,16 +129,47 @@ class ReviewSimulation {
       // can be trained yet, so the other frames stay unannotated and all doubtful.
       return untrainedStep(scored);
     }
-    const AppearanceModel& model = *trained;
-    const AppearanceScores scores = scoreAppearanceBlocks(model, m_data, m_test, scored, m_sweep.roi, job);
+    // Scored in chunks and folded into the curve's points, so memory holds
+    // one chunk's block scores (≈ 150 kB a 640×480 frame), not the drive's.
+    // The curve is the one of all frames at once: its points are sums over
+    // blocks of equal confidence, and integer counts add exactly in doubles.
+    const ThresholdRule rule(m_options.threshold);
+    std::map<double, std::pair<double, double>, std::greater<>> byConfidence;  // → (classified, correct)
     StepResult r;
-    r.autoCurve = scores.curve(m_options.annotator);
-    r.tally = scores.tally(m_options.annotator, ThresholdRule(m_options.threshold));
-    const auto& blocks = m_options.annotator == Annotator::Combined ? scores.combined : scores.classifier;
     r.doubt.assign(m_data.testFrames().size(), kNaN);
-    for (std::size_t i = 0; i < scored.size(); ++i) r.doubt[scored[i]] = blockDoubt(blocks[i], m_options.regionDoubt, m_options.doubt.unsureBand);
+    for (std::size_t begin = 0; begin < scored.size(); begin += kChunkFrames) {
+      const std::vector<std::size_t> chunk(scored.begin() + static_cast<std::ptrdiff_t>(begin),
+                                           scored.begin() + static_cast<std::ptrdiff_t>(std::min(scored.size(), begin + kChunkFrames)));
+      const AppearanceScores scores = scoreAppearanceBlocks(*trained, m_data, m_test, chunk, m_sweep.roi, job);
+      const AccuracyCurve curve = scores.curve(m_options.annotator);
+      r.autoCurve.gold += curve.gold;
+      CurvePoint before;
+      for (const CurvePoint& p : curve.points) {
+        auto& [classified, correct] = byConfidence[p.threshold];
+        classified += p.classified - before.classified;
+        correct += p.correct - before.correct;
+        before = p;
+      }
+      const SweepTally t = scores.tally(m_options.annotator, rule);
+      r.tally.gold += t.gold;
+      r.tally.classified += t.classified;
+      r.tally.correct += t.correct;
+      r.tally.silent += t.silent;
+      r.tally.silentAnnotated += t.silentAnnotated;
+      const auto& blocks = m_options.annotator == Annotator::Combined ? scores.combined : scores.classifier;
+      for (std::size_t i = 0; i < chunk.size(); ++i)
+        r.doubt[chunk[i]] = blockDoubt(blocks[i], m_options.regionDoubt, m_options.doubt.unsureBand);
+    }
+    double classified = 0, correct = 0;
+    for (const auto& [threshold, counts] : byConfidence) {
+      classified += counts.first;
+      correct += counts.second;
+      r.autoCurve.points.push_back({threshold, classified, correct});
+    }
     return r;
   }
+
+  static constexpr std::size_t kChunkFrames = 64;
 
   StepResult untrainedStep(const std::vector<std::size_t>& scored) const {
     StepResult r;

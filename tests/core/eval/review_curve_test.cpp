@@ -10,6 +10,7 @@
 
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
+#include "eval/appearance_evaluation.h"
 #include "pgrid/class_source.h"
 #include "test_support.h"
 
@@ -192,6 +193,49 @@ TEST(ReviewCurve, TheClassifierWaitsForBothLabelsAndIsExactWhenAllIsPainted) {
   for (const ReviewCurvePoint& p : r.curves[2].points) added.push_back(p.added);
   std::sort(added.begin(), added.end());
   EXPECT_EQ(added, (std::vector<int>{0, 1, 2, 3}));
+}
+
+TEST(ReviewCurve, TheClassifierScoresALongDriveInChunksWithTheFiguresOfOneCall) {
+  // 70 frames: more than one chunk of scored frames. Left half safe, right unsafe.
+  test::TempDir dir;
+  const std::filesystem::path d = dir / "d";
+  test::writeImageDrive(d, 0, 70, {40, 40});
+  std::string dots = "frame,dot_x,dot_y\n";
+  for (int f = 0; f < 70; ++f) {
+    cv::Mat mask(40, 40, CV_8UC1, cv::Scalar(kSafe));
+    mask(cv::Rect(20, 0, 20, 40)).setTo(kUnsafe);
+    AnnotationStore(d / "annotations").writeMask(f, mask);
+    dots += std::to_string(f) + ",19.5,19.5\n";
+  }
+  test::writeText(d / "annotations" / "movement.csv", dots);
+  const Simulation sim(d);
+  ReviewCurveOptions o = gridOptions();
+  o.annotator = Annotator::Classifier;
+  o.orders = {ReviewOrderKind::Sequential};
+  o.maxHandFrames = 2;
+  o.completenessLevels = {0.5, 0.9};
+  o.appearance.block = 5;
+  o.appearance.forest.trees = 4;
+  o.appearance.forest.maxDepth = 6;
+  const ReviewCurves r = sim.run(o);
+  ASSERT_EQ(r.curves[0].points.size(), 2u);
+  // The same step in one call: hand frames 17 and 52 (the middles of two halves of 70).
+  const std::vector<std::size_t> hand{17, 52};
+  const AppearanceModel model = trainSweepDrawModel(*sim.data, sim.train, hand, o.appearance, 0, sim.sweep.classes);
+  const AppearanceScores all = scoreAppearanceBlocks(model, *sim.data, sim.test, heldOutTestFrames(*sim.data, hand), sim.sweep.roi);
+  const AccuracyCurve whole = all.curve(Annotator::Classifier);
+  const double handPixels = 2 * 40 * 40;
+  AccuracyCurve withHand;
+  withHand.gold = whole.gold + handPixels;
+  withHand.points.push_back({2, handPixels, handPixels});
+  for (const CurvePoint& p : whole.points) withHand.points.push_back({p.threshold, p.classified + handPixels, p.correct + handPixels});
+  const ReviewCurvePoint& p = r.curves[0].points[1];
+  EXPECT_EQ(p.accuracyAt[0], withHand.accuracyAt(0.5));
+  EXPECT_EQ(p.accuracyAt[1], withHand.accuracyAt(0.9));
+  EXPECT_EQ(p.autoAccuracyAtTarget, whole.accuracyAt(0.7));
+  const SweepTally t = all.tally(Annotator::Classifier, ThresholdRule(0.9));
+  EXPECT_EQ(p.atThreshold.classified, t.classified + handPixels);
+  EXPECT_EQ(p.atThreshold.correct, t.correct + handPixels);
 }
 
 TEST(ReviewCurve, RefusesWhatItCannotSimulate) {
