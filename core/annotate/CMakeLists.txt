@@ -1,5 +1,6 @@
 digihead_stage(annotate STAGES appearance pgrid movement drive common SOURCES
   drive_annotation.cpp
   frame_annotator.cpp
+  mask_propagation.cpp
   review_order.cpp
 )

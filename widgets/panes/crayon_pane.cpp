@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "actions/workbench_settings.h"
+#include "annotate/mask_propagation.h"
 
 namespace digihead {
 
@@ -183,10 +184,7 @@ bool CrayonPane::carryPreviousMask(const std::function<double(int from, int to)>
     const cv::Size size(m_canvas->mask().cols, m_canvas->mask().rows);
     const cv::Mat m = m_store->readMask(previous, size);
     const int dx = static_cast<int>(std::lround(shiftBetween ? shiftBetween(previous, m_frame) : 0.0));
-    // A whole-pixel translation: labels move unchanged (never blended); what slides in is unannotated.
-    cv::Mat carried = cv::Mat::zeros(m.size(), CV_8UC1);
-    const int w = m.cols - std::abs(dx);
-    if (w > 0) m(cv::Rect(std::max(0, -dx), 0, w, m.rows)).copyTo(carried(cv::Rect(std::max(0, dx), 0, w, m.rows)));
+    const cv::Mat carried = carryMaskSideways(m, dx);  // the one Carry, shared with Propagate
     m_canvas->replaceMask(carried, tr("Carry mask of frame %1 (shifted %2 px)").arg(previous).arg(dx));
   } catch (const std::exception& e) {
     emit saveFailed(QString::fromLocal8Bit(e.what()));

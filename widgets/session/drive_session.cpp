@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "annotate/mask_propagation.h"
 #include "common/image_geometry.h"
 #include "jobs/job_runner.h"
 #include "movement/calibrated_drive_movement.h"
@@ -141,12 +142,8 @@ FrameShifts DriveSession::frameShifts() const {
 }
 
 double DriveSession::shiftBetween(int from, int to) const {
-  if (!m_drive || to <= from) return 0;
-  const double lag = std::max(1, m_drive->movementLag());
-  double dx = 0;
-  for (auto it = m_detected.upper_bound(from); it != m_detected.end() && it->first <= to; ++it)
-    if (it->second.valid()) dx += it->second.shiftX / lag;
-  return dx;
+  if (!m_drive) return 0;
+  return detectedShiftBetween(m_detected, m_drive->movementLag(), from, to);
 }
 
 std::vector<int> DriveSession::framesDue(bool regions) const {

@@ -3,5 +3,6 @@ target_sources(digihead_core_tests PRIVATE
   cross_camera_test.cpp
   drive_annotation_test.cpp
   frame_annotator_test.cpp
+  mask_propagation_test.cpp
   review_order_test.cpp
 )
