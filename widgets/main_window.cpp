@@ -25,10 +25,14 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
 #include <opencv2/core/version.hpp>
+#include <set>
 
 #include "actions/workbench_actions.h"
 #include "actions/workbench_settings.h"
+#include "annotate/mask_propagation.h"
 #include "common/image_geometry.h"
 #include "dialogs/label_interop_dialog.h"
 #include "dialogs/record_dialog.h"
@@ -178,6 +182,7 @@ void MainWindow::createMenus() {
   edit->addAction(a->acceptSuggestion);
   edit->addAction(a->copyPreviousMask);
   edit->addAction(a->carryMask);
+  edit->addAction(a->propagateMask);
   edit->addAction(a->startFromGrid);
   edit->addAction(a->acceptPrediction);
 
@@ -295,6 +300,7 @@ void MainWindow::wireActions() {
     else if (!m_crayon->carryPreviousMask([this](int from, int to) { return m_session->shiftBetween(from, to); }))
       statusBar()->showMessage(tr("No earlier region mask to carry."), 5000);
   });
+  connect(a->propagateMask, &QAction::triggered, this, &MainWindow::choosePropagation);
   connect(a->startFromGrid, &QAction::triggered, this, [this] {
     if (!startMaskFromGrid()) statusBar()->showMessage(tr("No grids of this frame size yet: build them in the Grids tab."), 5000);
   });
@@ -869,6 +875,113 @@ bool MainWindow::acceptAutoMask() {
     return false;
   }
   return m_crayon->startFrom(mask, tr("Accept auto mask")) && m_crayon->save();
+}
+
+QString MainWindow::propagationBlocker() const {
+  if (!m_session->isOpen()) return tr("Open a drive first.");
+  if (m_propagateJob) return tr("Propagate is already running.");
+  const cv::Mat& mask = m_crayon->canvas()->mask();
+  if (mask.empty() || cv::countNonZero(mask) == 0)
+    return tr("No mask on frame %1 to propagate: paint it first (or copy or carry an earlier one, P / C).")
+        .arg(m_crayon->frame());
+  // As for Carry: without a detection every frame would get a plain copy that looks like a carry.
+  if (m_session->detectedMovement().empty())
+    return tr("No detected movement to propagate the mask by: detect movement (Ctrl+D) first.");
+  return {};
+}
+
+void MainWindow::choosePropagation() {
+  // Say why before asking N, as C and G do.
+  if (const QString why = propagationBlocker(); !why.isEmpty()) {
+    statusBar()->showMessage(why, 5000);
+    return;
+  }
+  bool ok = false;
+  const int count = QInputDialog::getInt(this, tr("Propagate"),
+                                         tr("Carry frame %1's mask over the next N frames (a frame with a mask stops it):")
+                                             .arg(m_crayon->frame()),
+                                         m_propagateCount, 1, 10000, 1, &ok);
+  if (!ok) return;
+  m_propagateCount = count;
+  propagateMask(count);
+}
+
+int MainWindow::propagateMask(int count) {
+  if (count < 1) return 0;
+  if (const QString why = propagationBlocker(); !why.isEmpty()) {
+    statusBar()->showMessage(why, 5000);
+    return 0;
+  }
+  // The source becomes a hand mask first: the carried frames must not
+  // outlive the painting they came from (saveFailed() reports an error).
+  if (!m_crayon->saveIfModified()) return 0;
+  const FrameSource& src = m_session->frames();
+  const int frame = m_crayon->frame();
+  // The run ends at the drive's last frame or before a missing one (no frame to annotate).
+  int lastFrame = frame;
+  while (lastFrame - frame < count && lastFrame < src.lastFrame() && src.has(lastFrame + 1)) ++lastFrame;
+  const int driveEnd = src.lastFrame();
+  // Only the estimates the run reads go to the worker (a drive can hold 100,000).
+  const std::map<int, MovementEstimate>& all = m_session->detectedMovement();
+  std::map<int, MovementEstimate> detected(all.upper_bound(frame), all.upper_bound(frame + count));
+  const std::vector<int> masks = m_session->annotations().maskFrames();
+  std::set<int> handMasks(masks.begin(), masks.end());
+  const int lag = m_session->drive()->movementLag();
+  const AnnotationStore store = m_session->annotations();
+  const std::filesystem::path dir = m_session->drive()->dir();
+  const cv::Mat mask = m_crayon->canvas()->mask().clone();
+  // Filled by the worker, read by `done` after it ended; `written` survives a failed write.
+  struct Run {
+    PropagationEnd end;
+    int written = 0;
+  };
+  auto run = std::make_shared<Run>();
+  m_propagateJob = m_jobs->start(
+      tr("Propagating the mask"),
+      [mask, frame, count, detected, lag, lastFrame, handMasks, store, run](const JobControl& job) {
+        run->end = propagateMaskInto(
+            mask, frame, count, detected, lag, lastFrame, handMasks,
+            [&store, &run](const PropagatedMask& m) {
+              // A mask saved since the run started is newer knowledge: stop there.
+              if (std::filesystem::exists(store.maskPath(m.frame))) return false;
+              store.writeMask(m.frame, m.mask);  // atomic, as Save writes
+              ++run->written;
+              return true;
+            },
+            job);
+        return QVariant(run->written);
+      },
+      [this, run, frame, dir, driveEnd](const JobResult& r) {
+        m_propagateJob = 0;
+        if (!m_session->isOpen() || m_session->drive()->dir() != dir) return;  // another drive meanwhile
+        m_session->masksChanged();  // timeline marks, review queue, guidance
+        refreshFrames();            // a propagated frame on screen is reloaded from disk
+        const PropagationEnd* end = &run->end;
+        const int n = run->written;
+        const QString got = n == 0 ? tr("No frame got frame %1's mask").arg(frame)
+                            : n == 1 ? tr("Frame %1 got frame %2's mask").arg(frame + 1).arg(frame)
+                                     : tr("Frames %1–%2 got frame %3's mask").arg(frame + 1).arg(frame + n).arg(frame);
+        if (r.outcome == JobResult::Outcome::Failed) {
+          reportError(tr("%1; propagation failed: %2").arg(got, r.error));
+          return;
+        }
+        QString why;
+        switch (end->stop) {
+          case PropagationStop::Count: break;
+          case PropagationStop::HandMask:
+            why = tr("; stopped at frame %1, which has a hand mask (kept)").arg(end->stopFrame);
+            break;
+          case PropagationStop::DriveEnd:
+            why = end->stopFrame >= driveEnd ? tr("; stopped at the end of the drive (frame %1)").arg(end->stopFrame)
+                                             : tr("; stopped before frame %1, missing from the drive").arg(end->stopFrame + 1);
+            break;
+          case PropagationStop::Cancelled: why = tr("; cancelled before frame %1").arg(end->stopFrame); break;
+        }
+        if (r.outcome == JobResult::Outcome::Cancelled && end->stop != PropagationStop::Cancelled)
+          why = tr("; cancelled");  // the stop came after the last frame was written
+        statusBar()->showMessage(got + why + QStringLiteral("."), 10000);
+      });
+  return m_propagateJob;
 }
 
 bool MainWindow::goToDoubtful(int direction) {

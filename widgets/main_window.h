@@ -144,6 +144,15 @@ class MainWindow : public QMainWindow {
   /// Next (direction > 0) / previous doubtful frame of the review queue, on
   /// the Regions pane; false (and a status message) if there is none.
   bool goToDoubtful(int direction);
+  /// Propagate (Edit ▸ Propagate…): saves the shown frame's mask, then, as a
+  /// job, carries it over the next `count` frames by the detection (core
+  /// propagateMask()) and saves each as that frame's hand mask the way Save
+  /// does. Stops before a frame with a hand mask (never replaced) and at the
+  /// drive's end or a missing frame; a cancel keeps the whole files written.
+  /// The status bar says how many frames got a mask and why it stopped.
+  /// Returns the job id; 0 (and why, in the status bar) without a painted
+  /// mask, a detection, or while a propagation runs.
+  int propagateMask(int count);
 
   void setUnsavedPrompt(UnsavedPrompt p) { m_unsavedPrompt = std::move(p); }
 
@@ -194,6 +203,10 @@ class MainWindow : public QMainWindow {
   void updateAutoLayer();
   /// The Annotate Drive action: asks which annotator when more than one is ready.
   void chooseAnnotator();
+  /// The Propagate action: asks N (the last N of this session, first 10).
+  void choosePropagation();
+  /// Why Propagate cannot start now (empty: it can).
+  QString propagationBlocker() const;
   void requestSuggestion();
   void applySuggestion(int frame, const MovementSuggestion& s);
 
@@ -231,6 +244,8 @@ class MainWindow : public QMainWindow {
   AppearanceAssistant* m_assistant = nullptr;  // the interactive appearance classifier (Classifier Assist)
   std::optional<int> m_vectorFrame;            // the one frame whose suggestion holds vectors
   ReviewQueue* m_review = nullptr;
+  int m_propagateCount = 10;
+  int m_propagateJob = 0;  // the running propagation's job id, 0 when none
 };
 
 }  // namespace digihead

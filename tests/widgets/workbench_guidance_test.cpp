@@ -169,6 +169,103 @@ TEST(WorkbenchGuidance, CarriesThePreviousMaskShiftedByTheDetectedMovement) {
   EXPECT_EQ(cv::countNonZero(w.crayonPane()->canvas()->mask()), 0);
 }
 
+TEST(WorkbenchGuidance, PropagatesThePaintedMaskOverTheNextFramesAsHandMasks) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));
+  AnnotationStore store(f.drive / "annotations");
+  const cv::Mat hand(kH, kW, CV_8UC1, cv::Scalar(2));
+  store.writeMask(12, hand);
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(5);
+  ASSERT_TRUE(w.waitForFrame());
+  // Nothing painted yet, then no detection: each says what to do, and nothing runs.
+  EXPECT_EQ(w.propagateMask(3), 0);
+  EXPECT_EQ(w.statusBar()->currentMessage(),
+            "No mask on frame 5 to propagate: paint it first (or copy or carry an earlier one, P / C).");
+  cv::Mat painted(kH, kW, CV_8UC1, cv::Scalar(0));
+  painted.colRange(10, 20).setTo(1);
+  painted.colRange(60, 64).setTo(2);
+  ASSERT_TRUE(w.crayonPane()->startFrom(painted, "paint"));  // unsaved, as after strokes
+  QTest::keyClick(&w, Qt::Key_P, Qt::ControlModifier | Qt::ShiftModifier);  // says why before asking N
+  EXPECT_EQ(w.statusBar()->currentMessage(), "No detected movement to propagate the mask by: detect movement (Ctrl+D) first.");
+  EXPECT_EQ(store.maskFrames(), (std::vector<int>{12}));
+
+  std::vector<MovementEstimate> det;
+  for (int t = 0; t < 30; ++t) det.push_back(estimate(t, 25.0));  // 2.5 px per frame (lag 10)
+  w.session()->setDetectedMovement(det);
+  ASSERT_GT(w.propagateMask(3), 0);
+  w.jobs()->waitForAll();
+  EXPECT_EQ(w.statusBar()->currentMessage(), "Frames 6–8 got frame 5's mask.");
+  EXPECT_EQ(store.maskFrames(), (std::vector<int>{5, 6, 7, 8, 12}));  // the painted source is saved first
+  EXPECT_FALSE(w.crayonPane()->hasUnsavedChanges());
+  // Σ 2.5, 5, 7.5 px → 3, 5, 8 whole pixels to the right.
+  const struct {
+    int frame, dx;
+  } expected[] = {{6, 3}, {7, 5}, {8, 8}};
+  for (const auto& e : expected) {
+    const cv::Mat got = store.readMask(e.frame, cv::Size(kW, kH));
+    cv::Mat want(kH, kW, CV_8UC1, cv::Scalar(0));
+    want.colRange(10 + e.dx, 20 + e.dx).setTo(1);
+    want.colRange(std::min(kW, 60 + e.dx), kW).setTo(2);
+    EXPECT_EQ(cv::countNonZero(got != want), 0) << "frame " << e.frame;
+  }
+  EXPECT_EQ(store.readMask(6).at<uchar>(0, 63), 2);
+  EXPECT_EQ(digihead::test::countValue(store.readMask(7), 2), 0);
+
+  // From frame 10: frame 11 gets a mask, frame 12's hand mask stops the run and is kept.
+  w.showFrame(10);
+  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(w.crayonPane()->startFrom(painted, "paint"));
+  ASSERT_GT(w.propagateMask(3), 0);
+  w.jobs()->waitForAll();
+  EXPECT_EQ(w.statusBar()->currentMessage(),
+            "Frame 11 got frame 10's mask; stopped at frame 12, which has a hand mask (kept).");
+  EXPECT_EQ(store.maskFrames(), (std::vector<int>{5, 6, 7, 8, 10, 11, 12}));
+  EXPECT_EQ(cv::countNonZero(store.readMask(12) != hand), 0);
+  // The propagated frame on screen shows its new mask.
+  w.showFrame(11);
+  ASSERT_TRUE(w.waitForFrame());
+  EXPECT_EQ(w.crayonPane()->canvas()->mask().at<uchar>(0, 12), 0);  // 10 + round(2.5) = 13 is the first safe column
+  EXPECT_EQ(w.crayonPane()->canvas()->mask().at<uchar>(0, 13), 1);
+}
+
+TEST(WorkbenchGuidance, ACancelledPropagationKeepsOnlyWholeMasksOfTheFirstFrames) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 200, cv::Size(kW, kH));
+  AnnotationStore store(f.drive / "annotations");
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  std::vector<MovementEstimate> det;
+  for (int t = 0; t < 200; ++t) det.push_back(estimate(t, 10.0));  // 1 px per frame
+  w.session()->setDetectedMovement(det);
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(2);
+  ASSERT_TRUE(w.waitForFrame());
+  cv::Mat painted(kH, kW, CV_8UC1, cv::Scalar(0));
+  painted.colRange(0, 8).setTo(1);
+  ASSERT_TRUE(w.crayonPane()->startFrom(painted, "paint"));
+  ASSERT_GT(w.propagateMask(1000), 0);
+  EXPECT_EQ(w.propagateMask(5), 0);  // one run at a time
+  EXPECT_EQ(w.statusBar()->currentMessage(), "Propagate is already running.");
+  w.actions()->cancelJobs->trigger();  // Esc
+  w.jobs()->waitForAll();
+  EXPECT_TRUE(w.statusBar()->currentMessage().contains("cancelled")) << w.statusBar()->currentMessage().toStdString();
+  // Whatever was written is frames 3, 4, … in a row, each a whole mask.
+  const std::vector<int> frames = store.maskFrames();
+  ASSERT_FALSE(frames.empty());
+  EXPECT_EQ(frames.front(), 2);
+  EXPECT_LT(frames.size(), 198u);
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    EXPECT_EQ(frames[i], 2 + static_cast<int>(i));
+    const cv::Mat got = store.readMask(frames[i], cv::Size(kW, kH));
+    EXPECT_EQ(digihead::test::countValue(got, 1), std::max(0, std::min(8, kW - static_cast<int>(i))) * kH) << frames[i];
+  }
+}
+
 TEST(WorkbenchGuidance, StartsTheMaskFromTheGridOfTheFramesClass) {
   Fixture f;
   digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));

@@ -85,6 +85,9 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   carryMask = make("actionCarryMask", tr("Carry Previous Mask (Shifted by Movement)"), Qt::Key_C);
   carryMask->setIconText(tr("Carry"));
   carryMask->setStatusTip(tr("The nearest earlier mask, shifted sideways by the detected movement since its frame"));
+  propagateMask = make("actionPropagateMask", tr("&Propagate…"), Qt::CTRL | Qt::SHIFT | Qt::Key_P);
+  propagateMask->setStatusTip(tr("Carry this frame's mask over the next N frames by the detected movement, saved as "
+                                 "their masks (stops at a frame that has one; a background job)"));
   startFromGrid = make("actionStartFromGrid", tr("Start From Grid Suggestion"), Qt::Key_G);
   startFromGrid->setIconText(tr("From Grid"));
   startFromGrid->setStatusTip(tr("Replace the mask with the grid of this frame's movement class (Grids tab)"));
@@ -136,7 +139,8 @@ QList<QAction*> WorkbenchActions::movementActions() const { return {deleteDot, a
 
 QList<QAction*> WorkbenchActions::crayonActions() const {
   return {toolSafe,    toolUnsafe,       toolEraser, fillClosedStrokes, hideOverlay, brushSmaller,
-          brushLarger, copyPreviousMask, carryMask,  startFromGrid,     classifierAssist, acceptPrediction, saveMask, acceptAutoMask};
+          brushLarger, copyPreviousMask, carryMask,  propagateMask,     startFromGrid, classifierAssist, acceptPrediction, saveMask,
+          acceptAutoMask};
 }
 
 }  // namespace digihead

@@ -57,6 +57,7 @@ class WorkbenchActions : public QObject {
   QAction* brushLarger;
   QAction* copyPreviousMask;
   QAction* carryMask;
+  QAction* propagateMask;
   QAction* startFromGrid;
   QAction* classifierAssist;   ///< checkable: retrain the appearance classifier as the user paints
   QAction* acceptPrediction;   ///< the classifier's prediction into the unpainted pixels
