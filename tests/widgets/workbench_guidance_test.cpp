@@ -234,13 +234,13 @@ TEST(WorkbenchGuidance, PropagatesThePaintedMaskOverTheNextFramesAsHandMasks) {
 
 TEST(WorkbenchGuidance, ACancelledPropagationKeepsOnlyWholeMasksOfTheFirstFrames) {
   Fixture f;
-  digihead::test::writeImageDrive(f.drive, 0, 200, cv::Size(kW, kH));
+  digihead::test::writeImageDrive(f.drive, 0, 600, cv::Size(kW, kH));  // long enough that Esc lands mid-run
   AnnotationStore store(f.drive / "annotations");
   MainWindow w(&f.settings);
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   std::vector<MovementEstimate> det;
-  for (int t = 0; t < 200; ++t) det.push_back(estimate(t, 10.0));  // 1 px per frame
+  for (int t = 0; t < 600; ++t) det.push_back(estimate(t, 10.0));  // 1 px per frame
   w.session()->setDetectedMovement(det);
   w.showPane(MainWindow::kRegionsPane);
   w.showFrame(2);
@@ -248,17 +248,22 @@ TEST(WorkbenchGuidance, ACancelledPropagationKeepsOnlyWholeMasksOfTheFirstFrames
   cv::Mat painted(kH, kW, CV_8UC1, cv::Scalar(0));
   painted.colRange(0, 8).setTo(1);
   ASSERT_TRUE(w.crayonPane()->startFrom(painted, "paint"));
+  // Esc once three frames are written, while the run goes on.
+  QObject::connect(w.jobs(), &JobRunner::jobProgress, &w, [&w](int, qint64 done, qint64) {
+    if (done >= 3) w.actions()->cancelJobs->trigger();
+  });
   ASSERT_GT(w.propagateMask(1000), 0);
   EXPECT_EQ(w.propagateMask(5), 0);  // one run at a time
   EXPECT_EQ(w.statusBar()->currentMessage(), "Propagate is already running.");
-  w.actions()->cancelJobs->trigger();  // Esc
-  w.jobs()->waitForAll();
-  EXPECT_TRUE(w.statusBar()->currentMessage().contains("cancelled")) << w.statusBar()->currentMessage().toStdString();
-  // Whatever was written is frames 3, 4, … in a row, each a whole mask.
+  ASSERT_TRUE(QTest::qWaitFor([&w] { return w.jobs()->runningCount() == 0; }, 20000));
+  const QString message = w.statusBar()->currentMessage();
+  EXPECT_TRUE(message.startsWith("Frames 3–")) << message.toStdString();
+  EXPECT_TRUE(message.contains("; cancelled")) << message.toStdString();
+  // What was written is frames 3, 4, … in a row, each a whole mask.
   const std::vector<int> frames = store.maskFrames();
-  ASSERT_FALSE(frames.empty());
+  ASSERT_GE(frames.size(), 4u);
   EXPECT_EQ(frames.front(), 2);
-  EXPECT_LT(frames.size(), 198u);
+  EXPECT_LT(frames.size(), 598u);
   for (std::size_t i = 1; i < frames.size(); ++i) {
     EXPECT_EQ(frames[i], 2 + static_cast<int>(i));
     const cv::Mat got = store.readMask(frames[i], cv::Size(kW, kH));
