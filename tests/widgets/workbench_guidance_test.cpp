@@ -172,6 +172,7 @@ TEST(WorkbenchGuidance, CarriesThePreviousMaskShiftedByTheDetectedMovement) {
 TEST(WorkbenchGuidance, PropagatesThePaintedMaskOverTheNextFramesAsHandMasks) {
   Fixture f;
   digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));
+  std::filesystem::remove(f.drive / "frames" / "000017.png");  // a gap
   AnnotationStore store(f.drive / "annotations");
   const cv::Mat hand(kH, kW, CV_8UC1, cv::Scalar(2));
   store.writeMask(12, hand);
@@ -230,6 +231,18 @@ TEST(WorkbenchGuidance, PropagatesThePaintedMaskOverTheNextFramesAsHandMasks) {
   ASSERT_TRUE(w.waitForFrame());
   EXPECT_EQ(w.crayonPane()->canvas()->mask().at<uchar>(0, 12), 0);  // 10 + round(2.5) = 13 is the first safe column
   EXPECT_EQ(w.crayonPane()->canvas()->mask().at<uchar>(0, 13), 1);
+
+  // A missing frame and the drive's end stop it too.
+  for (const auto& [from, message] : {std::pair{15, "Frame 16 got frame 15's mask; stopped before frame 17, missing from the drive."},
+                                      std::pair{28, "Frame 29 got frame 28's mask; stopped at the end of the drive (frame 29)."}}) {
+    w.showFrame(from);
+    ASSERT_TRUE(w.waitForFrame());
+    ASSERT_TRUE(w.crayonPane()->startFrom(painted, "paint"));
+    ASSERT_GT(w.propagateMask(5), 0);
+    w.jobs()->waitForAll();
+    EXPECT_EQ(w.statusBar()->currentMessage(), message);
+  }
+  EXPECT_EQ(store.maskFrames(), (std::vector<int>{5, 6, 7, 8, 10, 11, 12, 15, 16, 28, 29}));
 }
 
 TEST(WorkbenchGuidance, ACancelledPropagationKeepsOnlyWholeMasksOfTheFirstFrames) {
