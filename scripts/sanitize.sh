@@ -2,12 +2,13 @@
 # The full AddressSanitizer + UndefinedBehaviorSanitizer run of the test suite
 # (docs/reliability.md, "Sanitizers"). Too slow for every CI run; run it
 # nightly or before a release. Configures the `asan` preset (build-asan/),
-# builds the core tests and the CLI they call, and runs every core test.
+# builds the core tests (one executable per stage) and the CLI they call, and
+# runs every core test.
 #
 #   scripts/sanitize.sh                 core tests (GUI off)
 #   scripts/sanitize.sh --widgets       core and widget tests (Qt; headless)
 #   scripts/sanitize.sh --ci-subset     what CI runs: the loader/writer tests only
-#                                       (digihead_loader_tests), built at -O1 in build-asan-ci/
+#                                       (digihead_loader_tests), built at -O0 in build-asan-ci/
 #   scripts/sanitize.sh -- --gtest_filter='BadFiles.*'   arguments for the test binaries
 #   JOBS=1 scripts/sanitize.sh          build jobs (default: all cores)
 #
@@ -29,10 +30,11 @@ fi
 if [[ "${1:-}" == "--" ]]; then shift; fi
 
 if [[ "$subset" == ON ]]; then
-  # -O1 without debug info: half the build time of the asan preset, same checks.
+  # -O0 without debug info: a third of -O1's build time, the same checks; the
+  # loader tests are small, so the slower code costs seconds.
   dir=build-asan-ci
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE= -DDIGIHEAD_BUILD_GUI=OFF -DDIGIHEAD_SANITIZER_SUBSET=ON \
-    -DCMAKE_CXX_FLAGS="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
+    -DCMAKE_CXX_FLAGS="-O0 -fsanitize=address,undefined -fno-omit-frame-pointer" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
   time cmake --build "$dir" -j "${JOBS:-$(nproc)}" --target digihead_loader_tests
 else
@@ -75,7 +77,11 @@ if [[ "$subset" == ON ]]; then
   time run_sharded "$dir/tests/digihead_loader_tests" loaders "$@" || status=1
   exit $status
 fi
-time run_sharded build-asan/tests/digihead_core_tests core "$@" || status=1
+for binary in build-asan/tests/digihead_*_tests; do
+  name=$(basename "$binary")
+  [[ "$name" == digihead_widgets_tests || "$name" == digihead_loader_tests ]] && continue
+  time run_sharded "$binary" "${name#digihead_}" "$@" || status=1
+done
 if [[ "$widgets" == ON ]]; then
   time QT_QPA_PLATFORM=offscreen run_sharded build-asan/tests/digihead_widgets_tests widgets "$@" || status=1
 fi

@@ -2,14 +2,34 @@ include(GoogleTest)
 
 add_library(digihead_test_support STATIC support/test_support.cpp)
 target_include_directories(digihead_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(digihead_test_support PUBLIC digihead_core GTest::gtest PRIVATE digihead_warnings)
+target_link_libraries(digihead_test_support PUBLIC digihead_drive GTest::gtest PRIVATE digihead_warnings)
 
 # The second-camera copy of a drive as a command (not a test: for measuring on drives outside the repository).
 add_executable(digihead_second_camera_copy tools/second_camera_copy.cpp)
 target_link_libraries(digihead_second_camera_copy PRIVATE digihead_test_support digihead_warnings)
 
-# One executable for all core tests; each concern's folder adds its files.
-add_executable(digihead_core_tests)
+# The core's tests: one executable per stage, digihead_<stage>_tests, from the
+# files of tests/core/<stage>/ and linked with that stage's library alone (and
+# the stages it links), so a stage's tests build and run without the stages
+# above it. LINK names further stages (tests/core/reliability uses several).
+# Tests of the CLI (they start digihead-cli) sit beside the stage they check;
+# every core test executable may run it. `digihead_core_tests` builds them all.
+add_custom_target(digihead_core_tests)
+function(digihead_stage_tests name)
+  cmake_parse_arguments(PARSE_ARGV 1 TESTS "" "" "LINK")
+  set(target digihead_${name}_tests)
+  add_executable(${target} ${TESTS_UNPARSED_ARGUMENTS})
+  if(TARGET digihead_${name})
+    target_link_libraries(${target} PRIVATE digihead_${name})
+  endif()
+  target_link_libraries(${target} PRIVATE ${TESTS_LINK} digihead_test_support GTest::gtest_main digihead_warnings)
+  target_compile_definitions(${target} PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DIGIHEAD_CLI="$<TARGET_FILE:digihead-cli>")
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  add_dependencies(${target} digihead-cli)
+  add_dependencies(digihead_core_tests ${target})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+endfunction()
 add_subdirectory(core/common)
 add_subdirectory(core/drive)
 add_subdirectory(core/interop)
@@ -24,11 +44,6 @@ add_subdirectory(core/bench)
 add_subdirectory(core/appearance)
 add_subdirectory(core/reliability)
 add_subdirectory(layering)
-target_link_libraries(digihead_core_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
-target_compile_definitions(digihead_core_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  DIGIHEAD_CLI="$<TARGET_FILE:digihead-cli>")
-add_dependencies(digihead_core_tests digihead-cli)
-gtest_discover_tests(digihead_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 # The sanitizer subset CI runs (scripts/sanitize.sh --ci-subset): the loaders
 # and writers that read what users hand in — drive.json, frames, CSV, masks,
@@ -46,7 +61,10 @@ if(DIGIHEAD_SANITIZER_SUBSET)
     core/appearance/appearance_model_test.cpp
     core/interop/coco_rle_test.cpp core/interop/palette_png_test.cpp core/interop/label_classes_test.cpp
     core/interop/label_round_trip_test.cpp)
-  target_link_libraries(digihead_loader_tests PRIVATE digihead_test_support GTest::gtest_main digihead_warnings)
+  # Only the stages these files use (not eval, annotate, synth, record, bench):
+  # half of core's code, so the sanitizer build stays short.
+  target_link_libraries(digihead_loader_tests PRIVATE digihead_appearance digihead_interop digihead_accel
+    digihead_test_support GTest::gtest_main digihead_warnings)
   target_compile_definitions(digihead_loader_tests PRIVATE DIGIHEAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

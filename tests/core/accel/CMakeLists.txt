@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(accel
   tids_test.cpp
   accel_features_test.cpp
   accel_learners_test.cpp

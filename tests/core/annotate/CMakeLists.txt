@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(annotate
   cli_annotate_shards_test.cpp
   cross_camera_test.cpp
   drive_annotation_test.cpp

@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(appearance
   appearance_calibration_test.cpp
   appearance_model_test.cpp
   appearance_prediction_test.cpp

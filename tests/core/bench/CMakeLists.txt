@@ -1,3 +1,3 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(bench
   pipeline_benchmark_test.cpp
 )

@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(drive
   accel_stream_test.cpp
   annotation_store_test.cpp
   atomic_file_test.cpp

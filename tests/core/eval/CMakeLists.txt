@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(eval
   appearance_sweep_test.cpp
   cell_count_runs_test.cpp
   region_evaluation_test.cpp

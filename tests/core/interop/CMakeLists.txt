@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(interop
   cli_interop_test.cpp
   coco_rle_test.cpp
   image_folder_import_test.cpp

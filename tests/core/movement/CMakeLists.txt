@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(movement
   yaw_method_test.cpp
   horizon_estimation_test.cpp
   movement_classifier_test.cpp

@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(pgrid
   class_source_test.cpp
   cli_pgrid_test.cpp
   pgrid_set_test.cpp

@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(record
   accel_line_test.cpp
   cli_import_test.cpp
   recorder_test.cpp

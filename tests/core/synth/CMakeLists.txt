@@ -1,4 +1,4 @@
-target_sources(digihead_core_tests PRIVATE
+digihead_stage_tests(synth
   synth_annotation_test.cpp
   synth_drive_test.cpp
   synth_regions_test.cpp
