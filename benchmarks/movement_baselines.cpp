@@ -157,14 +157,14 @@ int main(int argc, char** argv) {
   bool json = false;
   app.add_option("DRIVE", drives, "Drive folders with a movement gold standard")->required();
   app.add_option("--methods", methods, "The project's methods to score beside the baselines")->delimiter(',');
-  app.add_option("--gold", gold, "annotations, truth, or auto")->check(CLI::IsMember({"annotations", "truth", "auto"}));
+  app.add_option("--gold", gold, "annotations, truth, or auto")->check(CLI::IsMember(goldMovementSourceNames()));
   app.add_flag("--json", json, "Machine-readable output");
   CLI11_PARSE(app, argc, argv);
   try {
     std::vector<DriveMethodEstimates> all;
     for (const auto& dir : drives) {
       const Drive drive = Drive::open(dir);
-      DriveMethodEstimates d = driveMovementGold(drive, gold);
+      DriveMethodEstimates d = driveMovementGold(drive, parseGoldMovementSource(gold));
       std::vector<int> frames;
       for (const auto& g : d.gold) frames.push_back(g.frame);
       for (const auto& m : methods) d.byMethod[m] = visualMethodEstimates(drive, m, frames, {}, JobControl{});

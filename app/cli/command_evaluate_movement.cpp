@@ -47,7 +47,7 @@ void addEvaluateMovementCommand(CLI::App& app) {
   cmd->add_option("DRIVE", opt->drives, "Drive folders")->required();
   cmd->add_option("--method", opt->methods, "Methods (columns), e.g. --method thesis klt");
   cmd->add_option("--gold", opt->gold, "Gold standard: annotations, truth, or auto (annotations if present, else truth)")
-      ->check(CLI::IsMember({"annotations", "truth", "auto"}));
+      ->check(CLI::IsMember(goldMovementSourceNames()));
   cmd->add_flag("--json", opt->json, "Machine-readable output on stdout (schema in docs/movement.md)");
   cmd->add_option("--model", opt->model,
                   "Accelerometer model (train-accel) for accel-lsq/accel-tree/fused; without it they are cross-validated "
@@ -58,13 +58,14 @@ void addEvaluateMovementCommand(CLI::App& app) {
   cmd->callback([opt] {
     const CommandProgress progress(CommandProgress::Style::Bar);  // stdout holds the one result
     std::vector<DriveMethodEstimates> drives;
-    AccelMethodOptions accel = accelMethodOptions(opt->model, opt->gold);
+    const GoldMovementSource gold = parseGoldMovementSource(opt->gold);
+    AccelMethodOptions accel = accelMethodOptions(opt->model, gold);
     CalibratedMethodOptions calibrated;
     if (!opt->calibration.empty()) calibrated.calibration = MovementCalibration::load(opt->calibration);
     accel.visualCalibration = calibrated.calibration;  // fused starts from klt-cal
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
-      DriveMethodEstimates d = driveMovementGold(drive, opt->gold);
+      DriveMethodEstimates d = driveMovementGold(drive, gold);
       std::vector<int> frames;
       for (const auto& g : d.gold) frames.push_back(g.frame);
       for (const auto& m : opt->methods) d.byMethod[m] = estimatesFor(drive, m, frames, accel, calibrated, progress.stage(m + " on " + drive.name()));

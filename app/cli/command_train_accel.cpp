@@ -59,7 +59,7 @@ void addTrainAccelCommand(CLI::App& app) {
   cmd->add_option("--tree-min-samples", opt->treeMinSamples, "Decision tree: smallest node that is split")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--gold", opt->gold, "Labels from annotations, truth, or auto (annotations if present, else truth)")
-      ->check(CLI::IsMember({"annotations", "truth", "auto"}));
+      ->check(CLI::IsMember(goldMovementSourceNames()));
   cmd->add_option("--folds", opt->folds, "Cross-validation folds (per drive)")->check(CLI::Range(2, 1000));
   cmd->add_option("--seed", opt->seed, "Cross-validation shuffle seed");
   cmd->add_flag("--contiguous-folds", opt->contiguous, "Folds are contiguous runs of frames instead of shuffled rows");
@@ -80,13 +80,14 @@ void addTrainAccelCommand(CLI::App& app) {
     cv.contiguous = opt->contiguous;
     const MovementClassifier classifier(t.classes);
 
+    const GoldMovementSource gold = parseGoldMovementSource(opt->gold);
     std::vector<AccelSampleSet> sets;
     std::vector<std::vector<GoldMovement>> golds;
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
       const cv::Size size = drive.frameSize();
       const AccelFeatureStream stream = openAccelFeatureStream(drive, t.features);
-      golds.push_back(loadGoldMovement(drive, opt->gold, size));
+      golds.push_back(loadGoldMovement(drive, gold, size));
       sets.push_back(buildAccelSamples(drive.name(), size.width, stream, golds.back()));
     }
     AccelModel model = AccelModel::train(sets, t);
@@ -151,7 +152,7 @@ void addEvaluateFusionCommand(CLI::App& app) {
       ->check(CLI::IsMember(visualMethodNames()))
       ->capture_default_str();
   cmd->add_option("--gold", opt->gold, "Gold standard: annotations, truth, or auto")
-      ->check(CLI::IsMember({"annotations", "truth", "auto"}));
+      ->check(CLI::IsMember(goldMovementSourceNames()));
   cmd->add_option("--min-confidence", opt->minConfidence, "Also flag visual estimates below this confidence (0: flags only)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
@@ -163,7 +164,7 @@ void addEvaluateFusionCommand(CLI::App& app) {
   cmd->callback([opt] {
     AccelMethodOptions o;
     if (!opt->model.empty()) o.model = AccelModel::load(opt->model);
-    o.gold = opt->gold;
+    o.gold = parseGoldMovementSource(opt->gold);
     o.visualMethod = opt->visual;
     o.fusion.minConfidence = opt->minConfidence;
     o.fusion.gateSigmas = opt->gateSigmas;
@@ -176,7 +177,7 @@ void addEvaluateFusionCommand(CLI::App& app) {
     for (const auto& dir : opt->drives) {
       const Drive drive = Drive::open(dir);
       const cv::Size size = drive.frameSize();
-      const auto gold = loadGoldMovement(drive, opt->gold, size);
+      const auto gold = loadGoldMovement(drive, o.gold, size);
       std::vector<int> frames;
       for (const auto& g : gold) frames.push_back(g.frame);
       const DriveFusion d = fuseDrive(drive, frames, o, JobControl{});

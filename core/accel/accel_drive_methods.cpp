@@ -124,7 +124,7 @@ std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std
   return accelMethodEstimates(drive, method, drive.openFrames()->presentFrames(range), o, job);
 }
 
-AccelMethodOptions accelMethodOptions(const std::string& modelPath, const std::string& gold) {
+AccelMethodOptions accelMethodOptions(const std::string& modelPath, GoldMovementSource gold) {
   AccelMethodOptions o;
   if (!modelPath.empty()) o.model = AccelModel::load(modelPath);
   o.gold = gold;

@@ -11,6 +11,7 @@
 #include "drive/drive.h"
 #include "movement/drive_movement_detection.h"
 #include "movement/movement_calibration.h"
+#include "movement/movement_evaluation.h"
 #include "movement/movement_estimate.h"
 
 namespace digihead {
@@ -20,7 +21,7 @@ struct AccelMethodOptions {
   /// A trained model (AccelModel::load); without one the methods train on
   /// the drive's own gold frames (see accelMethodEstimates()).
   std::optional<AccelModel> model;
-  std::string gold = "auto";                   ///< "annotations", "truth" or "auto" (loadGoldMovement)
+  GoldMovementSource gold = GoldMovementSource::HandElseTruth;  ///< the labels of a model trained on the drive itself
   AccelFeatureOptions features{false, 10};      ///< features when training without a model (thesis: smoothed by 10)
   CrossValidationOptions cv;                   ///< folds when training without a model
   /// The visual method "fused" starts from: a detector, or a calibrated one
@@ -70,7 +71,8 @@ std::vector<MovementEstimate> accelMethodEstimates(const Drive& drive, const std
 
 /// An AccelMethodOptions with the model at `modelPath` loaded (none if empty).
 /// @throws InputError for a bad model file
-AccelMethodOptions accelMethodOptions(const std::string& modelPath, const std::string& gold = "auto");
+AccelMethodOptions accelMethodOptions(const std::string& modelPath,
+                                      GoldMovementSource gold = GoldMovementSource::HandElseTruth);
 
 /// Fusion on one drive, with what the report needs.
 struct DriveFusion {

@@ -17,7 +17,7 @@ constexpr const char* kSuffix = "-cal";
 // The hand dots a calibration learns from: what an annotator gives, never the
 // generator's truth (which a real drive does not have).
 std::vector<GoldMovement> handDots(const Drive& drive) {
-  return loadGoldMovement(drive, "annotations", drive.frameSize());
+  return loadGoldMovement(drive, GoldMovementSource::Hand, drive.frameSize());
 }
 
 // The same, or none when the drive has no annotations/movement.csv.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "common/error.h"
@@ -18,15 +19,32 @@ std::vector<GoldMovement> goldFromDots(const MovementDots& dots, cv::Size frameS
   return g;
 }
 
-std::vector<GoldMovement> loadGoldMovement(const Drive& drive, const std::string& folder, cv::Size frameSize) {
-  AnnotationStore store(folder == "truth" ? drive.truthDir() : drive.annotationsDir());
-  if (folder == "auto" && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
+const std::vector<std::string>& goldMovementSourceNames() {
+  static const std::vector<std::string> names{"annotations", "truth", "auto"};
+  return names;
+}
+
+std::string goldMovementSourceName(GoldMovementSource source) {
+  return goldMovementSourceNames()[static_cast<std::size_t>(source)];
+}
+
+GoldMovementSource parseGoldMovementSource(const std::string& name) {
+  const auto& names = goldMovementSourceNames();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::invalid_argument("unknown gold movement source '" + name + "' (annotations, truth or auto)");
+  return static_cast<GoldMovementSource>(it - names.begin());
+}
+
+std::vector<GoldMovement> loadGoldMovement(const Drive& drive, GoldMovementSource source, cv::Size frameSize) {
+  AnnotationStore store(source == GoldMovementSource::Truth ? drive.truthDir() : drive.annotationsDir());
+  if (source == GoldMovementSource::HandElseTruth && !store.hasMovement()) store = AnnotationStore(drive.truthDir());
   if (!store.hasMovement())
-    throw InputError(store.movementPath().string(), "", "no movement dots to learn from or score against (gold: " + folder + ")");
+    throw InputError(store.movementPath().string(), "",
+                     "no movement dots to learn from or score against (gold: " + goldMovementSourceName(source) + ")");
   return goldFromDots(store.readMovement(frameSize), frameSize);
 }
 
-DriveMethodEstimates driveMovementGold(const Drive& drive, const std::string& gold) {
+DriveMethodEstimates driveMovementGold(const Drive& drive, GoldMovementSource gold) {
   const cv::Size size = drive.frameSize();
   DriveMethodEstimates d;
   d.drive = drive.name();

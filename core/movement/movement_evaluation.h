@@ -84,15 +84,24 @@ struct DriveMethodEstimates {
   std::map<std::string, std::vector<MovementEstimate>> byMethod;
 };
 
-/// Loads the gold movement of a drive from `folder` ("annotations", "truth",
-/// or "auto" = annotations if it has movement.csv, else truth).
-/// @throws InputError if that folder has no movement.csv
-std::vector<GoldMovement> loadGoldMovement(const Drive& drive, const std::string& folder, cv::Size frameSize);
+/// Where a drive's gold movement dots are read from: the hand-placed dots of
+/// annotations/, the exact ones of truth/ (synthetic drives), or the hand dots
+/// where the drive has any, else the truth.
+enum class GoldMovementSource { Hand, Truth, HandElseTruth };
 
-/// A drive's name, style, width and gold frames, read from its movement dots:
-/// `gold` "annotations", "truth", or "auto" (annotations if present, else truth).
+/// "annotations", "truth", "auto" — the names the CLI and provenance use.
+const std::vector<std::string>& goldMovementSourceNames();
+std::string goldMovementSourceName(GoldMovementSource source);
+/// @throws std::invalid_argument naming the accepted names
+GoldMovementSource parseGoldMovementSource(const std::string& name);
+
+/// Loads the gold movement of a drive from `source`.
+/// @throws InputError if the folder it names has no movement.csv
+std::vector<GoldMovement> loadGoldMovement(const Drive& drive, GoldMovementSource source, cv::Size frameSize);
+
+/// A drive's name, style, width and gold frames, read from its movement dots.
 /// @throws InputError naming the file when the drive has no such gold standard
-DriveMethodEstimates driveMovementGold(const Drive& drive, const std::string& gold);
+DriveMethodEstimates driveMovementGold(const Drive& drive, GoldMovementSource source);
 
 /// Figure 29 / Figure 31: per drive × method scores, then per method the
 /// Max / Min / Mean / sample standard deviation over drives of each rate,

@@ -556,7 +556,7 @@ int EvaluatePane::scoreMovement() {
         std::vector<DriveMethodEstimates> drives;
         for (const std::string& dir : dirs) {
           const Drive d = Drive::open(dir);
-          DriveMethodEstimates e = driveMovementGold(d, truth ? "truth" : "annotations");
+          DriveMethodEstimates e = driveMovementGold(d, truth ? GoldMovementSource::Truth : GoldMovementSource::Hand);
           std::vector<int> frames;
           for (const GoldMovement& g : e.gold) frames.push_back(g.frame);
           CalibratedMethodOptions calibrated;  // klt-cal: on the drive's own hand dots, dot frames cross-validated

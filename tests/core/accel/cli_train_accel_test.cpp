@@ -102,7 +102,7 @@ TEST(AccelFusion, FusesTheLearnerWithTheLowerCrossValidatedError) {
   for (int f = 60; f < 300; f += 3) frames.push_back(f);
   const auto lsq = accelMethodEstimates(d, "accel-lsq", frames, o, JobControl{});
   const auto tree = accelMethodEstimates(d, "accel-tree", frames, o, JobControl{});
-  const auto gold = loadGoldMovement(d, "annotations", cv::Size(64, 48));
+  const auto gold = loadGoldMovement(d, GoldMovementSource::Hand, cv::Size(64, 48));
   const double lsqError = scoreMovement(gold, lsq, 64).errorAdjacent;
   const double treeError = scoreMovement(gold, tree, 64).errorAdjacent;
   const DriveFusion f = fuseDrive(d, frames, o, JobControl{});

@@ -2,7 +2,11 @@
 
 #include <cmath>
 
+#include "common/error.h"
+#include "drive/annotation_store.h"
+#include "drive/drive.h"
 #include "movement/movement_evaluation.h"
+#include "test_support.h"
 
 using namespace digihead;
 
@@ -99,6 +103,29 @@ TEST(MovementEvaluation, GoldFromDotsAndStyle) {
   EXPECT_EQ(driveStyle(nlohmann::json{{"synth", {{"style", "mountain"}}}}), "mountain");
   EXPECT_EQ(driveStyle(nlohmann::json::parse(R"({"generator": {"options": {"style": "mountain"}}})")), "mountain");
   EXPECT_EQ(driveStyle(nlohmann::json::object()), "");
+}
+
+TEST(MovementEvaluation, GoldMovementSourcesReadTheirFolders) {
+  for (const auto source : {GoldMovementSource::Hand, GoldMovementSource::Truth, GoldMovementSource::HandElseTruth})
+    EXPECT_EQ(parseGoldMovementSource(goldMovementSourceName(source)), source);
+  EXPECT_EQ(goldMovementSourceName(GoldMovementSource::HandElseTruth), "auto");
+  EXPECT_THROW(parseGoldMovementSource("hand"), std::invalid_argument);
+
+  // 64×48 frames: the centre is x = 31.5; the hand dot 11 px left, the truth's 9 px right.
+  digihead::test::TempDir tmp;
+  digihead::test::writeImageDrive(tmp / "d", 0, 3, cv::Size(64, 48));
+  const Drive drive = Drive::open(tmp / "d");
+  const cv::Size size(64, 48);
+  MovementDots hand, truth;
+  hand.set({2, 20.5, 24, {}});
+  truth.set({2, 40.5, 24, {}});
+  AnnotationStore(drive.truthDir()).writeMovement(truth);
+  EXPECT_THROW(loadGoldMovement(drive, GoldMovementSource::Hand, size), InputError);
+  EXPECT_DOUBLE_EQ(loadGoldMovement(drive, GoldMovementSource::HandElseTruth, size).at(0).shiftX, 9.0);
+  AnnotationStore(drive.annotationsDir()).writeMovement(hand);
+  EXPECT_DOUBLE_EQ(loadGoldMovement(drive, GoldMovementSource::Hand, size).at(0).shiftX, -11.0);
+  EXPECT_DOUBLE_EQ(loadGoldMovement(drive, GoldMovementSource::Truth, size).at(0).shiftX, 9.0);
+  EXPECT_DOUBLE_EQ(loadGoldMovement(drive, GoldMovementSource::HandElseTruth, size).at(0).shiftX, -11.0);
 }
 
 // Worked by hand: sorted by confidence A(0.1) E(0.2) B(0.5) C(0.5) D(0.9),
