@@ -16,6 +16,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMimeData>
+#include <QScreen>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QThread>
@@ -58,6 +59,14 @@
 namespace digihead {
 
 namespace {
+
+// 1280×860 holds the panes side by side; on a smaller screen the window takes
+// the screen's available area, so that no control starts off screen (the
+// saved geometry, restored after this, is kept on screen by Qt).
+QSize initialWindowSize(const QScreen* screen) {
+  const QSize preferred(1280, 860);
+  return screen ? preferred.boundedTo(screen->availableGeometry().size()) : preferred;
+}
 constexpr std::size_t kCacheFrames = 64;  // ~60 MB of 640×480 colour frames
 /// Accepting a suggestion moves on by the thesis's sampling step while turning.
 constexpr int kAcceptStep = 10;
@@ -146,7 +155,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   createMenus();
   wireActions();
   applySettings();
-  resize(1280, 860);
+  resize(initialWindowSize(screen()));
   restoreGeometry(m_settings->windowGeometry());
   restoreState(m_settings->windowState());
   showPane(0);

@@ -9,6 +9,7 @@
 #include <QMimeData>
 #include <QTabWidget>
 #include <QTableWidget>
+#include <QScreen>
 #include <QUrl>
 
 #include "actions/workbench_settings.h"
@@ -132,6 +133,17 @@ TEST(MainWindow, MalformedMovementFileIsReportedAndKeepsTheOpenDrive) {
   EXPECT_TRUE(w.lastError().contains("line 2"));
   ASSERT_NE(w.drive(), nullptr);
   EXPECT_EQ(w.drive()->dir(), f.drive);
+}
+
+TEST(MainWindow, OpensWithinTheScreensAvailableArea) {
+  // Offscreen's screen is 800×600, smaller than the preferred 1280×860: the
+  // window must fit it (on a 1024×700 screen the class bands and the status
+  // bar started off screen).
+  WindowFixture f;
+  MainWindow w(&f.settings);
+  const QSize available = w.screen()->availableGeometry().size();
+  ASSERT_LT(available.width(), 1280);
+  EXPECT_EQ(w.size(), QSize(1280, 860).boundedTo(available));
 }
 
 TEST(MainWindow, OpensDriveDroppedOnTheWindowAndRemembersIt) {
