@@ -94,8 +94,7 @@ class ReviewSimulation {
   double handPixels(const std::vector<std::size_t>& hand) const {
     double px = 0;
     for (const SweepData::TestFrame& tf : m_data.testFrames())
-      if (tf.trainIndex >= 0 && std::binary_search(hand.begin(), hand.end(), static_cast<std::size_t>(tf.trainIndex)))
-        px += static_cast<double>(tf.gold.totalSafe() + tf.gold.totalUnsafe());
+      if (isHand(tf, hand)) px += static_cast<double>(tf.gold.totalSafe() + tf.gold.totalUnsafe());
     return px;
   }
 
@@ -289,6 +288,8 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
     if (testOfTrain[i] != SIZE_MAX && data.trainFrames()[i].frame % options.every == 0) pool.push_back(i);
   std::sort(pool.begin(), pool.end(), [&](std::size_t a, std::size_t b) { return data.trainFrames()[a].frame < data.trainFrames()[b].frame; });
   if (pool.empty()) throw std::invalid_argument("no frame with a gold mask to paint (check --every and the gold folder)");
+  std::map<int, std::size_t> poolOfFrame;  // the review queue names frames; the first train frame of each
+  for (std::size_t i : pool) poolOfFrame.emplace(data.trainFrames()[i].frame, i);
 
   ReviewCurves out;
   out.annotator = annotatorName(options.annotator);
@@ -323,7 +324,10 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
           for (std::size_t pos : spreadPositions(pool.size(), n)) hand.push_back(pool[pos]);
           break;
         }
-        case ReviewOrderKind::Random: hand.push_back(shuffled[n - 1]); break;
+        case ReviewOrderKind::Random:
+          hand.push_back(shuffled[n - 1]);
+          added = data.trainFrames()[hand.back()].frame;
+          break;
         case ReviewOrderKind::Doubt: {
           std::size_t next = pool[pool.size() / 2];
           if (n > 1) {
@@ -338,8 +342,7 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
               evidence.push_back({frame, lastDoubt[testOfTrain[i]], std::nullopt});
             }
             const std::vector<FrameDoubt> queue = reviewOrder(evidence, handFrames, options.doubt);
-            const int frame = queue.front().frame;
-            next = *std::find_if(pool.begin(), pool.end(), [&](std::size_t i) { return data.trainFrames()[i].frame == frame; });
+            next = poolOfFrame.at(queue.front().frame);
           }
           hand.push_back(next);
           added = data.trainFrames()[next].frame;
@@ -347,7 +350,6 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
         }
       }
       std::sort(hand.begin(), hand.end());
-      if (order == ReviewOrderKind::Random) added = data.trainFrames()[shuffled[n - 1]].frame;
       const StepResult s = sim.step(hand, job);
       ReviewCurvePoint p = scorePoint(s, sim.handPixels(hand), options);
       p.handFrames = static_cast<int>(n);
