@@ -76,7 +76,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_undoGroup = new QUndoGroup(this);
   m_actions = new WorkbenchActions(m_undoGroup, this);
   m_jobs = new JobRunner(this);
-  m_loader = new FrameLoader(kCacheFrames, this);
+  m_loader = new FrameLoader(m_jobs, kCacheFrames, this);
   auto arrived = [this](int f) {
     if (m_session->isOpen() && m_shownFrame != m_frame && (f == m_frame || f == m_frame - m_session->drive()->movementLag()))
       refreshFrames();
@@ -89,7 +89,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
 
   m_assistant = new AppearanceAssistant(m_jobs, this);
   m_review = new ReviewQueue(m_jobs, this);
-  m_suggester = new SuggestionLoader(this);
+  m_suggester = new SuggestionLoader(m_jobs, this);
   // After m_jobs, so deleted after it: the runner's destructor waits for the
   // session's jobs, whose callbacks hold the session.
   m_session = new DriveSession(m_jobs, this);
@@ -1029,7 +1029,7 @@ void MainWindow::updateStatus() {
 
 RecordDialog* MainWindow::recordDialog() {
   if (!m_record) {
-    m_record = new RecordDialog(this);
+    m_record = new RecordDialog(m_jobs, this);
     connect(m_record, &RecordDialog::recorded, this, [this](const QString& dir) { openDrive(dir); });
   }
   return m_record;

@@ -2,7 +2,6 @@
 
 #include <QMainWindow>
 #include <QMessageBox>
-#include <QThreadPool>
 #include <atomic>
 #include <functional>
 #include <memory>

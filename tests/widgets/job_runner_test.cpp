@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QProgressBar>
 #include <QThread>
@@ -7,6 +8,7 @@
 #include <QToolButton>
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "jobs/job_runner.h"
@@ -110,4 +112,119 @@ TEST(JobRunner, DestructorCancelsAndWaits) {
     ASSERT_TRUE(QTest::qWaitFor([&] { return started.load(); }, 10000));  // running, not just queued
   }
   EXPECT_TRUE(ended);
+}
+
+namespace {
+
+/// Runs until its stop token trips (or a generous bound, so a broken runner fails the test instead of hanging it).
+void waitForStop(const JobControl& c, std::atomic<bool>& sawStop) {
+  const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!c.stopRequested() && std::chrono::steady_clock::now() < giveUp)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  sawStop = c.stopRequested();
+}
+
+}  // namespace
+
+TEST(JobRunnerLane, TheLatestRequestWinsTheOthersAreNeverDelivered) {
+  JobRunner runner(nullptr, 1);
+  const int lane = runner.addLane("test lane");
+  std::atomic<bool> startedA{false}, stopSeenByA{false}, ranB{false};
+  QStringList delivered;
+  auto deliver = [&](const JobResult& r) { delivered << r.value.toString(); };
+  runner.startLatest(lane, [&](const JobControl& c) {
+    startedA = true;
+    waitForStop(c, stopSeenByA);
+    return QVariant("A");  // returns normally: its result must still be dropped
+  }, deliver);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return startedA.load(); }, 10000));
+  runner.startLatest(lane, [&](const JobControl&) {
+    ranB = true;
+    return QVariant("B");
+  }, deliver);
+  runner.startLatest(lane, [](const JobControl&) { return QVariant("C"); }, deliver);  // supersedes B, still queued
+  ASSERT_TRUE(QTest::qWaitFor([&] { return runner.laneIdle(lane); }, 10000));
+  EXPECT_TRUE(stopSeenByA);
+  EXPECT_FALSE(ranB);
+  EXPECT_EQ(delivered, QStringList{"C"});
+  QCoreApplication::processEvents();
+  EXPECT_EQ(delivered, QStringList{"C"});
+}
+
+TEST(JobRunnerLane, DroppingTheQueuedLetsTheRunningOneFinishAndDeliverInOrder) {
+  JobRunner runner(nullptr, 1);
+  const int lane = runner.addLane("test lane");
+  std::atomic<bool> started{false}, release{false}, ranDropped{false};
+  QStringList delivered;
+  auto deliver = [&](const JobResult& r) { delivered << r.value.toString(); };
+  runner.enqueue(lane, [&](const JobControl&) {
+    started = true;
+    const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!release && std::chrono::steady_clock::now() < giveUp) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return QVariant("running");
+  }, deliver);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return started.load(); }, 10000));
+  for (int i = 0; i < 2; ++i)
+    runner.enqueue(lane, [&](const JobControl&) {
+      ranDropped = true;
+      return QVariant("dropped");
+    }, deliver);
+  EXPECT_EQ(runner.dropQueued(lane), 2);
+  runner.enqueue(lane, [](const JobControl&) { return QVariant("next"); }, deliver);
+  runner.enqueue(lane, [](const JobControl&) { return QVariant("after"); }, deliver);
+  release = true;
+  ASSERT_TRUE(QTest::qWaitFor([&] { return runner.laneIdle(lane); }, 10000));
+  EXPECT_FALSE(ranDropped);
+  EXPECT_EQ(delivered, (QStringList{"running", "next", "after"}));
+}
+
+TEST(JobRunnerLane, AnInteractiveRequestRunsWhileALongJobOccupiesEveryWorker) {
+  JobRunner runner(nullptr, 1);
+  JobStatusWidget status(&runner);
+  int started = 0;
+  QObject::connect(&runner, &JobRunner::jobStarted, [&] { ++started; });
+  std::atomic<bool> batchStarted{false}, batchStopped{false};
+  std::optional<JobResult> batch;
+  const int id = runner.start("endless sweep", [&](const JobControl& c) -> QVariant {
+    batchStarted = true;
+    waitForStop(c, batchStopped);
+    throw JobCancelled{};
+  }, [&](const JobResult& r) { batch = r; });
+  ASSERT_TRUE(QTest::qWaitFor([&] { return batchStarted.load(); }, 10000));  // the only worker is taken
+
+  const int lane = runner.addLane("frames");
+  std::optional<JobResult> frame;
+  runner.startLatest(lane, [](const JobControl&) { return QVariant(42); }, [&](const JobResult& r) { frame = r; });
+  ASSERT_TRUE(QTest::qWaitFor([&] { return frame.has_value(); }, 10000));
+  EXPECT_EQ(frame->outcome, JobResult::Outcome::Finished);
+  EXPECT_EQ(frame->value.toInt(), 42);
+  EXPECT_FALSE(batch.has_value());  // still running meanwhile
+  // Hidden: not a user job, not in the status strip.
+  EXPECT_EQ(started, 1);
+  EXPECT_EQ(runner.runningCount(), 1);
+  EXPECT_EQ(status.shownJob(), id);
+  runner.cancelAll();
+  runner.waitForAll();
+  ASSERT_TRUE(batch.has_value());
+  EXPECT_EQ(batch->outcome, JobResult::Outcome::Cancelled);
+}
+
+TEST(JobRunnerLane, RemovingALaneWaitsForItsRunningRequestAndDropsTheResult) {
+  JobRunner runner;
+  const int lane = runner.addLane("test lane");
+  std::atomic<bool> started{false}, stopped{false}, ended{false};
+  bool delivered = false;
+  runner.startLatest(lane, [&](const JobControl& c) {
+    started = true;
+    waitForStop(c, stopped);
+    ended = true;
+    return QVariant(1);
+  }, [&](const JobResult&) { delivered = true; });
+  ASSERT_TRUE(QTest::qWaitFor([&] { return started.load(); }, 10000));
+  runner.removeLane(lane);
+  EXPECT_TRUE(ended);  // the work may use its owner: it has ended when removeLane() returns
+  EXPECT_TRUE(stopped);
+  QCoreApplication::processEvents();
+  EXPECT_FALSE(delivered);
+  EXPECT_TRUE(runner.laneIdle(lane));
 }

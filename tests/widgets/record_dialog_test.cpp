@@ -3,6 +3,7 @@
 #include <QPushButton>
 
 #include "dialogs/record_dialog.h"
+#include "jobs/job_runner.h"
 #include "drive/drive.h"
 #include "test_support.h"
 #include "views/frame_view.h"
@@ -15,7 +16,8 @@ TEST(RecordDialog, RecordsADriveFromAVideoSourceWithALivePreview) {
   digihead::test::TempDir tmp;
   // An image sequence stands in for the camera (cv::VideoCapture reads printf patterns).
   digihead::test::writeImageDrive(tmp / "source", 0, 12, cv::Size(80, 60));
-  RecordDialog d;
+  JobRunner jobs;
+  RecordDialog d(&jobs);
   d.setCamera(qpath(tmp / "source" / "frames" / "%06d.png"));
   d.setOutput(qpath(tmp / "recorded"));
   d.setFps(60);
@@ -39,7 +41,8 @@ TEST(RecordDialog, RecordsADriveFromAVideoSourceWithALivePreview) {
 
 TEST(RecordDialog, ACameraThatCannotOpenShowsAnError) {
   digihead::test::TempDir tmp;
-  RecordDialog d;
+  JobRunner jobs;
+  RecordDialog d(&jobs);
   d.setCamera(qpath(tmp / "no-such-video.avi"));
   d.setOutput(qpath(tmp / "out"));
   EXPECT_FALSE(d.start());

@@ -4,7 +4,6 @@
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
-#include <QFutureWatcher>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -13,14 +12,15 @@
 #include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
-#include <QtConcurrent/QtConcurrentRun>
 
+#include "jobs/job_runner.h"
 #include "views/frame_view.h"
 #include "views/image_convert.h"
 
 namespace digihead {
 
-RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
+RecordDialog::RecordDialog(JobRunner* jobs, QWidget* parent) : QDialog(parent), m_jobs(jobs) {
+  if (m_jobs) m_stopLane = m_jobs->addLane(QStringLiteral("recording stop"));
   setObjectName("recordDialog");
   setWindowTitle(tr("Record a Drive"));
   m_camera = new QLineEdit("0");
@@ -86,8 +86,8 @@ RecordDialog::RecordDialog(QWidget* parent) : QDialog(parent) {
 }
 
 RecordDialog::~RecordDialog() {
-  if (m_stopping.isRunning()) m_stopping.waitForFinished();
-  else if (m_recorder) m_recorder->stop();
+  if (m_jobs) m_jobs->removeLane(m_stopLane);  // waits for a stop running
+  if (m_recorder) m_recorder->stop();          // returns at once if it has stopped
 }
 
 void RecordDialog::setCamera(const QString& camera) { m_camera->setText(camera); }
@@ -110,7 +110,7 @@ bool RecordDialog::start() {
     m_status->setText(tr("Choose a folder for the new drive."));
     return false;
   }
-  auto recorder = std::make_unique<DriveRecorder>(p);
+  auto recorder = std::make_shared<DriveRecorder>(p);
   try {
     recorder->start();  // opens the camera: quick for files and devices
   } catch (const std::exception& e) {
@@ -145,21 +145,27 @@ void RecordDialog::poll() {
 }
 
 void RecordDialog::stop() {
-  if (!m_recorder || m_stopping.isRunning()) return;
+  if (!m_recorder || m_stopping) return;
   m_poll->stop();
   m_startStop->setEnabled(false);
   m_status->setText(tr("Stopping: writing the frames still queued…"));
-  DriveRecorder* recorder = m_recorder.get();
-  auto* watcher = new QFutureWatcher<void>(this);
-  connect(watcher, &QFutureWatcher<void>::finished, this, [this, watcher] {
-    watcher->deleteLater();
+  if (!m_jobs) {  // only while the window shuts down
+    m_recorder->stop();
     finishStop();
-  });
-  m_stopping = QtConcurrent::run([recorder] { recorder->stop(); });
-  watcher->setFuture(m_stopping);
+    return;
+  }
+  m_stopping = true;
+  m_jobs->enqueue(
+      m_stopLane,
+      [recorder = m_recorder](const JobControl&) {
+        recorder->stop();
+        return QVariant();
+      },
+      [this](const JobResult&) { finishStop(); });
 }
 
 void RecordDialog::finishStop() {
+  m_stopping = false;
   if (!m_recorder) return;
   m_stats = m_recorder->stats();
   m_recorder.reset();

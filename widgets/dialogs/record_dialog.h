@@ -1,7 +1,7 @@
 #pragma once
 
 #include <QDialog>
-#include <QFuture>
+#include <QPointer>
 #include <memory>
 
 #include "record/drive_recorder.h"
@@ -16,18 +16,20 @@ class QTimer;
 namespace digihead {
 
 class FrameView;
+class JobRunner;
 
 /// The Record action (thesis 3.1): records a new drive live from a camera
 /// (device index, video file, URL or GStreamer pipeline) and an optional
 /// accelerometer stream, with a live preview and counters. The recorder runs
 /// its own threads (core DriveRecorder); the dialog only polls it at 10 Hz, so
 /// the GUI thread never waits on the camera or the disk — stopping (which
-/// flushes the frames still queued for writing) runs on a worker too. When
+/// flushes the frames still queued for writing) runs in a lane of the job
+/// runner, never behind a batch job. When
 /// the recording is final, recorded() offers the new drive to the main window.
 class RecordDialog : public QDialog {
   Q_OBJECT
  public:
-  explicit RecordDialog(QWidget* parent = nullptr);
+  explicit RecordDialog(JobRunner* jobs, QWidget* parent = nullptr);
   ~RecordDialog() override;
 
   void setCamera(const QString& camera);
@@ -54,8 +56,10 @@ class RecordDialog : public QDialog {
   void poll();
   void finishStop();
 
-  std::unique_ptr<DriveRecorder> m_recorder;
-  QFuture<void> m_stopping;  ///< the recorder's stop() running on a worker
+  QPointer<JobRunner> m_jobs;  // the window may delete its runner before the dialog
+  int m_stopLane = 0;
+  std::shared_ptr<DriveRecorder> m_recorder;  // shared with its stop() while that runs
+  bool m_stopping = false;
   RecordStats m_stats;
   QString m_out;
   QLineEdit* m_camera;

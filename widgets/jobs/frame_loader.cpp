@@ -1,34 +1,26 @@
 #include "jobs/frame_loader.h"
 
-#include <QMetaObject>
 #include <algorithm>
 
+#include "jobs/job_runner.h"
 #include "views/image_convert.h"
 
 namespace digihead {
 
-FrameLoader::FrameLoader(std::size_t capacity, QObject* parent)
-    : QObject(parent), m_capacity(std::max<std::size_t>(capacity, 4)), m_worker([this] { run(); }) {}
+FrameLoader::FrameLoader(JobRunner* jobs, std::size_t capacity, QObject* parent)
+    : QObject(parent), m_jobs(jobs), m_capacity(std::max<std::size_t>(capacity, 4)) {
+  if (m_jobs) m_lane = m_jobs->addLane(QStringLiteral("frame decoding"));
+}
 
 FrameLoader::~FrameLoader() {
-  {
-    std::lock_guard lock(m_mutex);
-    m_stop = true;
-    m_queue.clear();
-  }
-  m_wake.notify_all();
-  m_worker.join();
+  if (m_jobs) m_jobs->removeLane(m_lane);
 }
 
 void FrameLoader::setSource(const FrameSource& source) {
-  std::shared_ptr<FrameSource> clone = source.clone();
-  {
-    std::lock_guard lock(m_mutex);
-    m_source = std::move(clone);
-    m_queue.clear();
-    ++m_generation;
-    m_dropped = 0;
-  }
+  // Decodes of the previous source are dropped, the one running included.
+  if (m_jobs) m_jobs->cancelLane(m_lane);
+  m_source = source.clone();
+  m_dropped = 0;
   m_images.clear();
   m_lru.clear();
   m_errors.clear();
@@ -36,12 +28,8 @@ void FrameLoader::setSource(const FrameSource& source) {
 }
 
 void FrameLoader::clear() {
-  {
-    std::lock_guard lock(m_mutex);
-    m_source.reset();
-    m_queue.clear();
-    ++m_generation;
-  }
+  if (m_jobs) m_jobs->cancelLane(m_lane);
+  m_source.reset();
   m_images.clear();
   m_lru.clear();
   m_errors.clear();
@@ -56,65 +44,30 @@ QImage FrameLoader::cached(int frame) {
 }
 
 void FrameLoader::request(const std::vector<int>& needed, const std::vector<int>& prefetch) {
-  std::lock_guard lock(m_mutex);
-  m_dropped += static_cast<int>(m_queue.size());
-  m_queue.clear();
+  if (!m_jobs) return;
+  // The decode running finishes and is cached: it is the frame wanted next as often as not.
+  m_dropped += m_jobs->dropQueued(m_lane);
   if (!m_source) return;
-  const int generation = m_generation;
+  std::vector<int> queued;
   auto add = [&](int f) {
     if (!m_source->has(f) || m_images.contains(f) || m_errors.contains(f)) return;
-    if (std::any_of(m_queue.begin(), m_queue.end(), [f](const Task& t) { return t.frame == f; })) return;
-    m_queue.push_back({f, generation});
+    if (std::find(queued.begin(), queued.end(), f) != queued.end()) return;
+    queued.push_back(f);
+    m_jobs->enqueue(
+        m_lane,
+        [source = m_source, f](const JobControl&) { return QVariant::fromValue(toQImage(source->read(f, FrameMode::Color))); },
+        [this, f](const JobResult& r) {
+          if (r.outcome == JobResult::Outcome::Cancelled) return;
+          deliver(f, r.value.value<QImage>(), r.outcome == JobResult::Outcome::Failed ? r.error : QString());
+        });
   };
   for (int f : needed) add(f);
   for (int f : prefetch) add(f);
-  // A frame already cached counts as dropped work only if it was queued before.
-  m_wake.notify_one();
 }
 
-bool FrameLoader::idle() const {
-  std::lock_guard lock(m_mutex);
-  return m_queue.empty() && !m_busy;
-}
+bool FrameLoader::idle() const { return !m_jobs || m_jobs->laneIdle(m_lane); }
 
-int FrameLoader::droppedCount() const {
-  std::lock_guard lock(m_mutex);
-  return m_dropped;
-}
-
-void FrameLoader::run() {
-  for (;;) {
-    Task task;
-    std::shared_ptr<FrameSource> source;
-    {
-      std::unique_lock lock(m_mutex);
-      m_busy = false;
-      m_wake.wait(lock, [this] { return m_stop || !m_queue.empty(); });
-      if (m_stop) return;
-      task = m_queue.front();
-      m_queue.pop_front();
-      source = m_source;
-      m_busy = true;
-    }
-    QImage image;
-    QString error;
-    try {
-      image = toQImage(source->read(task.frame, FrameMode::Color));
-    } catch (const std::exception& e) {
-      error = QString::fromLocal8Bit(e.what());
-    }
-    // Queued to the GUI thread; dropped by Qt if this object is gone by then.
-    QMetaObject::invokeMethod(
-        this, [this, generation = task.generation, frame = task.frame, image, error] { deliver(generation, frame, image, error); },
-        Qt::QueuedConnection);
-  }
-}
-
-void FrameLoader::deliver(int generation, int frame, const QImage& image, const QString& error) {
-  {
-    std::lock_guard lock(m_mutex);
-    if (generation != m_generation) return;  // decoded from a drive no longer open
-  }
+void FrameLoader::deliver(int frame, const QImage& image, const QString& error) {
   if (!error.isEmpty()) {
     m_errors.insert(frame, error);
     emit frameFailed(frame, error);

@@ -23,6 +23,17 @@ struct JobRunner::Job {
   Done done;
 };
 
+struct JobRunner::Lane {
+  struct Request {
+    Work work;
+    Done done;
+  };
+  std::unique_ptr<QThreadPool> pool;  // one thread of the lane's own
+  std::deque<Request> queued;
+  std::unique_ptr<Job> running;
+  bool runningDropped = false;  // superseded or cancelled: its result is not delivered
+};
+
 
 JobRunner::JobRunner(QObject* parent, int maxWorkers) : QObject(parent) {
   const int workers = maxWorkers > 0 ? maxWorkers : std::max(1, QThread::idealThreadCount() - 1);
@@ -31,57 +42,61 @@ JobRunner::JobRunner(QObject* parent, int maxWorkers) : QObject(parent) {
 
 JobRunner::~JobRunner() {
   cancelAll();
+  for (auto& [id, lane] : m_lanes) cancelLane(id);
   m_pool.waitForDone();
+  for (auto& [id, lane] : m_lanes) lane->pool->waitForDone();
 }
 
-int JobRunner::start(const QString& title, Work work, Done done) {
-  const int id = m_nextId++;
+std::unique_ptr<JobRunner::Job> JobRunner::launch(QThreadPool& pool, Work work, Done done, bool lowerPriority,
+                                                  const std::function<void()>& onFinished) {
   auto job = std::make_unique<Job>();
-  job->title = title;
   job->stop = std::make_shared<std::stop_source>();
   job->total = std::make_shared<std::atomic<qint64>>(0);
   job->done = std::move(done);
   job->watcher = std::make_unique<QFutureWatcher<QVariant>>();
-  auto* watcher = job->watcher.get();
-  const auto total = job->total;
-  connect(watcher, &QFutureWatcherBase::progressValueChanged, this,
-          [this, id, total](int value) { emit jobProgress(id, value, total->load()); });
-  connect(watcher, &QFutureWatcherBase::finished, this, [this, id] { finish(id); });
-
+  connect(job->watcher.get(), &QFutureWatcherBase::finished, this, onFinished);
   const auto stop = job->stop;
-  QFuture<QVariant> future = QtConcurrent::run(&m_pool, [work = std::move(work), stop, total](QPromise<QVariant>& promise) {
-    lowerThisThreadsPriority();
-    JobControl control;
-    control.stop = stop->get_token();
-    control.progress = [&promise, total](std::size_t doneUnits, std::size_t totalUnits) {
-      // QFuture progress is an int: report in permille-free units clamped to int.
-      const auto t = static_cast<qint64>(std::min<std::size_t>(totalUnits, INT32_MAX));
-      total->store(t);
-      promise.setProgressRange(0, static_cast<int>(t));
-      promise.setProgressValue(static_cast<int>(std::min<std::size_t>(doneUnits, INT32_MAX)));
-    };
-    try {
-      promise.addResult(work(control));
-    } catch (const JobCancelled&) {
-      stop->request_stop();
-    } catch (...) {
-      promise.setException(std::current_exception());
-    }
-  });
-  watcher->setFuture(future);
+  const auto total = job->total;
+  QFuture<QVariant> future =
+      QtConcurrent::run(&pool, [work = std::move(work), stop, total, lowerPriority](QPromise<QVariant>& promise) {
+        if (lowerPriority) lowerThisThreadsPriority();
+        JobControl control;
+        control.stop = stop->get_token();
+        control.progress = [&promise, total](std::size_t doneUnits, std::size_t totalUnits) {
+          // QFuture progress is an int: report in permille-free units clamped to int.
+          const auto t = static_cast<qint64>(std::min<std::size_t>(totalUnits, INT32_MAX));
+          total->store(t);
+          promise.setProgressRange(0, static_cast<int>(t));
+          promise.setProgressValue(static_cast<int>(std::min<std::size_t>(doneUnits, INT32_MAX)));
+        };
+        try {
+          promise.addResult(work(control));
+        } catch (const JobCancelled&) {
+          stop->request_stop();
+        } catch (...) {
+          promise.setException(std::current_exception());
+        }
+      });
+  job->watcher->setFuture(future);
+  return job;
+}
+
+int JobRunner::start(const QString& title, Work work, Done done) {
+  const int id = m_nextId++;
+  std::unique_ptr<Job> job = launch(m_pool, std::move(work), std::move(done), true, [this, id] { finish(id); });
+  job->title = title;
+  const auto total = job->total;
+  connect(job->watcher.get(), &QFutureWatcherBase::progressValueChanged, this,
+          [this, id, total](int value) { emit jobProgress(id, value, total->load()); });
   m_jobs.emplace(id, std::move(job));
   emit jobStarted(id, title);
   return id;
 }
 
-void JobRunner::finish(int id) {
-  auto it = m_jobs.find(id);
-  if (it == m_jobs.end()) return;
-  std::unique_ptr<Job> job = std::move(it->second);
-  m_jobs.erase(it);
+JobResult JobRunner::resultOf(Job& job) {
   JobResult r;
-  QFuture<QVariant> future = job->watcher->future();
-  if (job->stop->stop_requested()) {
+  QFuture<QVariant> future = job.watcher->future();
+  if (job.stop->stop_requested()) {
     r.outcome = JobResult::Outcome::Cancelled;
   } else {
     try {
@@ -95,6 +110,15 @@ void JobRunner::finish(int id) {
       r.error = tr("unknown error");
     }
   }
+  return r;
+}
+
+void JobRunner::finish(int id) {
+  auto it = m_jobs.find(id);
+  if (it == m_jobs.end()) return;
+  std::unique_ptr<Job> job = std::move(it->second);
+  m_jobs.erase(it);
+  const JobResult r = resultOf(*job);
   if (job->done) job->done(r);
   emit jobFinished(id, r);
 }
@@ -123,6 +147,82 @@ void JobRunner::waitForAll() {
 QString JobRunner::title(int id) const {
   auto it = m_jobs.find(id);
   return it == m_jobs.end() ? QString() : it->second->title;
+}
+
+int JobRunner::addLane(const QString& name) {
+  const int id = m_nextLane++;
+  auto lane = std::make_unique<Lane>();
+  lane->pool = std::make_unique<QThreadPool>();
+  lane->pool->setObjectName(name);
+  lane->pool->setMaxThreadCount(1);
+  m_lanes.emplace(id, std::move(lane));
+  return id;
+}
+
+void JobRunner::removeLane(int laneId) {
+  auto it = m_lanes.find(laneId);
+  if (it == m_lanes.end()) return;
+  cancelLane(laneId);
+  it->second->pool->waitForDone();
+  m_lanes.erase(it);
+}
+
+void JobRunner::startLatest(int laneId, Work work, Done done) {
+  cancelLane(laneId);
+  enqueue(laneId, std::move(work), std::move(done));
+}
+
+void JobRunner::enqueue(int laneId, Work work, Done done) {
+  auto it = m_lanes.find(laneId);
+  if (it == m_lanes.end()) return;
+  it->second->queued.push_back({std::move(work), std::move(done)});
+  startNextInLane(*it->second, laneId);
+}
+
+int JobRunner::dropQueued(int laneId) {
+  auto it = m_lanes.find(laneId);
+  if (it == m_lanes.end()) return 0;
+  const auto dropped = static_cast<int>(it->second->queued.size());
+  it->second->queued.clear();
+  return dropped;
+}
+
+void JobRunner::cancelLane(int laneId) {
+  auto it = m_lanes.find(laneId);
+  if (it == m_lanes.end()) return;
+  Lane& lane = *it->second;
+  lane.queued.clear();
+  if (lane.running) {
+    lane.runningDropped = true;
+    lane.running->stop->request_stop();
+  }
+}
+
+bool JobRunner::laneIdle(int laneId) const {
+  auto it = m_lanes.find(laneId);
+  return it == m_lanes.end() || (it->second->queued.empty() && !it->second->running);
+}
+
+void JobRunner::startNextInLane(Lane& lane, int laneId) {
+  if (lane.running || lane.queued.empty()) return;
+  Lane::Request next = std::move(lane.queued.front());
+  lane.queued.pop_front();
+  // The worker decides its own priority (the frame decoder keeps the GUI's).
+  lane.running = launch(*lane.pool, std::move(next.work), std::move(next.done), false,
+                        [this, laneId] { finishInLane(laneId); });
+  lane.runningDropped = false;
+}
+
+void JobRunner::finishInLane(int laneId) {
+  auto it = m_lanes.find(laneId);
+  if (it == m_lanes.end() || !it->second->running) return;
+  std::unique_ptr<Job> job = std::move(it->second->running);
+  const bool dropped = it->second->runningDropped;
+  it->second->runningDropped = false;
+  if (!dropped && job->done) job->done(resultOf(*job));
+  // `done` may have queued more, or removed the lane.
+  it = m_lanes.find(laneId);
+  if (it != m_lanes.end()) startNextInLane(*it->second, laneId);
 }
 
 }  // namespace digihead

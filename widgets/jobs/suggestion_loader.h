@@ -1,18 +1,17 @@
 #pragma once
 
 #include <QObject>
+#include <QPointer>
 #include <QString>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
-#include <thread>
 
 #include "drive/drive.h"
 #include "views/movement_frame_view.h"
 
 namespace digihead {
+
+class JobRunner;
 
 /// Runs the movement detector on the shown frame t and t−lag off the GUI
 /// thread, for the movement-dot pane's suggestion with its point vectors
@@ -22,13 +21,14 @@ namespace digihead {
 /// the drive run's decoding and options — the estimate is the base detector's
 /// drive run's (a calibrated run, klt-cal, rescales it; MainWindow shows that).
 ///
-/// One worker thread with its own clone of the drive's frames; the latest
-/// request replaces any queued one (stepping quickly never builds a backlog).
+/// A JobRunner lane with its own clone of the drive's frames; the latest
+/// request wins (stepping quickly never builds a backlog, and a frame the
+/// user has left never gets its vectors delivered).
 /// suggestionReady() / suggestionFailed() arrive on the GUI thread.
 class SuggestionLoader : public QObject {
   Q_OBJECT
  public:
-  explicit SuggestionLoader(QObject* parent = nullptr);
+  explicit SuggestionLoader(JobRunner* jobs, QObject* parent = nullptr);
   ~SuggestionLoader() override;
 
   /// Detects with `method` ("klt", "thesis") on `drive` from now on, reading
@@ -36,9 +36,9 @@ class SuggestionLoader : public QObject {
   /// directory scan on the GUI thread); forgets queued work.
   void setDrive(const Drive& drive, const FrameSource& frames, const std::string& method);
   void clear();
-  /// Asks for frame t's suggestion, replacing a queued request.
+  /// Asks for frame t's suggestion, superseding the one asked for before.
   void request(int frame);
-  /// Nothing queued or running (tests).
+  /// Nothing queued, running or waiting to be delivered (tests).
   bool idle() const;
   std::string method() const;
 
@@ -48,16 +48,10 @@ class SuggestionLoader : public QObject {
 
  private:
   struct Context;
-  void run();
 
-  mutable std::mutex m_mutex;
-  std::condition_variable m_wake;
-  std::shared_ptr<Context> m_context;
-  std::optional<int> m_wanted;
-  int m_generation = 0;
-  bool m_busy = false;
-  bool m_stop = false;
-  std::thread m_worker;  // last: starts after the members it uses
+  QPointer<JobRunner> m_jobs;  // the window may delete its runner before the loader
+  int m_lane = 0;
+  std::shared_ptr<Context> m_context;  // shared with the request running
 };
 
 }  // namespace digihead

@@ -31,7 +31,6 @@
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTimer>
-#include <QtConcurrent>
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <QValueAxis>
@@ -155,12 +154,10 @@ const std::vector<double>& EvaluatePane::chartThresholds() {
 
 EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   setObjectName("evaluatePane");
-  m_drawPool.setMaxThreadCount(1);
   m_deferred = new QTimer(this);
   m_deferred->setSingleShot(true);
   m_deferred->setInterval(0);
   connect(m_deferred, &QTimer::timeout, this, &EvaluatePane::updateDeferred);
-  connect(&m_drawWatcher, &QFutureWatcherBase::finished, this, &EvaluatePane::drawsArrived);
   m_options.modes = {GridMode::Thesis};
   m_options.repeats = 5;
 
@@ -428,11 +425,17 @@ QHBoxLayout* EvaluatePane::buildExportButtons() {
   return buttons;
 }
 
-void EvaluatePane::setJobRunner(JobRunner* jobs) { m_jobs = jobs; }
+void EvaluatePane::setJobRunner(JobRunner* jobs) {
+  if (m_jobs) m_jobs->removeLane(m_drawLane);
+  m_jobs = jobs;
+  m_drawLane = m_jobs ? m_jobs->addLane(QStringLiteral("evaluation draws")) : 0;
+  m_drawingRate = -1;
+  m_pendingRate.reset();
+}
 
 EvaluatePane::~EvaluatePane() {
-  stopDrawing();
   if (m_jobs) {
+    m_jobs->removeLane(m_drawLane);
     if (m_loadJob) m_jobs->cancel(m_loadJob);
     if (m_tableJob) m_jobs->cancel(m_tableJob);
     if (m_movementJob) m_jobs->cancel(m_movementJob);
@@ -525,7 +528,7 @@ int EvaluatePane::load() {
         m_chartRate = -2;
         m_options = options;
         m_data = *out;
-        m_points = std::make_unique<SweepPointEvaluator>(*m_data, m_options);
+        m_points = std::make_shared<SweepPointEvaluator>(*m_data, m_options);
         m_dataInfo->setText(
             tr("%1, %2%3 — cell %4 px, %5 per point.")
                 .arg(counted(m_data->trainFrames().size(), tr("%1 training frame"), tr("%1 training frames")),
@@ -612,43 +615,40 @@ void EvaluatePane::startTableSweep() {
 }
 
 void EvaluatePane::stopDrawing() {
-  // The drawing thread reads m_points: wait for it (one rate's draws, milliseconds) before it goes.
+  // The draws being made are of data going away: dropped (they hold the data until they end).
   m_pendingRate.reset();
-  m_drawWatcher.disconnect(this);
-  m_drawPool.waitForDone();
-  m_drawWatcher.setFuture(QFuture<DrawResult>());
+  if (m_jobs) m_jobs->cancelLane(m_drawLane);
   m_drawingRate = -1;
-  connect(&m_drawWatcher, &QFutureWatcherBase::finished, this, &EvaluatePane::drawsArrived);
 }
 
 void EvaluatePane::requestDraws(double rate) {
+  if (!m_jobs || !m_points) return;
   if (m_drawingRate > 0) {
     if (std::lround(m_drawingRate * 1e6) != std::lround(rate * 1e6)) m_pendingRate = rate;
     return;
   }
   m_drawingRate = rate;
-  const SweepPointEvaluator* ev = m_points.get();
-  // The curve against the threshold comes from the same draws: computed here too (250 evaluations).
-  m_drawWatcher.setFuture(QtConcurrent::run(&m_drawPool, [ev, rate] {
-    DrawResult r;
-    r.draws = ev->computeDraws(rate);
-    for (double t : chartThresholds()) {
-      const SweepPointEvaluator::Point p = ev->evaluate(r.draws, t);
-      if (p.accuracy.n > 0) r.accuracy << QPointF(t, 100 * p.accuracy.mean);
-      if (p.completeness.n > 0) r.completeness << QPointF(t, 100 * p.completeness.mean);
-    }
-    return r;
-  }));
+  auto out = std::make_shared<DrawResult>();
+  // The curve against the threshold comes from the same draws: computed there too (250 evaluations).
+  m_jobs->enqueue(
+      m_drawLane,
+      [points = m_points, data = m_data, rate, out](const JobControl&) {
+        out->draws = points->computeDraws(rate);
+        for (double t : chartThresholds()) {
+          const SweepPointEvaluator::Point p = points->evaluate(out->draws, t);
+          if (p.accuracy.n > 0) out->accuracy << QPointF(t, 100 * p.accuracy.mean);
+          if (p.completeness.n > 0) out->completeness << QPointF(t, 100 * p.completeness.mean);
+        }
+        return QVariant();
+      },
+      [this, rate, out](const JobResult& r) { drawsArrived(rate, r.outcome == JobResult::Outcome::Finished ? out : nullptr); });
 }
 
-void EvaluatePane::drawsArrived() {
-  const double rate = m_drawingRate;
+void EvaluatePane::drawsArrived(double rate, const std::shared_ptr<DrawResult>& result) {
   m_drawingRate = -1;
-  QFuture<DrawResult> f = m_drawWatcher.future();
-  if (m_points && rate > 0 && f.resultCount() > 0) {
-    DrawResult r = f.takeResult();
-    m_curves[millionths(rate)] = {std::move(r.accuracy), std::move(r.completeness)};
-    m_points->addDraws(rate, std::move(r.draws));
+  if (m_points && result) {
+    m_curves[millionths(rate)] = {std::move(result->accuracy), std::move(result->completeness)};
+    m_points->addDraws(rate, std::move(result->draws));
   }
   if (m_pendingRate) {
     const double next = *m_pendingRate;

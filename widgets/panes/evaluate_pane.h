@@ -1,11 +1,9 @@
 #pragma once
 
 #include <QColor>
-#include <QFutureWatcher>
 #include <QImage>
 #include <QPointF>
 #include <QPointer>
-#include <QThreadPool>
 #include <QWidget>
 #include <memory>
 #include <map>
@@ -139,6 +137,10 @@ class EvaluatePane : public QWidget {
   void loadFailed(const QString& message);
 
  private:
+  struct DrawResult {
+    SweepPointEvaluator::Draws draws;
+    QList<QPointF> accuracy, completeness;  // the curve against the threshold (%), from the same draws
+  };
   /// The constructor's parts, each creating its widgets (members included):
   /// drives and sources with Load; the live point (threshold, sub-sample,
   /// the two figures); the two charts; the accuracy, completeness and
@@ -155,7 +157,7 @@ class EvaluatePane : public QWidget {
   void updatePoint();
   void updateDeferred();
   void requestDraws(double subsample);
-  void drawsArrived();
+  void drawsArrived(double rate, const std::shared_ptr<DrawResult>& result);
   void stopDrawing();
   void updateThresholdChart();
   void updateSubsampleChart();
@@ -167,7 +169,7 @@ class EvaluatePane : public QWidget {
   QPointer<JobRunner> m_jobs;  // the window may delete its runner before its panes
   SweepOptions m_options;
   std::shared_ptr<const SweepData> m_data;
-  std::unique_ptr<SweepPointEvaluator> m_points;
+  std::shared_ptr<SweepPointEvaluator> m_points;  // shared with the draws being made
   std::optional<SweepResult> m_table;
   int m_loadJob = 0, m_tableJob = 0, m_generation = 0;
 
@@ -192,14 +194,9 @@ class EvaluatePane : public QWidget {
   double m_lastUpdateMs = 0, m_lastDeferredMs = 0;
   bool m_pointCurrent = false;
   QTimer* m_deferred = nullptr;  // charts and preview after the queued slider events
-  // One thread draws sub-samples for rates not cached yet; only the latest
-  // request waits behind the running one (drags skip the rates in between).
-  QThreadPool m_drawPool;
-  struct DrawResult {
-    SweepPointEvaluator::Draws draws;
-    QList<QPointF> accuracy, completeness;  // the curve against the threshold (%), from the same draws
-  };
-  QFutureWatcher<DrawResult> m_drawWatcher;
+  // A lane of the runner draws sub-samples for rates not cached yet; only the
+  // latest request waits behind the running one (drags skip the rates in between).
+  int m_drawLane = 0;
   std::map<std::int64_t, std::pair<QList<QPointF>, QList<QPointF>>> m_curves;  // by rate (millionths)
   double m_drawingRate = -1;
   std::optional<double> m_pendingRate;

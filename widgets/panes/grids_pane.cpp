@@ -30,7 +30,6 @@ constexpr int kThumbsPerRow = 4;
 }
 
 GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
-  m_renderPool.setMaxThreadCount(1);
   setObjectName("gridsPane");
 
   auto* buildA = new QPushButton(tr("Build from drive"));
@@ -167,10 +166,15 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
   top->addWidget(split, 1);
 }
 
-void GridsPane::setJobRunner(JobRunner* jobs) { m_jobs = jobs; }
+void GridsPane::setJobRunner(JobRunner* jobs) {
+  if (m_jobs) m_jobs->removeLane(m_thumbLane);
+  m_jobs = jobs;
+  m_thumbLane = m_jobs ? m_jobs->addLane(QStringLiteral("grid thumbnails")) : 0;
+}
 
 GridsPane::~GridsPane() {
   if (m_jobs) {
+    m_jobs->removeLane(m_thumbLane);
     if (m_jobA) m_jobs->cancel(m_jobA);
     if (m_jobB) m_jobs->cancel(m_jobB);
   }
@@ -274,28 +278,34 @@ QString GridsPane::classCaption(MovementClass c) const {
 
 void GridsPane::rebuildThumbnails() {
   m_overlayGrids.clear();
-  const int generation = ++m_thumbGeneration;
   m_thumbsPending = false;
-  if (!m_a || m_a->empty()) {
+  if (m_jobs) m_jobs->cancelLane(m_thumbLane);  // a render of the previous set or cell size is never shown
+  if (!m_a || m_a->empty() || !m_jobs) {
     for (QLabel* l : m_thumbLabels) delete l;
     m_thumbLabels.clear();
     return;
   }
-  // Rendered on the pane's own thread; the copy shares the grids' planes (cv::Mat), which nothing edits.
+  // The copy shares the grids' planes (cv::Mat), which nothing edits.
   m_thumbsPending = true;
-  m_renderPool.start([this, set = *m_a, cell = cellSize(), generation] {
-    lowerThisThreadsPriority(2);
-    std::vector<QImage> thumbs;
-    const MovementClassifier& k = set.classifier();
-    for (int i = 0; i < k.classCount(); ++i)
-      thumbs.push_back(renderClassImage(set, k.fromIndex(i), cell).scaledToWidth(kThumbWidth, Qt::FastTransformation));
-    QMetaObject::invokeMethod(
-        this, [this, thumbs = std::move(thumbs), generation] { showThumbnails(thumbs, generation); }, Qt::QueuedConnection);
-  });
+  auto thumbs = std::make_shared<std::vector<QImage>>();
+  m_jobs->startLatest(
+      m_thumbLane,
+      [set = *m_a, cell = cellSize(), thumbs](const JobControl& job) {
+        lowerThisThreadsPriority(2);
+        const MovementClassifier& k = set.classifier();
+        for (int i = 0; i < k.classCount(); ++i) {
+          if (job.stopRequested()) throw JobCancelled{};
+          thumbs->push_back(renderClassImage(set, k.fromIndex(i), cell).scaledToWidth(kThumbWidth, Qt::FastTransformation));
+        }
+        return QVariant();
+      },
+      [this, thumbs](const JobResult& r) {
+        if (r.outcome == JobResult::Outcome::Finished) showThumbnails(*thumbs);
+      });
 }
 
-void GridsPane::showThumbnails(const std::vector<QImage>& thumbs, int generation) {
-  if (generation != m_thumbGeneration || !m_a) return;  // a newer set or cell size is on its way
+void GridsPane::showThumbnails(const std::vector<QImage>& thumbs) {
+  if (!m_a) return;
   m_thumbsPending = false;
   for (QLabel* l : m_thumbLabels) delete l;
   m_thumbLabels.clear();

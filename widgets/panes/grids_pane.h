@@ -2,7 +2,6 @@
 
 #include <QImage>
 #include <QPointer>
-#include <QThreadPool>
 #include <QWidget>
 #include <map>
 #include <memory>
@@ -57,7 +56,8 @@ class GridsPane : public QWidget {
   /// size, BGR colours as renderValues(): blue = safe, red = unsafe, black = no data).
   QImage classImage(MovementClass c) const;
   /// Whether the class thumbnails are still being rendered (off the GUI
-  /// thread: thirteen full-size grids cost the GUI ~100 ms at 640×480).
+  /// thread, in a lane of the job runner: thirteen full-size grids cost the
+  /// GUI ~100 ms at 640×480). Without a runner there are no thumbnails.
   bool thumbnailsPending() const { return m_thumbsPending; }
   /// Frames behind class `c`'s own grid.
   std::uint32_t framesBehind(MovementClass c) const;
@@ -81,12 +81,13 @@ class GridsPane : public QWidget {
 
  private:
   void rebuildThumbnails();
-  void showThumbnails(const std::vector<QImage>& thumbs, int generation);
+  void showThumbnails(const std::vector<QImage>& thumbs);
   void updateOverlay();
   void updateComparison();
   void openFile(bool second);
 
   QPointer<JobRunner> m_jobs;  // the window may delete its runner before its panes
+  int m_thumbLane = 0;         // renders the class thumbnails, the latest set and cell size winning
   QString m_drive;
   SweepSources m_sources;  // frames without a hand dot are classed by the KLT detector, as in the CLI
   GridMode m_mode = GridMode::Thesis;
@@ -112,9 +113,7 @@ class GridsPane : public QWidget {
   int m_frame = -1;
   std::optional<double> m_shift;
   std::map<MovementClass, cv::Mat> m_overlayGrids;  // rendered class grids (BGR, frame size) for the overlay
-  int m_thumbGeneration = 0;
   bool m_thumbsPending = false;
-  QThreadPool m_renderPool;  // last: destroyed first, waiting for a render in flight
 };
 
 }  // namespace digihead
