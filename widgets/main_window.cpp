@@ -462,6 +462,7 @@ void MainWindow::chooseDrive() {
 bool MainWindow::openDrive(const QString& dir, bool quiet) {
   std::optional<PendingDrive> pending = readDrive(dir, quiet);
   if (!pending || !lockDrive(*pending, quiet) || !resolveUnsavedBeforeOpening(quiet)) return false;
+  endDriveJobs();
   setAnnotationStores(*pending);
   m_lastError.clear();
   m_settings->addRecentDrive(dir);
@@ -499,6 +500,16 @@ bool MainWindow::lockDrive(PendingDrive& pending, bool quiet) {
     statusBar()->showMessage(tr("Opened without a lock: %1").arg(QString::fromLocal8Bit(e.what())), 10000);
   }
   return true;
+}
+
+void MainWindow::endDriveJobs() {
+  // Both stop at the next frame or file, each written whole: the wait is short.
+  if (m_propagateJob) m_jobs->cancelAndWait(m_propagateJob);
+  while (!m_importJobs.empty()) {
+    const auto [key, id] = *m_importJobs.begin();
+    m_jobs->cancelAndWait(id);
+    m_importJobs.erase(key);
+  }
 }
 
 bool MainWindow::resolveUnsavedBeforeOpening(bool quiet) {
@@ -1087,10 +1098,11 @@ int MainWindow::startLabelImport(const LabelImportParams& params) {
   p.out.clear();
   p.lockDrive = false;  // this workbench holds the drive's lock
   p.workers = m_jobs->maxWorkers();
-  return m_jobs->start(
+  const int id = m_jobs->start(
       tr("Importing labels"),
       [p](const JobControl& job) { return QVariant(static_cast<qulonglong>(importLabels(p, job).masks)); },
-      [this](const JobResult& r) {
+      [this, next = m_nextImport](const JobResult& r) {
+        m_importJobs.erase(next);
         if (r.outcome == JobResult::Outcome::Finished) {
           updateMarkers();
           refreshFrames();  // the current mask was saved before: this reloads it from disk
@@ -1099,6 +1111,8 @@ int MainWindow::startLabelImport(const LabelImportParams& params) {
           reportError(r.error);
         }
       });
+  m_importJobs.emplace(m_nextImport++, id);
+  return id;
 }
 
 QString MainWindow::statusText() const { return m_frameLabel->text(); }
@@ -1131,6 +1145,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     e->ignore();
     return;
   }
+  endDriveJobs();  // before the lock goes
   m_jobs->cancelAll();
   m_session->releaseLock();
   m_settings->setWindowGeometry(saveGeometry());

@@ -172,6 +172,9 @@ class MainWindow : public QMainWindow {
   std::optional<PendingDrive> readDrive(const QString& dir, bool quiet);
   bool lockDrive(PendingDrive& pending, bool quiet);
   bool resolveUnsavedBeforeOpening(bool quiet);
+  /// Cancels the jobs writing into the open drive (Propagate, Import Labels)
+  /// and waits for them: none may write into a drive the window lets go of.
+  void endDriveJobs();
   void setAnnotationStores(const PendingDrive& pending);
   /// The panes onto the session's new drive (driveOpened()).
   void showOpenedDrive();
@@ -245,6 +248,8 @@ class MainWindow : public QMainWindow {
   ReviewQueue* m_review = nullptr;
   int m_propagateCount = 10;
   int m_propagateJob = 0;  // the running propagation's job id, 0 when none
+  std::map<int, int> m_importJobs;  // the running label imports' job ids, by order of start
+  int m_nextImport = 0;
 };
 
 }  // namespace digihead

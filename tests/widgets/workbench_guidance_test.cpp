@@ -284,6 +284,51 @@ TEST(WorkbenchGuidance, ACancelledPropagationKeepsOnlyWholeMasksOfTheFirstFrames
   }
 }
 
+TEST(WorkbenchGuidance, OpeningAnotherDriveEndsAPropagationBeforeItWritesIntoTheOldOne) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 600, cv::Size(kW, kH));  // long enough that the open lands mid-run
+  const std::filesystem::path other = f.tmp / "other";
+  digihead::test::writeImageDrive(other, 0, 10, cv::Size(kW, kH));
+  AnnotationStore store(f.drive / "annotations");
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  std::vector<MovementEstimate> det;
+  for (int t = 0; t < 600; ++t) det.push_back(estimate(t, 10.0));
+  w.session()->setDetectedMovement(det);
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(2);
+  ASSERT_TRUE(w.waitForFrame());
+  cv::Mat painted(kH, kW, CV_8UC1, cv::Scalar(0));
+  painted.colRange(0, 8).setTo(1);
+  ASSERT_TRUE(w.crayonPane()->startFrom(painted, "paint"));
+  // The other drive is opened once three frames are written, while the run goes on.
+  bool opened = false;
+  bool runningAfterOpen = true;
+  std::vector<int> framesAtOpen;
+  int job = 0;
+  QObject::connect(w.jobs(), &JobRunner::jobProgress, &w, [&](int id, qint64 done, qint64) {
+    if (opened || id != job || done < 3) return;
+    opened = w.openDrive(qpath(other), true);
+    runningAfterOpen = !w.jobs()->title(job).isEmpty();
+    framesAtOpen = store.maskFrames();
+  });
+  job = w.propagateMask(1000);
+  ASSERT_GT(job, 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return opened; }, 20000));
+  EXPECT_FALSE(runningAfterOpen);  // ended before openDrive() returned
+  EXPECT_EQ(QFileInfo(qpath(w.session()->drive()->dir())).canonicalFilePath(), QFileInfo(qpath(other)).canonicalFilePath());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.jobs()->runningCount() == 0; }, 20000));
+  QCoreApplication::processEvents();
+  // Nothing was written into the old drive after it was let go of; what was is whole, in a row.
+  const std::vector<int> frames = store.maskFrames();
+  EXPECT_EQ(frames, framesAtOpen);
+  ASSERT_GE(frames.size(), 4u);
+  EXPECT_LT(frames.size(), 598u);
+  for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_EQ(frames[i], 2 + static_cast<int>(i));
+  EXPECT_TRUE(AnnotationStore(other / "annotations").maskFrames().empty());
+}
+
 TEST(WorkbenchGuidance, StartsTheMaskFromTheGridOfTheFramesClass) {
   Fixture f;
   digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(kW, kH));

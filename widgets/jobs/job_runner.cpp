@@ -130,6 +130,18 @@ void JobRunner::cancel(int id) {
   it->second->watcher->cancel();
 }
 
+void JobRunner::cancelAndWait(int id) {
+  auto it = m_jobs.find(id);
+  if (it == m_jobs.end()) return;
+  cancel(id);
+  QFuture<QVariant> future = it->second->watcher->future();
+  try {
+    future.waitForFinished();
+  } catch (...) {  // the outcome is read by finish()
+  }
+  finish(id);  // the watcher's own finished() then finds nothing to do
+}
+
 void JobRunner::cancelAll() {
   for (auto& [id, job] : m_jobs) {
     job->stop->request_stop();

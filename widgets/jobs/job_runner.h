@@ -60,6 +60,10 @@ class JobRunner : public QObject {
   /// when it ends, before jobFinished(). Returns the job's id.
   int start(const QString& title, Work work, Done done = {});
   void cancel(int id);
+  /// Cancels job `id`, blocks until its work has ended (no events handled
+  /// meanwhile) and delivers its result at once: for work bound to something
+  /// about to go, such as the open drive. The work must heed its stop token.
+  void cancelAndWait(int id);
   void cancelAll();
   /// Blocks until every job (not lane request) has ended and its result was
   /// delivered (tests, shutdown).
