@@ -301,6 +301,7 @@ void GridsPane::rebuildThumbnails() {
       },
       [this, thumbs](const JobResult& r) {
         if (r.outcome == JobResult::Outcome::Finished) showThumbnails(*thumbs);
+        else m_thumbsPending = false;  // a failed render leaves the old thumbnails
       });
 }
 
