@@ -85,7 +85,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_undoGroup = new QUndoGroup(this);
   m_actions = new WorkbenchActions(m_undoGroup, this);
   m_jobs = new JobRunner(this);
-  m_loader = new FrameLoader(kCacheFrames, this);
+  m_loader = new FrameLoader(m_jobs, kCacheFrames, this);
   auto arrived = [this](int f) {
     if (m_session->isOpen() && m_shownFrame != m_frame && (f == m_frame || f == m_frame - m_session->drive()->movementLag()))
       refreshFrames();
@@ -98,7 +98,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
 
   m_assistant = new AppearanceAssistant(m_jobs, this);
   m_review = new ReviewQueue(m_jobs, this);
-  m_suggester = new SuggestionLoader(this);
+  m_suggester = new SuggestionLoader(m_jobs, this);
   // After m_jobs, so deleted after it: the runner's destructor waits for the
   // session's jobs, whose callbacks hold the session.
   m_session = new DriveSession(m_jobs, this);
@@ -471,6 +471,7 @@ void MainWindow::chooseDrive() {
 bool MainWindow::openDrive(const QString& dir, bool quiet) {
   std::optional<PendingDrive> pending = readDrive(dir, quiet);
   if (!pending || !lockDrive(*pending, quiet) || !resolveUnsavedBeforeOpening(quiet)) return false;
+  endDriveJobs();
   setAnnotationStores(*pending);
   m_lastError.clear();
   m_settings->addRecentDrive(dir);
@@ -508,6 +509,16 @@ bool MainWindow::lockDrive(PendingDrive& pending, bool quiet) {
     statusBar()->showMessage(tr("Opened without a lock: %1").arg(QString::fromLocal8Bit(e.what())), 10000);
   }
   return true;
+}
+
+void MainWindow::endDriveJobs() {
+  // Both stop at the next frame or file, each written whole: the wait is short.
+  if (m_propagateJob) m_jobs->cancelAndWait(m_propagateJob);
+  while (!m_importJobs.empty()) {
+    const auto [key, id] = *m_importJobs.begin();
+    m_jobs->cancelAndWait(id);
+    m_importJobs.erase(key);
+  }
 }
 
 bool MainWindow::resolveUnsavedBeforeOpening(bool quiet) {
@@ -1038,7 +1049,7 @@ void MainWindow::updateStatus() {
 
 RecordDialog* MainWindow::recordDialog() {
   if (!m_record) {
-    m_record = new RecordDialog(this);
+    m_record = new RecordDialog(m_jobs, this);
     connect(m_record, &RecordDialog::recorded, this, [this](const QString& dir) { openDrive(dir); });
   }
   return m_record;
@@ -1096,10 +1107,11 @@ int MainWindow::startLabelImport(const LabelImportParams& params) {
   p.out.clear();
   p.lockDrive = false;  // this workbench holds the drive's lock
   p.workers = m_jobs->maxWorkers();
-  return m_jobs->start(
+  const int id = m_jobs->start(
       tr("Importing labels"),
       [p](const JobControl& job) { return QVariant(static_cast<qulonglong>(importLabels(p, job).masks)); },
-      [this](const JobResult& r) {
+      [this, next = m_nextImport](const JobResult& r) {
+        m_importJobs.erase(next);
         if (r.outcome == JobResult::Outcome::Finished) {
           updateMarkers();
           refreshFrames();  // the current mask was saved before: this reloads it from disk
@@ -1108,6 +1120,8 @@ int MainWindow::startLabelImport(const LabelImportParams& params) {
           reportError(r.error);
         }
       });
+  m_importJobs.emplace(m_nextImport++, id);
+  return id;
 }
 
 QString MainWindow::statusText() const { return m_frameLabel->text(); }
@@ -1140,6 +1154,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     e->ignore();
     return;
   }
+  endDriveJobs();  // before the lock goes
   m_jobs->cancelAll();
   m_session->releaseLock();
   m_settings->setWindowGeometry(saveGeometry());
