@@ -3,6 +3,7 @@
 qt_add_library(digihead_widgets STATIC
   # The open drive and what is known about it (detection, auto-annotations, the assist model).
   session/drive_session.cpp session/drive_session.h
+  session/mask_propagation_run.cpp session/mask_propagation_run.h
   session/review_queue.cpp session/review_queue.h
   session/appearance_assistant.cpp session/appearance_assistant.h
   # The tabs and the dock, one per kind of work.

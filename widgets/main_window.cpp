@@ -50,6 +50,7 @@
 #include "panes/movement_pane.h"
 #include "session/appearance_assistant.h"
 #include "session/drive_session.h"
+#include "session/mask_propagation_run.h"
 #include "session/review_queue.h"
 #include "views/crayon_canvas.h"
 #include "views/frame_view.h"
@@ -935,71 +936,15 @@ int MainWindow::propagateMask(int count) {
   // The source becomes a hand mask first: the carried frames must not
   // outlive the painting they came from (saveFailed() reports an error).
   if (!m_crayon->saveIfModified()) return 0;
-  const FrameSource& src = m_session->frames();
-  const int frame = m_crayon->frame();
-  // The run ends at the drive's last frame or before a missing one (no frame to annotate).
-  int lastFrame = frame;
-  while (lastFrame - frame < count && lastFrame < src.lastFrame() && src.has(lastFrame + 1)) ++lastFrame;
-  const int driveEnd = src.lastFrame();
-  // Only the estimates the run reads go to the worker (a drive can hold 100,000).
-  const std::map<int, MovementEstimate>& all = m_session->detectedMovement();
-  std::map<int, MovementEstimate> detected(all.upper_bound(frame), all.upper_bound(frame + count));
-  const std::vector<int> masks = m_session->annotations().maskFrames();
-  std::set<int> handMasks(masks.begin(), masks.end());
-  const int lag = m_session->drive()->movementLag();
-  const AnnotationStore store = m_session->annotations();
   const std::filesystem::path dir = m_session->drive()->dir();
-  const cv::Mat mask = m_crayon->canvas()->mask().clone();
-  // Filled by the worker, read by `done` after it ended; `written` survives a failed write.
-  struct Run {
-    PropagationEnd end;
-    int written = 0;
-  };
-  auto run = std::make_shared<Run>();
-  m_propagateJob = m_jobs->start(
-      tr("Propagating the mask"),
-      [mask, frame, count, detected, lag, lastFrame, handMasks, store, run](const JobControl& job) {
-        run->end = propagateMaskInto(
-            mask, frame, count, detected, lag, lastFrame, handMasks,
-            [&store, &run](const PropagatedMask& m) {
-              // A mask saved since the run started is newer knowledge: stop there.
-              if (std::filesystem::exists(store.maskPath(m.frame))) return false;
-              store.writeMask(m.frame, m.mask);  // atomic, as Save writes
-              ++run->written;
-              return true;
-            },
-            job);
-        return QVariant(run->written);
-      },
-      [this, run, frame, dir, driveEnd](const JobResult& r) {
+  m_propagateJob = startMaskPropagation(
+      *m_jobs, *m_session, m_crayon->canvas()->mask(), m_crayon->frame(), count, [this, dir](const PropagationRun& run) {
         m_propagateJob = 0;
         if (!m_session->isOpen() || m_session->drive()->dir() != dir) return;  // another drive meanwhile
         m_session->masksChanged();  // timeline marks, review queue, guidance
         refreshFrames();            // a propagated frame on screen is reloaded from disk
-        const PropagationEnd* end = &run->end;
-        const int n = run->written;
-        const QString got = n == 0 ? tr("No frame got frame %1's mask").arg(frame)
-                            : n == 1 ? tr("Frame %1 got frame %2's mask").arg(frame + 1).arg(frame)
-                                     : tr("Frames %1–%2 got frame %3's mask").arg(frame + 1).arg(frame + n).arg(frame);
-        if (r.outcome == JobResult::Outcome::Failed) {
-          reportError(tr("%1; propagation failed: %2").arg(got, r.error));
-          return;
-        }
-        QString why;
-        switch (end->stop) {
-          case PropagationStop::Count: break;
-          case PropagationStop::HandMask:
-            why = tr("; stopped at frame %1, which has a hand mask (kept)").arg(end->stopFrame);
-            break;
-          case PropagationStop::DriveEnd:
-            why = end->stopFrame >= driveEnd ? tr("; stopped at the end of the drive (frame %1)").arg(end->stopFrame)
-                                             : tr("; stopped before frame %1, missing from the drive").arg(end->stopFrame + 1);
-            break;
-          case PropagationStop::Cancelled: why = tr("; cancelled before frame %1").arg(end->stopFrame); break;
-        }
-        if (r.outcome == JobResult::Outcome::Cancelled && end->stop != PropagationStop::Cancelled)
-          why = tr("; cancelled");  // the stop came after the last frame was written
-        statusBar()->showMessage(got + why + QStringLiteral("."), 10000);
+        if (run.result.outcome == JobResult::Outcome::Failed) reportError(propagationMessage(run));
+        else statusBar()->showMessage(propagationMessage(run), 10000);
       });
   return m_propagateJob;
 }

@@ -26,6 +26,7 @@
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
 #include "panes/movement_pane.h"
+#include "session/mask_propagation_run.h"
 #include "test_support.h"
 #include "views/movement_frame_view.h"
 #include "views/timeline_widget.h"
@@ -670,4 +671,28 @@ TEST(WorkbenchGuidance, TheDetectionIsKeptInTheDrivesCacheAndReloadedWhileStillV
     QCoreApplication::processEvents();
     EXPECT_TRUE(w.session()->detectedMovement().empty());
   }
+}
+
+TEST(MaskPropagationRun, TheMessageSaysWhatWasWrittenAndWhyTheRunStopped) {
+  PropagationRun run;
+  run.frame = 10;
+  run.driveEnd = 99;
+  run.written = 10;
+  EXPECT_EQ(propagationMessage(run), "Frames 11–20 got frame 10's mask.");
+  run.written = 1;
+  run.end = {PropagationStop::HandMask, 12, 1};
+  EXPECT_EQ(propagationMessage(run), "Frame 11 got frame 10's mask; stopped at frame 12, which has a hand mask (kept).");
+  run.written = 3;
+  run.end = {PropagationStop::DriveEnd, 13, 3};  // frame 14 is missing, the drive goes on to 99
+  EXPECT_EQ(propagationMessage(run), "Frames 11–13 got frame 10's mask; stopped before frame 14, missing from the drive.");
+  run.end = {PropagationStop::DriveEnd, 99, 3};
+  EXPECT_EQ(propagationMessage(run), "Frames 11–13 got frame 10's mask; stopped at the end of the drive (frame 99).");
+  run.written = 0;
+  run.end = {PropagationStop::Cancelled, 11, 0};
+  run.result.outcome = JobResult::Outcome::Cancelled;
+  EXPECT_EQ(propagationMessage(run), "No frame got frame 10's mask; cancelled before frame 11.");
+  run.end = {PropagationStop::Count, -1, 0};  // the stop came after the last write
+  EXPECT_EQ(propagationMessage(run), "No frame got frame 10's mask; cancelled.");
+  run.result = {JobResult::Outcome::Failed, {}, "disk full"};
+  EXPECT_EQ(propagationMessage(run), "No frame got frame 10's mask; propagation failed: disk full");
 }
