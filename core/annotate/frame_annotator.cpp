@@ -6,23 +6,17 @@
 #include <opencv2/imgproc.hpp>
 
 #include "appearance/appearance_annotation.h"
+#include "common/enum_names.h"
 
 namespace digihead {
 
-std::string annotatorName(Annotator a) {
-  switch (a) {
-    case Annotator::Grid: return "grid";
-    case Annotator::Classifier: return "classifier";
-    case Annotator::Combined: return "combined";
-  }
-  return "?";
-}
+constexpr EnumName<Annotator> kAnnotatorNames[] = {
+    {Annotator::Grid, "grid"}, {Annotator::Classifier, "classifier"}, {Annotator::Combined, "combined"}};
+
+std::string annotatorName(Annotator a) { return enumName(kAnnotatorNames, a); }
 
 Annotator annotatorFromName(const std::string& name) {
-  if (name == "grid") return Annotator::Grid;
-  if (name == "classifier") return Annotator::Classifier;
-  if (name == "combined") return Annotator::Combined;
-  throw std::invalid_argument("unknown annotator '" + name + "' (grid, classifier, combined)");
+  return enumFromName(kAnnotatorNames, name, "annotator", "grid, classifier, combined");
 }
 
 namespace {

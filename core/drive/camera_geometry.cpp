@@ -4,20 +4,18 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/enum_names.h"
 #include "common/error.h"
 #include "drive/atomic_file.h"
 #include "drive/json_file.h"
 
 namespace digihead {
 
-std::string horizonSourceName(HorizonSource s) {
-  switch (s) {
-    case HorizonSource::DriveJson: return "drive.json";
-    case HorizonSource::Estimated: return "estimated";
-    case HorizonSource::FrameCentre: return "frame centre";
-  }
-  return "?";
-}
+constexpr EnumName<HorizonSource> kHorizonSourceNames[] = {{HorizonSource::DriveJson, "drive.json"},
+                                                           {HorizonSource::Estimated, "estimated"},
+                                                           {HorizonSource::FrameCentre, "frame centre"}};
+
+std::string horizonSourceName(HorizonSource s) { return enumName(kHorizonSourceNames, s); }
 
 CameraGeometry CameraGeometry::frameCentre(cv::Size frame) {
   return {frame, (frame.height - 1) / 2.0, (frame.width - 1) / 2.0, HorizonSource::FrameCentre};

@@ -14,6 +14,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/enum_names.h"
 #include "eval/appearance_evaluation.h"
 
 namespace digihead {
@@ -231,30 +232,22 @@ std::optional<int> firstReaching(const std::vector<ReviewCurvePoint>& points, do
 
 }  // namespace
 
-std::string reviewOrderKindName(ReviewOrderKind order) {
-  switch (order) {
-    case ReviewOrderKind::Doubt: return "doubt";
-    case ReviewOrderKind::Sequential: return "sequential";
-    case ReviewOrderKind::Random: return "random";
-  }
-  return "?";
-}
+constexpr EnumName<ReviewOrderKind> kReviewOrderNames[] = {
+    {ReviewOrderKind::Doubt, "doubt"}, {ReviewOrderKind::Sequential, "sequential"}, {ReviewOrderKind::Random, "random"}};
+constexpr EnumName<RegionDoubt> kRegionDoubtNames[] = {{RegionDoubt::UnsureShare, "unsure"},
+                                                       {RegionDoubt::ExpectedError, "expected-error"}};
 
-std::string regionDoubtName(RegionDoubt measure) {
-  return measure == RegionDoubt::ExpectedError ? "expected-error" : "unsure";
-}
+std::string reviewOrderKindName(ReviewOrderKind order) { return enumName(kReviewOrderNames, order); }
+
+// "unsure" also for an out-of-range value, as before the table.
+std::string regionDoubtName(RegionDoubt measure) { return enumName(kRegionDoubtNames, measure, "unsure"); }
 
 RegionDoubt parseRegionDoubt(const std::string& name) {
-  if (name == "unsure") return RegionDoubt::UnsureShare;
-  if (name == "expected-error") return RegionDoubt::ExpectedError;
-  throw std::invalid_argument("unknown region doubt '" + name + "' (unsure or expected-error)");
+  return enumFromName(kRegionDoubtNames, name, "region doubt", "unsure or expected-error");
 }
 
 ReviewOrderKind parseReviewOrderKind(const std::string& name) {
-  if (name == "doubt") return ReviewOrderKind::Doubt;
-  if (name == "sequential") return ReviewOrderKind::Sequential;
-  if (name == "random") return ReviewOrderKind::Random;
-  throw std::invalid_argument("unknown review order '" + name + "' (doubt, sequential or random)");
+  return enumFromName(kReviewOrderNames, name, "review order", "doubt, sequential or random");
 }
 
 std::optional<double> ReviewCurves::doubtOverSequential() const {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/enum_names.h"
 #include "common/error.h"
 #include "drive/atomic_file.h"
 #include "drive/png_header.h"
@@ -17,20 +18,13 @@ namespace fs = std::filesystem;
 
 namespace digihead {
 
-std::string gridModeName(GridMode m) {
-  switch (m) {
-    case GridMode::Thesis: return "thesis";
-    case GridMode::Single: return "single";
-    case GridMode::Shrink: return "shrink";
-  }
-  return "?";
-}
+constexpr EnumName<GridMode> kGridModeNames[] = {
+    {GridMode::Thesis, "thesis"}, {GridMode::Single, "single"}, {GridMode::Shrink, "shrink"}};
+
+std::string gridModeName(GridMode m) { return enumName(kGridModeNames, m); }
 
 GridMode gridModeFromName(const std::string& name) {
-  if (name == "thesis") return GridMode::Thesis;
-  if (name == "single") return GridMode::Single;
-  if (name == "shrink") return GridMode::Shrink;
-  throw std::invalid_argument("unknown grid mode '" + name + "' (thesis, single or shrink)");
+  return enumFromName(kGridModeNames, name, "grid mode", "thesis, single or shrink");
 }
 
 std::vector<CellCounts> combineCells(const std::vector<CellCounts>& own, std::uint32_t ownFrames,

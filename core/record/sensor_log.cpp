@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/enum_names.h"
 #include "common/error.h"
 
 namespace digihead {
@@ -143,22 +144,23 @@ std::string guessUnitFromSpacing(std::vector<double> dts) {
 
 }  // namespace
 
+constexpr EnumName<SensorLogLayout> kLayoutNames[] = {{SensorLogLayout::Auto, "auto"},
+                                                      {SensorLogLayout::TimeXyz, "time-xyz"},
+                                                      {SensorLogLayout::Named, "named"},
+                                                      {SensorLogLayout::SensorLogger, "sensor-logger"},
+                                                      {SensorLogLayout::Phyphox, "phyphox"}};
+constexpr EnumName<SensorTimeUnit> kTimeUnitNames[] = {{SensorTimeUnit::Auto, "auto"},
+                                                       {SensorTimeUnit::Seconds, "s"},
+                                                       {SensorTimeUnit::Milliseconds, "ms"},
+                                                       {SensorTimeUnit::Microseconds, "us"},
+                                                       {SensorTimeUnit::Nanoseconds, "ns"}};
+
 SensorLogLayout parseSensorLogLayout(const std::string& name) {
-  if (name == "auto") return SensorLogLayout::Auto;
-  if (name == "time-xyz") return SensorLogLayout::TimeXyz;
-  if (name == "named") return SensorLogLayout::Named;
-  if (name == "sensor-logger") return SensorLogLayout::SensorLogger;
-  if (name == "phyphox") return SensorLogLayout::Phyphox;
-  throw std::invalid_argument("unknown sensor-log layout '" + name + "' (auto, time-xyz, named, sensor-logger, phyphox)");
+  return enumFromName(kLayoutNames, name, "sensor-log layout", "auto, time-xyz, named, sensor-logger, phyphox");
 }
 
 SensorTimeUnit parseSensorTimeUnit(const std::string& name) {
-  if (name == "auto") return SensorTimeUnit::Auto;
-  if (name == "s") return SensorTimeUnit::Seconds;
-  if (name == "ms") return SensorTimeUnit::Milliseconds;
-  if (name == "us") return SensorTimeUnit::Microseconds;
-  if (name == "ns") return SensorTimeUnit::Nanoseconds;
-  throw std::invalid_argument("unknown time unit '" + name + "' (auto, s, ms, us, ns)");
+  return enumFromName(kTimeUnitNames, name, "time unit", "auto, s, ms, us, ns");
 }
 
 SensorLog SensorLog::read(const std::filesystem::path& path, const SensorLogParams& params) {

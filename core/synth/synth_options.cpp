@@ -2,38 +2,25 @@
 
 #include <stdexcept>
 
+#include "common/enum_names.h"
+
 namespace digihead {
 
-std::string toString(SynthStyle s) {
-  switch (s) {
-    case SynthStyle::City: return "city";
-    case SynthStyle::Mountain: return "mountain";
-    case SynthStyle::Suburb: return "suburb";
-  }
-  return "city";
-}
+constexpr EnumName<SynthStyle> kStyleNames[] = {
+    {SynthStyle::City, "city"}, {SynthStyle::Mountain, "mountain"}, {SynthStyle::Suburb, "suburb"}};
+constexpr EnumName<SynthConditions> kConditionsNames[] = {
+    {SynthConditions::Day, "day"}, {SynthConditions::Dusk, "dusk"}, {SynthConditions::Wet, "wet"}};
+
+std::string toString(SynthStyle s) { return enumName(kStyleNames, s, "city"); }
 
 SynthStyle synthStyleFromString(const std::string& s) {
-  if (s == "city") return SynthStyle::City;
-  if (s == "mountain") return SynthStyle::Mountain;
-  if (s == "suburb") return SynthStyle::Suburb;
-  throw std::invalid_argument("unknown style '" + s + "' (expected city, mountain or suburb)");
+  return enumFromName(kStyleNames, s, "style", "expected city, mountain or suburb");
 }
 
-std::string toString(SynthConditions c) {
-  switch (c) {
-    case SynthConditions::Day: return "day";
-    case SynthConditions::Dusk: return "dusk";
-    case SynthConditions::Wet: return "wet";
-  }
-  return "day";
-}
+std::string toString(SynthConditions c) { return enumName(kConditionsNames, c, "day"); }
 
 SynthConditions synthConditionsFromString(const std::string& s) {
-  if (s == "day") return SynthConditions::Day;
-  if (s == "dusk") return SynthConditions::Dusk;
-  if (s == "wet") return SynthConditions::Wet;
-  throw std::invalid_argument("unknown conditions '" + s + "' (expected day, dusk or wet)");
+  return enumFromName(kConditionsNames, s, "conditions", "expected day, dusk or wet");
 }
 
 std::string SynthOptions::effectiveName() const {
