@@ -14,7 +14,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "accel/accel_samples.h"
+#include "drive/annotation_store.h"
 #include "drive/drive.h"
+#include "drive/frame_file_name.h"
+#include "movement/movement_estimate.h"
 
 namespace fs = std::filesystem;
 
@@ -174,6 +178,68 @@ cv::Size writeSecondCameraCopy(const fs::path& src, const fs::path& dst, double 
   }
   writeText(dst / "drive.json", j.dump(2) + "\n");
   return plain ? size : keep.size();
+}
+
+void writeTexturedDrive(const fs::path& dir, int count, cv::Size size, int lag, std::uint64_t seed, int worldWidth) {
+  fs::create_directories(dir / "frames");
+  Drive d = Drive::create(dir, "textured", 30);
+  d.setMovementLag(lag);
+  d.save();
+  cv::RNG rng(seed);
+  cv::Mat world(size.height, worldWidth, CV_8UC3);
+  rng.fill(world, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(world, world, cv::Size(5, 5), 1.5);
+  for (int f = 0; f < count; ++f)
+    cv::imwrite((dir / "frames" / frameFileName(f, "jpg")).string(), world(cv::Rect(2 * f, 0, size.width, size.height)).clone());
+}
+
+void truncateFile(const fs::path& path, double fraction) {
+  const std::string all = readText(path);
+  writeText(path, all.substr(0, static_cast<std::size_t>(static_cast<double>(all.size()) * fraction)));
+}
+
+MovementDots writeTwoFrameDrive(const fs::path& dir, bool rightUnsafe) {
+  writeImageDrive(dir, 0, 10, {8, 4});
+  cv::Mat a(4, 8, CV_8UC1, cv::Scalar(2));
+  a(cv::Rect(0, 2, 8, 2)).setTo(1);
+  cv::Mat b = a.clone();
+  if (rightUnsafe) b(cv::Rect(4, 2, 4, 2)).setTo(2);
+  return writeHandFrames(dir, {{3, a, {3.5, 1.5}}, {6, b, {3.5, 1.5}}});
+}
+
+MovementDots writeHandFrames(const fs::path& drive, const std::vector<HandFrame>& frames) {
+  const AnnotationStore store(drive / "annotations");
+  MovementDots dots;
+  for (const HandFrame& f : frames) {
+    store.writeMask(f.frame, f.mask);
+    dots.set({f.frame, f.dot.x, f.dot.y, {}});
+  }
+  store.writeMovement(dots);
+  return dots;
+}
+
+MovementEstimate shiftEstimate(int frame, double shiftX) {
+  MovementEstimate e;
+  e.frame = frame;
+  e.shiftX = shiftX;
+  e.shiftY = 0;
+  return e;
+}
+
+AccelSampleSet randomAccelSamples(int rows, unsigned seed, double weight40) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  AccelSampleSet s;
+  s.frameWidth = 640;
+  s.features.resize(rows, 74);
+  s.shiftPx.resize(rows);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < 74; ++c) s.features(r, c) = n(rng);
+    s.shiftPx(r) = 10 * s.features(r, 3);
+    if (weight40 != 0) s.shiftPx(r) += weight40 * s.features(r, 40);
+    s.frames.push_back(r);
+  }
+  return s;
 }
 
 }  // namespace digihead::test

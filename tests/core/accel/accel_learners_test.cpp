@@ -145,17 +145,7 @@ TEST(AccelModel, LeastSquaresLearnsInReferencePixels) {
 // A drive-level model file: two-feature sets above cannot be saved (the file
 // pins the feature list), so use the real 74 features.
 TEST(AccelModel, SavesAndLoadsAVersionedFile) {
-  std::mt19937 rng(9);
-  std::normal_distribution<double> n(0, 1);
-  AccelSampleSet s;
-  s.frameWidth = 640;
-  s.features.resize(80, 74);
-  s.shiftPx.resize(80);
-  for (int r = 0; r < 80; ++r) {
-    for (int c = 0; c < 74; ++c) s.features(r, c) = n(rng);
-    s.shiftPx(r) = 10 * s.features(r, 3) + 5 * s.features(r, 40);
-    s.frames.push_back(r);
-  }
+  const AccelSampleSet s = test::randomAccelSamples(80, 9, 5);
   test::TempDir dir;
   for (AccelLearner l : {AccelLearner::LeastSquares, AccelLearner::DecisionTree}) {
     AccelTrainingOptions t;

@@ -17,17 +17,11 @@ namespace fs = std::filesystem;
 // right-of-centre dot: Right6) an unsafe one, so masks differ by class.
 void makeDrive(const fs::path& dir) {
   test::writeImageDrive(dir, 0, 40, {16, 8});
-  const AnnotationStore store(dir / "annotations");
   cv::Mat safe(8, 16, CV_8UC1, cv::Scalar(2));
   safe(cv::Rect(0, 4, 16, 4)).setTo(1);
   cv::Mat unsafe(8, 16, CV_8UC1, cv::Scalar(1));
   unsafe(cv::Rect(0, 4, 16, 4)).setTo(2);
-  store.writeMask(10, safe);
-  store.writeMask(20, unsafe);
-  MovementDots dots;
-  dots.set({10, 7.5, 3.5, {}});
-  dots.set({20, 15.5, 3.5, {}});
-  store.writeMovement(dots);
+  test::writeHandFrames(dir, {{10, safe, {7.5, 3.5}}, {20, unsafe, {15.5, 3.5}}});
 }
 
 std::set<std::string> names(const fs::path& dir) {

@@ -5,18 +5,12 @@
 #include <stop_token>
 
 #include "annotate/mask_propagation.h"
+#include "test_support.h"
 
 using namespace digihead;
+using digihead::test::shiftEstimate;
 
 namespace {
-
-MovementEstimate estimate(int frame, double shiftX) {
-  MovementEstimate e;
-  e.frame = frame;
-  e.shiftX = shiftX;
-  e.shiftY = 0;
-  return e;
-}
 
 // 20 × 4: safe in columns 2–5, unsafe in column 19.
 cv::Mat source() {
@@ -38,7 +32,7 @@ std::vector<int> columnsOf(const cv::Mat& m, int label) {
 
 TEST(MaskPropagation, CarriesEachFrameByTheRoundedSumOfTheDetectedShifts) {
   std::map<int, MovementEstimate> det;
-  for (int t = 0; t <= 20; ++t) det[t] = estimate(t, 5.0);  // lag 2: 2.5 px a frame
+  for (int t = 0; t <= 20; ++t) det[t] = shiftEstimate(t, 5.0);  // lag 2: 2.5 px a frame
   const Propagation p = propagateMask(source(), 3, 3, det, 2, 100, {});
   ASSERT_EQ(p.masks.size(), 3u);
   EXPECT_EQ(p.end.stop, PropagationStop::Count);
@@ -61,11 +55,11 @@ TEST(MaskPropagation, CarriesEachFrameByTheRoundedSumOfTheDetectedShifts) {
 
 TEST(MaskPropagation, MovesLeftAndCarriesUnmovedOverFramesWithoutAnEstimate) {
   std::map<int, MovementEstimate> det;
-  det[4] = estimate(4, -1.0);
-  det[5] = estimate(5, std::numeric_limits<double>::quiet_NaN());
+  det[4] = shiftEstimate(4, -1.0);
+  det[5] = shiftEstimate(5, std::numeric_limits<double>::quiet_NaN());
   det[5].flags = kNoEstimate;
   // frame 6 has no entry at all
-  det[7] = estimate(7, -2.0);
+  det[7] = shiftEstimate(7, -2.0);
   const Propagation p = propagateMask(source(), 3, 4, det, 1, 100, {});
   ASSERT_EQ(p.masks.size(), 4u);
   EXPECT_EQ(p.masks[0].dx, -1);
@@ -78,7 +72,7 @@ TEST(MaskPropagation, MovesLeftAndCarriesUnmovedOverFramesWithoutAnEstimate) {
 
 TEST(MaskPropagation, StopsBeforeTheFirstHandMaskedFrame) {
   std::map<int, MovementEstimate> det;
-  for (int t = 0; t <= 20; ++t) det[t] = estimate(t, 1.0);
+  for (int t = 0; t <= 20; ++t) det[t] = shiftEstimate(t, 1.0);
   const Propagation p = propagateMask(source(), 3, 10, det, 1, 100, {6, 8});
   ASSERT_EQ(p.masks.size(), 2u);
   EXPECT_EQ(p.masks[1].frame, 5);
@@ -89,7 +83,7 @@ TEST(MaskPropagation, StopsBeforeTheFirstHandMaskedFrame) {
 
 TEST(MaskPropagation, StopsAtTheDrivesEnd) {
   std::map<int, MovementEstimate> det;
-  for (int t = 0; t <= 20; ++t) det[t] = estimate(t, 1.0);
+  for (int t = 0; t <= 20; ++t) det[t] = shiftEstimate(t, 1.0);
   const Propagation p = propagateMask(source(), 3, 10, det, 1, 5, {});
   ASSERT_EQ(p.masks.size(), 2u);
   EXPECT_EQ(p.masks[1].frame, 5);
@@ -130,7 +124,7 @@ TEST(MaskPropagation, ASinkThatFindsTheFrameTakenStopsThereAndACancelStopsBefore
 
 TEST(MaskPropagation, DetectedShiftBetweenSumsShiftOverLagOfTheFramesAfterFrom) {
   std::map<int, MovementEstimate> det;
-  for (int t = 0; t <= 20; ++t) det[t] = estimate(t, 3.0);
+  for (int t = 0; t <= 20; ++t) det[t] = shiftEstimate(t, 3.0);
   EXPECT_DOUBLE_EQ(detectedShiftBetween(det, 2, 5, 8), 4.5);  // frames 6, 7, 8
   EXPECT_DOUBLE_EQ(detectedShiftBetween(det, 0, 5, 6), 3.0);  // lag < 1 counts as 1
   EXPECT_DOUBLE_EQ(detectedShiftBetween(det, 2, 8, 5), 0.0);

@@ -94,6 +94,14 @@ KillFigures killWriters(const std::filesystem::path& path, WriteDurability durab
     if (e.path().filename() != path.filename()) ++k.temporaries;  // killed writers' dot-files, never the final name
   return k;
 }
+
+// The figures on stdout and, trials and losses, in the test's XML report.
+void report(const char* what, const KillFigures& k) {
+  std::printf("[kill test, %s] %d trials, %d files lost, %d saw a new version, %zu temporaries left, save %lld us\n", what,
+              k.trials, k.lost, k.changed, k.temporaries, k.saveUs);
+  ::testing::Test::RecordProperty("trials", k.trials);
+  ::testing::Test::RecordProperty("lost", k.lost);
+}
 }  // namespace
 
 // Without fsync a save is fast, so hundreds of kills fit in a second; the
@@ -101,10 +109,7 @@ KillFigures killWriters(const std::filesystem::path& path, WriteDurability durab
 TEST(AtomicFileKill, KilledWriterNeverLeavesAPartialFile) {
   digihead::test::TempDir tmp;
   const KillFigures k = killWriters(tmp / "mask.png", WriteDurability::Deferred, trialCount("DIGIHEAD_KILL_TRIALS", 300), 12345);
-  std::printf("[kill test, no fsync] %d trials, %d files lost, %d saw a new version, %zu temporaries left, save %lld us\n",
-              k.trials, k.lost, k.changed, k.temporaries, k.saveUs);
-  RecordProperty("trials", k.trials);
-  RecordProperty("lost", k.lost);
+  report("no fsync", k);
   EXPECT_EQ(k.lost, 0) << "of " << k.trials << " kills";
   // Some kills landed after a save completed and some before: the kills
   // really spread over the writes (exact shares depend on the machine's load).
@@ -118,10 +123,7 @@ TEST(AtomicFileKill, KilledDurableWriterNeverLeavesAPartialFile) {
   digihead::test::TempDir tmp;
   const KillFigures k =
       killWriters(tmp / "drive.json", WriteDurability::Durable, trialCount("DIGIHEAD_KILL_TRIALS_DURABLE", 30), 777);
-  std::printf("[kill test, fsync] %d trials, %d files lost, %d saw a new version, %zu temporaries left, save %lld us\n",
-              k.trials, k.lost, k.changed, k.temporaries, k.saveUs);
-  RecordProperty("trials", k.trials);
-  RecordProperty("lost", k.lost);
+  report("fsync", k);
   EXPECT_EQ(k.lost, 0) << "of " << k.trials << " kills";
   EXPECT_GT(k.changed, 0);
 }

@@ -10,12 +10,7 @@ using digihead::test::writeText;
 
 namespace {
 std::string errorOf(const std::filesystem::path& dir) {
-  try {
-    Drive::open(dir);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::errorOf([&] { Drive::open(dir); }, "");
 }
 }  // namespace
 

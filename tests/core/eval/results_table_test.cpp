@@ -15,21 +15,8 @@ namespace {
 struct TwoFrameDrive {
   test::TempDir dir;
   FrameShifts shifts;
-  explicit TwoFrameDrive(bool rightUnsafe = true) {
-    test::writeImageDrive(dir.path(), 0, 10, {8, 4});
-    const AnnotationStore store(dir / "annotations");
-    cv::Mat a(4, 8, CV_8UC1, cv::Scalar(2));
-    a(cv::Rect(0, 2, 8, 2)).setTo(1);
-    cv::Mat b = a.clone();
-    if (rightUnsafe) b(cv::Rect(4, 2, 4, 2)).setTo(2);
-    store.writeMask(3, a);
-    store.writeMask(6, b);
-    MovementDots dots;
-    dots.set({3, 3.5, 1.5, {}});
-    dots.set({6, 3.5, 1.5, {}});
-    store.writeMovement(dots);
-    shifts = shiftsFromDots(dots, {8, 4});
-  }
+  explicit TwoFrameDrive(bool rightUnsafe = true)
+      : shifts(shiftsFromDots(test::writeTwoFrameDrive(dir.path(), rightUnsafe), {8, 4})) {}
   SweepTrainDrive train() const { return {dir.path(), dir / "annotations", shifts, {}}; }
   SweepTestDrive test() const { return {dir.path(), dir / "annotations", dir / "annotations", shifts, {}}; }
 };

@@ -14,20 +14,7 @@ namespace {
 // frame 3 all safe; frame 6 left half safe, right half unsafe.
 struct TinyDrive {
   test::TempDir dir;
-  TinyDrive() {
-    test::writeImageDrive(dir.path(), 0, 10, {8, 4});
-    const AnnotationStore store(dir / "annotations");
-    cv::Mat a(4, 8, CV_8UC1, cv::Scalar(2));
-    a(cv::Rect(0, 2, 8, 2)).setTo(1);
-    cv::Mat b = a.clone();
-    b(cv::Rect(4, 2, 4, 2)).setTo(2);
-    store.writeMask(3, a);
-    store.writeMask(6, b);
-    MovementDots dots;
-    dots.set({3, 3.5, 1.5, {}});
-    dots.set({6, 3.5, 1.5, {}});
-    store.writeMovement(dots);
-  }
+  TinyDrive() { test::writeTwoFrameDrive(dir.path()); }
 };
 
 SweepOptions options() {

@@ -205,14 +205,7 @@ TEST_F(LabelInterop, CamvidIntoADriveWithDefaultsAndNames) {
   EXPECT_EQ(AnnotationStore(drive / "annotations").readMask(0).at<unsigned char>(47, 0), kSafe);  // the hand mask of frame 0 is kept
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::errorOf;
 
 TEST_F(LabelInterop, BadInputNamesTheFileAndWritesNothing) {
   const fs::path cs = tmp / "cs";

@@ -3,18 +3,13 @@
 #include <cmath>
 
 #include "movement/movement_evaluation.h"
+#include "test_support.h"
 
 using namespace digihead;
 
 namespace {
 
-MovementEstimate est(int frame, double shift) {
-  MovementEstimate e;
-  e.frame = frame;
-  e.shiftX = shift;
-  e.shiftY = 0;
-  return e;
-}
+const auto est = digihead::test::shiftEstimate;
 
 // Five gold frames at 640 px: Center, Left1, Right3, Right6, Center.
 std::vector<GoldMovement> gold() { return {{1, 0}, {2, -19}, {3, 35}, {4, 100}, {5, 5}}; }

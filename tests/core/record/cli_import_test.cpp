@@ -46,15 +46,21 @@ std::vector<std::pair<int, double>> rows(const std::filesystem::path& accel) {
   return out;
 }
 
+// `import` of `clip` with the sensor log `log` (written to tmp/log.csv) and `flags`, into tmp/drive.
+digihead::test::CommandResult importClip(const TempDir& tmp, const std::filesystem::path& clip, const std::string& log,
+                                         const std::string& flags) {
+  writeText(tmp / "log.csv", log);
+  return runCommand(cli() + " import --video " + clip.string() + " --imu " + (tmp / "log.csv").string() + flags + " --out " +
+                    (tmp / "drive").string());
+}
+
 }  // namespace
 
 TEST(CliImport, VideoBackedDriveWithPositiveOffsetLandsEachSampleOnItsFrame) {
   TempDir tmp;
   const auto clip = writeClip(tmp);
-  writeText(tmp / "log.csv", kLog);
   const auto out = tmp / "drive";
-  const auto r = runCommand(cli() + " import --video " + clip.string() + " --imu " + (tmp / "log.csv").string() +
-                            " --offset-ms 130 --lateral-axis y --json --out " + out.string());
+  const auto r = importClip(tmp, clip, kLog, " --offset-ms 130 --lateral-axis y --json");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames"], 20);
@@ -81,10 +87,8 @@ TEST(CliImport, VideoBackedDriveWithPositiveOffsetLandsEachSampleOnItsFrame) {
 TEST(CliImport, NegativeOffsetDropsEarlySamplesAndExtractsFrames) {
   TempDir tmp;
   const auto clip = writeClip(tmp);
-  writeText(tmp / "log.csv", kLog);
   const auto out = tmp / "drive";
-  const auto r = runCommand(cli() + " import --video " + clip.string() + " --imu " + (tmp / "log.csv").string() +
-                            " --offset-ms -50 --lateral-axis -y --extract --json --out " + out.string());
+  const auto r = importClip(tmp, clip, kLog, " --offset-ms -50 --lateral-axis -y --extract --json");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["storage"], "images");
@@ -122,10 +126,8 @@ TEST(CliImport, OnePerFrameWritesTheGapFilledStream) {
 TEST(CliImport, MalformedSensorLogNamesTheLineAndWritesNoDrive) {
   TempDir tmp;
   const auto clip = writeClip(tmp);
-  writeText(tmp / "log.csv", "time,x,y,z\n0,1,2,3\n10,1,2,3\n20,1,2..5,3\n");
   const auto out = tmp / "drive";
-  const auto r =
-      runCommand(cli() + " import --video " + clip.string() + " --imu " + (tmp / "log.csv").string() + " --out " + out.string());
+  const auto r = importClip(tmp, clip, "time,x,y,z\n0,1,2,3\n10,1,2,3\n20,1,2..5,3\n", "");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_EQ(r.err, "error: " + (tmp / "log.csv").string() + ": line 4, column 'y': not a finite number: '2..5'\n");
   EXPECT_FALSE(std::filesystem::exists(out / "drive.json"));

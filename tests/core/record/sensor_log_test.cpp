@@ -13,12 +13,7 @@ using digihead::test::writeText;
 
 namespace {
 std::string errorOf(const std::filesystem::path& p, const SensorLogParams& params = {}) {
-  try {
-    SensorLog::read(p, params);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return test::errorOf([&] { SensorLog::read(p, params); });
 }
 }  // namespace
 

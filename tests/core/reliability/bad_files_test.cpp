@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -18,22 +17,13 @@
 #include "test_support.h"
 
 using namespace digihead;
+using digihead::test::errorOf;
 using digihead::test::readText;
 using digihead::test::TempDir;
 using digihead::test::writeText;
 namespace fs = std::filesystem;
 
 namespace {
-
-template <typename Load>
-std::string errorOf(Load load) {
-  try {
-    load();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 // The start of `s`, as long as `expected` (for messages that end in a library's text).
 std::string prefixOf(const std::string& s, const std::string& expected) { return s.substr(0, expected.size()); }
@@ -218,20 +208,9 @@ TEST(BadFiles, GridFilesTruncatedOfAnotherVersionOrSizeAreErrors) {
 
 namespace {
 AccelModel smallModel(AccelLearner learner) {
-  std::mt19937 rng(3);
-  std::normal_distribution<double> n(0, 1);
-  AccelSampleSet s;
-  s.frameWidth = 640;
-  s.features.resize(40, 74);
-  s.shiftPx.resize(40);
-  for (int r = 0; r < 40; ++r) {
-    for (int c = 0; c < 74; ++c) s.features(r, c) = n(rng);
-    s.shiftPx(r) = 10 * s.features(r, 3);
-    s.frames.push_back(r);
-  }
   AccelTrainingOptions t;
   t.learner = learner;
-  return AccelModel::train({s}, t);
+  return AccelModel::train({test::randomAccelSamples(40, 3)}, t);
 }
 }  // namespace
 

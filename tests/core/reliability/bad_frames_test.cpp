@@ -12,6 +12,7 @@
 
 #include "common/error.h"
 #include "drive/drive.h"
+#include "drive/frame_file_name.h"
 #include "drive/frame_source.h"
 #include "drive/unreadable_frames.h"
 #include "movement/drive_movement_detection.h"
@@ -27,17 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string frameName(int f, const std::string& ext) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%06d.", f);
-  return "frames/" + std::string(name) + ext;
-}
-
-// Keeps the first `fraction` of a file's bytes.
-void truncateFile(const fs::path& p, double fraction) {
-  const std::string all = readText(p);
-  writeText(p, all.substr(0, static_cast<std::size_t>(static_cast<double>(all.size()) * fraction)));
-}
+std::string frameName(int f, const std::string& ext) { return "frames/" + frameFileName(f, ext); }
 
 // The error read() gives for `frame`, or an empty string if it reads fine.
 std::string readError(FrameSource& src, int frame, FrameMode mode, bool* unreadable = nullptr) {
@@ -56,16 +47,7 @@ std::string readError(FrameSource& src, int frame, FrameMode mode, bool* unreada
 
 // A textured drive (a detector finds points in it) of `count` JPEG frames.
 void writeTexturedDrive(const fs::path& dir, int count, cv::Size size, int lag) {
-  fs::create_directories(dir / "frames");
-  Drive d = Drive::create(dir, "textured", 30);
-  d.setMovementLag(lag);
-  d.save();
-  cv::RNG rng(7);
-  cv::Mat world(size.height, size.width + 4 * count, CV_8UC3);
-  rng.fill(world, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(world, world, cv::Size(5, 5), 1.5);
-  for (int f = 0; f < count; ++f)
-    cv::imwrite((dir / frameName(f, "jpg")).string(), world(cv::Rect(2 * f, 0, size.width, size.height)).clone());
+  test::writeTexturedDrive(dir, count, size, lag, 7, size.width + 4 * count);
 }
 
 }  // namespace
@@ -74,7 +56,7 @@ TEST(BadFrames, TruncatedAndCorruptJpegAndPngAreUnreadableFramesNamingFileAndFra
   for (const std::string ext : {"jpg", "png"}) {
     TempDir tmp;
     writeImageDrive(tmp.path(), 0, 8, cv::Size(32, 24), true, ext);
-    truncateFile(tmp / frameName(2, ext), 0.5);
+    test::truncateFile(tmp / frameName(2, ext), 0.5);
     {  // Corrupt: the right signature, then garbage.
       std::string bytes = readText(tmp / frameName(3, ext));
       for (std::size_t i = 16; i < bytes.size(); ++i) bytes[i] = static_cast<char>((i * 37) & 0xff);
@@ -97,7 +79,7 @@ TEST(BadFrames, TruncatedAndCorruptJpegAndPngAreUnreadableFramesNamingFileAndFra
 TEST(BadFrames, TruncatedJpegMessageSaysTruncated) {
   TempDir tmp;
   writeImageDrive(tmp.path(), 0, 3, cv::Size(64, 48), true, "jpg");
-  truncateFile(tmp / frameName(1, "jpg"), 0.8);  // libjpeg alone would decode this with grey rows
+  test::truncateFile(tmp / frameName(1, "jpg"), 0.8);  // libjpeg alone would decode this with grey rows
   auto src = Drive::open(tmp.path()).openFrames();
   EXPECT_EQ(readError(*src, 1, FrameMode::Color),
             (tmp / frameName(1, "jpg")).string() + ": frame 1: truncated JPEG (no end-of-image marker after the image data)");
@@ -188,7 +170,7 @@ TEST(BadFrames, DetectionSkipsACorruptMiddleFrameAndGoesOn) {
   const int lag = 2, n = 24;
   writeTexturedDrive(good.path(), n, cv::Size(96, 64), lag);
   writeTexturedDrive(bad.path(), n, cv::Size(96, 64), lag);
-  truncateFile(bad / frameName(10, "jpg"), 0.6);
+  test::truncateFile(bad / frameName(10, "jpg"), 0.6);
   DriveDetectionOptions o;
   o.workers = 2;
   const auto expected = detectDriveMovement(Drive::open(good.path()), "klt", o, FrameRange{}, JobControl{});
@@ -281,7 +263,7 @@ TEST(BadFrames, VideoThatEndsEarlyGivesUnreadableFramesNotACrash) {
   const std::size_t claimed = src->frameCount();
   ASSERT_EQ(claimed, 30u);
   // Cut the file: the container still claims 30 frames but fewer decode.
-  truncateFile(tmp / "drive.mkv", 0.5);
+  test::truncateFile(tmp / "drive.mkv", 0.5);
   src = Drive::open(tmp.path()).openFrames();
   UnreadableFrames skip(UnreadableFramePolicy::Skip);
   int decoded = 0;

@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "drive/drive.h"
+#include "drive/frame_file_name.h"
 #include "pgrid/pgrid_set.h"
 #include "test_support.h"
 
@@ -35,29 +36,11 @@ namespace {
 
 std::string cli() { return DIGIHEAD_CLI; }
 
-std::string frameName(int f) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frames/%06d.jpg", f);
-  return name;
-}
+std::string frameName(int f) { return "frames/" + frameFileName(f, "jpg"); }
 
 // A textured JPEG drive (the detectors find points in it).
 void writeTexturedDrive(const fs::path& dir, int count, cv::Size size, int lag) {
-  fs::create_directories(dir / "frames");
-  Drive d = Drive::create(dir, "textured", 30);
-  d.setMovementLag(lag);
-  d.save();
-  cv::RNG rng(11);
-  cv::Mat world(size.height, size.width + 2 * count, CV_8UC3);
-  rng.fill(world, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(world, world, cv::Size(5, 5), 1.5);
-  for (int f = 0; f < count; ++f)
-    cv::imwrite((dir / frameName(f)).string(), world(cv::Rect(2 * f, 0, size.width, size.height)).clone());
-}
-
-void truncateFile(const fs::path& p, double fraction) {
-  const std::string all = readText(p);
-  writeText(p, all.substr(0, static_cast<std::size_t>(static_cast<double>(all.size()) * fraction)));
+  test::writeTexturedDrive(dir, count, size, lag, 11, size.width + 2 * count);
 }
 
 // Starts the CLI with stdout/stderr to files; returns its pid.
@@ -102,7 +85,7 @@ std::vector<std::string> leftovers(const fs::path& dir) {
 TEST(CliReliability, DetectSkipsACorruptMiddleFrameAndStrictMakesItFatal) {
   TempDir tmp;
   writeTexturedDrive(tmp / "d", 20, cv::Size(96, 64), 3);
-  truncateFile(tmp / "d" / frameName(8), 0.5);
+  test::truncateFile(tmp / "d" / frameName(8), 0.5);
   const std::string bad = (tmp / "d" / frameName(8)).string();
 
   auto r = runCommand(cli() + " detect --json --workers 2 " + (tmp / "d").string());

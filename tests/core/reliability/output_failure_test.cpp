@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <random>
 
 #include <opencv2/core.hpp>
 
@@ -84,20 +83,9 @@ std::vector<Writer> writers() {
                }});
   w.push_back({"accel model", "model.json", [](const fs::path& dir, int v) {
                  static const AccelModel trained = [] {
-                   std::mt19937 rng(3);
-                   std::normal_distribution<double> n(0, 1);
-                   AccelSampleSet s;
-                   s.frameWidth = 640;
-                   s.features.resize(30, 74);
-                   s.shiftPx.resize(30);
-                   for (int r = 0; r < 30; ++r) {
-                     for (int c = 0; c < 74; ++c) s.features(r, c) = n(rng);
-                     s.shiftPx(r) = 10 * s.features(r, 3);
-                     s.frames.push_back(r);
-                   }
                    AccelTrainingOptions t;
                    t.learner = AccelLearner::LeastSquares;
-                   return AccelModel::train({s}, t);
+                   return AccelModel::train({test::randomAccelSamples(30, 3)}, t);
                  }();
                  AccelModel m = trained;
                  m.setProvenance({{"version", v}, {"note", std::string(static_cast<std::size_t>(40 * v), 'p')}});
