@@ -60,11 +60,7 @@ void writeTwoTextureDrive(const std::filesystem::path& dir, int count) {
   }
 }
 
-struct Fixture {
-  digihead::test::TempDir tmp;
-  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
-  std::filesystem::path drive = tmp / "drive";
-};
+using Fixture = digihead::test::WorkbenchFixture;
 
 // Share of the unpainted pixels of a side that the prediction labels `label`.
 double shareOf(const cv::Mat& prediction, const cv::Mat& painted, bool left, int label) {
@@ -86,8 +82,7 @@ TEST(AppearanceAssist, PaintedStrokesRetrainTheClassifierAndItsPredictionCanBeAc
   MainWindow w(&f.settings);
   w.resize(1100, 800);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   w.jobs()->waitForAll();
   w.showPane(MainWindow::kRegionsPane);
   AppearanceAssistant* assist = w.appearanceAssistant();
@@ -187,8 +182,7 @@ TEST(AppearanceAssist, OneLabelAloneTrainsNothingAndSaysWhy) {
   writeTwoTextureDrive(f.drive, 2);
   MainWindow w(&f.settings);
   w.resize(900, 700);
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   w.jobs()->waitForAll();
   w.showPane(MainWindow::kRegionsPane);
   AppearanceAssistant* assist = w.appearanceAssistant();

@@ -35,6 +35,22 @@ namespace {
 
 const cv::Size kFrameSize(crash_painter::kFrameWidth, crash_painter::kFrameHeight);
 
+/// Opens `drive` in `w` as a user does (not quiet), answering every message box
+/// with `button` (or rejecting it) and adding its text to `asked`.
+bool openAnswering(MainWindow& w, const std::filesystem::path& drive, QMessageBox::StandardButton button, QStringList& asked) {
+  QTimer answer;
+  answer.setInterval(5);
+  QObject::connect(&answer, &QTimer::timeout, [&] {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (!box) return;
+    asked << box->text();
+    if (QAbstractButton* chosen = box->button(button)) chosen->click();
+    else box->reject();
+  });
+  answer.start();
+  return w.openDrive(qpath(drive));
+}
+
 /// A running digihead_crash_painter, read line by line.
 class Painter {
  public:
@@ -138,18 +154,7 @@ TEST(CrashRecovery, KilledWorkbenchOffersItsUnsavedPaintingBackExactly) {
   w.resize(900, 700);
   w.show();
   QStringList asked;
-  QTimer answer;
-  answer.setInterval(5);
-  QObject::connect(&answer, &QTimer::timeout, [&] {
-    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
-    if (!box) return;
-    asked << box->text();
-    if (QAbstractButton* yes = box->button(QMessageBox::Yes)) yes->click();
-    else box->reject();
-  });
-  answer.start();
-  ASSERT_TRUE(w.openDrive(qpath(drive))) << w.lastError().toStdString();
-  answer.stop();
+  ASSERT_TRUE(openAnswering(w, drive, QMessageBox::Yes, asked)) << w.lastError().toStdString();
   ASSERT_EQ(asked.size(), 1) << asked.join(" | ").toStdString();  // only the recovery offer (the stale lock is taken over)
   EXPECT_TRUE(asked.front().contains("frame 3")) << asked.front().toStdString();
 
@@ -248,18 +253,7 @@ TEST(CrashRecovery, TheOfferNamesEveryFrameWithACopyBeforeNoDiscardsThemAll) {
   MainWindow w(&settings);
   w.show();
   QStringList asked;
-  QTimer answer;
-  answer.setInterval(5);
-  QObject::connect(&answer, &QTimer::timeout, [&] {
-    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
-    if (!box) return;
-    asked << box->text();
-    if (QAbstractButton* no = box->button(QMessageBox::No)) no->click();
-    else box->reject();
-  });
-  answer.start();
-  ASSERT_TRUE(w.openDrive(qpath(drive)));
-  answer.stop();
+  ASSERT_TRUE(openAnswering(w, drive, QMessageBox::No, asked));
   ASSERT_EQ(asked.size(), 1);
   EXPECT_TRUE(asked.front().contains("frames 2, 4")) << asked.front().toStdString();
   EXPECT_TRUE(w.crayonPane()->recoverableFrames().empty());

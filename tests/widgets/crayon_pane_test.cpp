@@ -161,8 +161,7 @@ TEST(CrayonPane, ClosingWithUnsavedChangesAsks) {
   digihead::test::writeImageDrive(tmp / "d", 0, 5, cv::Size(64, 48));
   MainWindow w(&settings);
   w.show();
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, tmp / "d"));
   w.showPane(1);
   w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
   w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
@@ -191,8 +190,7 @@ TEST(CrayonPane, ToolKeysBrushKeysAndHideKeyWorkInTheWindow) {
   digihead::test::writeImageDrive(tmp / "d", 0, 5, cv::Size(64, 48));
   MainWindow w(&settings);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, tmp / "d"));
   w.showPane(1);
   CrayonCanvas* c = w.crayonPane()->canvas();
   QTest::keyClick(&w, Qt::Key_2);
@@ -247,8 +245,7 @@ TEST(CrayonPane, TheToolBarStaysPutWhileTheMaskStatusChangesAndFitsAt1024px) {
   w.resize(1024, 700);
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_EQ(w.width(), 1024);
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "d"), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, tmp / "d"));
   w.showPane(MainWindow::kRegionsPane);
   settleLayouts();
   const std::vector<int> noMask = toolPositions(w);  // "no mask yet"
@@ -270,15 +267,26 @@ TEST(CrayonPane, TheToolBarStaysPutWhileTheMaskStatusChangesAndFitsAt1024px) {
   EXPECT_EQ(toolPositions(w), noMask);  // "mask saved"
 }
 
-TEST(CrayonPane, OpeningAnotherDriveAsksAboutUnsavedChangesAsClosingDoes) {
+namespace {
+
+// Two 5-frame drives, a and b, and the settings of a workbench to open them in.
+struct TwoDrives {
   digihead::test::TempDir tmp;
-  WorkbenchSettings settings(qpath(tmp / "s.ini"));
-  digihead::test::writeImageDrive(tmp / "a", 0, 5, cv::Size(64, 48));
-  digihead::test::writeImageDrive(tmp / "b", 0, 5, cv::Size(64, 48));
-  MainWindow w(&settings);
+  WorkbenchSettings settings{qpath(tmp / "s.ini")};
+  std::filesystem::path a = tmp / "a", b = tmp / "b";
+  TwoDrives() {
+    digihead::test::writeImageDrive(a, 0, 5, cv::Size(64, 48));
+    digihead::test::writeImageDrive(b, 0, 5, cv::Size(64, 48));
+  }
+};
+
+}  // namespace
+
+TEST(CrayonPane, OpeningAnotherDriveAsksAboutUnsavedChangesAsClosingDoes) {
+  TwoDrives d;
+  MainWindow w(&d.settings);
   w.show();
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, d.a));
   w.showPane(MainWindow::kRegionsPane);
   auto paint = [&] {
     w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
@@ -291,41 +299,36 @@ TEST(CrayonPane, OpeningAnotherDriveAsksAboutUnsavedChangesAsClosingDoes) {
     ++asked;
     return answer;
   });
-  const AnnotationStore a(tmp / "a" / "annotations");
+  const AnnotationStore a(d.a / "annotations");
   // Cancel: the drive and its painting stay.
-  EXPECT_FALSE(w.openDrive(qpath(tmp / "b"), true));
+  EXPECT_FALSE(w.openDrive(qpath(d.b), true));
   EXPECT_EQ(asked, 1);
   EXPECT_EQ(w.drive()->name(), "a");
   EXPECT_TRUE(w.crayonPane()->hasUnsavedChanges());
   EXPECT_TRUE(a.maskFrames().empty());
   // Discard: nothing is written.
   answer = QMessageBox::Discard;
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  ASSERT_TRUE(w.openDrive(qpath(d.b), true));
   EXPECT_EQ(asked, 2);
   EXPECT_EQ(w.drive()->name(), "b");
   EXPECT_TRUE(a.maskFrames().empty());
   // Save: written before the other drive opens.
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, d.a));
   paint();
   answer = QMessageBox::Save;
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
+  ASSERT_TRUE(w.openDrive(qpath(d.b), true));
   EXPECT_EQ(asked, 3);
   EXPECT_EQ(a.maskFrames(), std::vector<int>{0});
   // Nothing unsaved: nothing asked.
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
+  ASSERT_TRUE(w.openDrive(qpath(d.a), true));
   EXPECT_EQ(asked, 3);
 }
 
 TEST(CrayonPane, ANewDriveStartsWithTheDefaultToolsAndKeepsBrushAndOpacity) {
-  digihead::test::TempDir tmp;
-  WorkbenchSettings settings(qpath(tmp / "s.ini"));
-  digihead::test::writeImageDrive(tmp / "a", 0, 5, cv::Size(64, 48));
-  digihead::test::writeImageDrive(tmp / "b", 0, 5, cv::Size(64, 48));
-  MainWindow w(&settings);
+  TwoDrives d;
+  MainWindow w(&d.settings);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "a"), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, d.a));
   w.showPane(MainWindow::kRegionsPane);
   CrayonCanvas* c = w.crayonPane()->canvas();
   QTest::keyClick(&w, Qt::Key_E);
@@ -336,8 +339,7 @@ TEST(CrayonPane, ANewDriveStartsWithTheDefaultToolsAndKeepsBrushAndOpacity) {
   w.crayonPane()->setOverlayOpacity(0.3);
   ASSERT_EQ(c->label(), kUnannotated);
   ASSERT_TRUE(w.appearanceAssistant()->isEnabled());
-  ASSERT_TRUE(w.openDrive(qpath(tmp / "b"), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, d.b));
   // Modes reset: a new drive never opens erasing, filling, hidden or assisted.
   EXPECT_EQ(c->label(), kSafe);
   EXPECT_TRUE(w.actions()->toolSafe->isChecked());
@@ -351,5 +353,5 @@ TEST(CrayonPane, ANewDriveStartsWithTheDefaultToolsAndKeepsBrushAndOpacity) {
   // Brush size and opacity are the user's preferences: kept (and saved in the settings).
   EXPECT_EQ(c->brushSize(), 30);
   EXPECT_EQ(w.crayonPane()->opacitySlider()->value(), 30);
-  EXPECT_EQ(settings.brushSize(), 30);
+  EXPECT_EQ(d.settings.brushSize(), 30);
 }

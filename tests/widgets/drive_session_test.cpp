@@ -9,19 +9,12 @@
 #include "widget_test_support.h"
 
 using namespace digihead;
+using digihead::test::shiftEstimate;
 using digihead::test::qpath;
 
 namespace {
 
 constexpr int kW = 64, kH = 48;
-
-MovementEstimate estimate(int frame, double shift) {
-  MovementEstimate e;
-  e.frame = frame;
-  e.shiftX = shift;
-  e.shiftY = 0;
-  return e;
-}
 
 }  // namespace
 
@@ -46,7 +39,7 @@ TEST(DriveSession, OpensADriveAndAnswersShiftsFromTheDotsAndTheDetection) {
   EXPECT_TRUE(session.load(qpath(dir)).reopened);  // the same drive again keeps its lock
 
   QSignalSpy detection(&session, &DriveSession::detectionChanged);
-  session.setDetectedMovement({estimate(4, 6.0), estimate(5, 2.0)});
+  session.setDetectedMovement({shiftEstimate(4, 6.0), shiftEstimate(5, 2.0)});
   EXPECT_EQ(detection.count(), 1);
   EXPECT_DOUBLE_EQ(*session.shiftOf(5), 2.0);
 

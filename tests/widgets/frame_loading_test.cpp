@@ -29,11 +29,7 @@ using digihead::test::qpath;
 
 namespace {
 
-struct Fixture {
-  digihead::test::TempDir tmp;
-  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
-  std::filesystem::path drive = tmp / "drive";
-};
+using Fixture = digihead::test::WorkbenchFixture;
 
 int shownNumber(const MainWindow& w) {
   const QImage img = w.frameView()->image();
@@ -89,8 +85,7 @@ TEST(FrameLoading, ShowsThePreviousFrameUntilTheNewOneIsDecoded) {
   Fixture f;
   digihead::test::writeImageDrive(f.drive, 0, 120, cv::Size(320, 240));
   MainWindow w(&f.settings);
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   EXPECT_EQ(shownNumber(w), 0);
   // Frame 110 was never asked for: the request returns at once, the panes keep frame 0.
   w.showFrame(110);
@@ -109,8 +104,7 @@ TEST(FrameLoading, PrefetchesNeighboursSoTheNextStepIsImmediate) {
   Fixture f;
   digihead::test::writeImageDrive(f.drive, 0, 60, cv::Size(160, 120));
   MainWindow w(&f.settings);
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   // Let the prefetch of the neighbours finish.
   ASSERT_TRUE(QTest::qWaitFor([&] { return w.frameLoader()->idle() && w.frameLoader()->isCached(1); }, 5000));
   QCoreApplication::processEvents();
@@ -126,8 +120,7 @@ TEST(FrameLoading, DropsStaleRequestsWhenTheUserMovesOn) {
   Fixture f;
   digihead::test::writeImageDrive(f.drive, 90, 115, cv::Size(640, 480));  // frames 90–204
   MainWindow w(&f.settings);
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   // Three jumps without the event loop running in between: the first two are stale.
   w.showFrame(100);
   w.showFrame(150);
@@ -143,8 +136,7 @@ TEST(FrameLoading, AnUndecodableFrameIsReportedAndShownBlank) {
   digihead::test::writeImageDrive(f.drive, 0, 30, cv::Size(64, 48));
   digihead::test::writeText(f.drive / "frames" / "000020.png", "not a png");
   MainWindow w(&f.settings);
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   w.showFrame(20);
   ASSERT_TRUE(w.waitForFrame());
   EXPECT_EQ(w.shownFrame(), 20);
@@ -341,8 +333,7 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
   MainWindow w(&f.settings);
   w.resize(1280, 860);
   w.show();
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   ASSERT_GT(w.gridsPane()->buildFromDrive(qpath(f.drive)), 0);
   w.jobs()->waitForAll();
   ASSERT_TRUE(w.gridsPane()->grids().has_value());

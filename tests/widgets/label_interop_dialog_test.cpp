@@ -46,8 +46,7 @@ TEST(LabelInteropDialogs, ExportThenImportThroughTheFileMenu) {
   for (int f : {1, 4}) store.writeMask(f, testMask(f));
   MainWindow w(&settings);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, drive));
 
   w.actions()->exportLabels->trigger();
   LabelExportDialog* ex = w.labelExportDialog();

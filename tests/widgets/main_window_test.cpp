@@ -27,11 +27,7 @@ using digihead::test::qpath;
 
 namespace {
 
-struct WindowFixture {
-  digihead::test::TempDir tmp;
-  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
-  std::filesystem::path drive = tmp / "drive";
-};
+using WindowFixture = digihead::test::WorkbenchFixture;
 
 }  // namespace
 
@@ -41,8 +37,7 @@ TEST(MainWindow, OpensDriveAndStepsThroughFramesWithTheKeyboard) {
   MainWindow w(&f.settings);
   w.resize(900, 700);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   EXPECT_EQ(w.currentFrame(), 5);
   QTest::keyClick(&w, Qt::Key_Right);
   EXPECT_EQ(w.currentFrame(), 6);
@@ -82,8 +77,7 @@ TEST(MainWindow, JumpsToNextAndPreviousAnnotatedFrame) {
   store.writeMask(30, cv::Mat::ones(24, 32, CV_8UC1));
   MainWindow w(&f.settings);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   QTest::keyClick(&w, Qt::Key_Right, Qt::ControlModifier);
   EXPECT_EQ(w.currentFrame(), 20);
   QTest::keyClick(&w, Qt::Key_Right, Qt::ControlModifier);
@@ -101,8 +95,7 @@ TEST(MainWindow, TimelineClickGoesToFrame) {
   digihead::test::writeImageDrive(f.drive, 0, 100, cv::Size(32, 24));
   MainWindow w(&f.settings);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   TimelineWidget* t = w.timeline();
   QTest::mouseClick(t, Qt::LeftButton, {}, QPoint(static_cast<int>(t->xOf(73)), t->height() / 2));
   EXPECT_EQ(w.currentFrame(), 73);
@@ -125,8 +118,7 @@ TEST(MainWindow, MalformedMovementFileIsReportedAndKeepsTheOpenDrive) {
   digihead::test::writeImageDrive(bad, 0, 10, cv::Size(32, 24));
   digihead::test::writeText(bad / "annotations" / "movement.csv", "frame,dot_x,dot_y\n3,abc,4\n");
   MainWindow w(&f.settings);
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   EXPECT_FALSE(w.openDrive(qpath(bad), true));
   EXPECT_TRUE(w.lastError().contains("movement.csv"));
   EXPECT_TRUE(w.lastError().contains("line 2"));
@@ -154,8 +146,7 @@ TEST(MainWindow, OpensDriveDroppedOnTheWindowAndRemembersIt) {
   // The recent-drives menu reopens it.
   const auto other = f.tmp / "other";
   digihead::test::writeImageDrive(other, 0, 3, cv::Size(32, 24));
-  ASSERT_TRUE(w.openDrive(qpath(other), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, other));
   auto* recent = w.findChild<QMenu*>("menuRecentDrives");
   ASSERT_NE(recent, nullptr);
   auto* second = recent->findChild<QAction*>("actionRecentDrive1");
@@ -190,8 +181,7 @@ TEST(MainWindow, GrabsEveryPaneAsANonBlankImage) {
   MainWindow w(&f.settings);
   w.resize(1000, 760);
   w.show();
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   w.jobs()->waitForAll();
   w.showFrame(15);
   const QStringList files = w.grabPanes(qpath(f.tmp / "grabs"));
@@ -217,8 +207,7 @@ TEST(MainWindow, Figure_StepCostOnA1280x720JpegDrive) {
   MainWindow w(&f.settings);
   w.resize(1400, 900);
   w.show();
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   QElapsedTimer t;
   auto walk = [&](const char* what, int pauseMs) {
     qint64 worst = 0, total = 0;

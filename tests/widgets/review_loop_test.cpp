@@ -75,10 +75,7 @@ MovementEstimate estimate(int frame, double confidence) {
   return e;
 }
 
-struct Fixture {
-  digihead::test::TempDir tmp;
-  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
-  fs::path drive = tmp / "drive";
+struct Fixture : digihead::test::WorkbenchFixture {
   std::unique_ptr<MainWindow> w;
 
   /// A 12-frame drive with a hand mask on frame 3, open, with a grid set of one Center frame.

@@ -8,6 +8,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "actions/workbench_settings.h"
+#include "test_support.h"
+
 // Waiting in a test: ASSERT_TRUE(QTest::qWaitFor(predicate, ms)). Qt's
 // QTRY_*, QVERIFY and QCOMPARE do not fail a GoogleTest test: they return from
 // it, so a timeout would silently skip the rest of the test.
@@ -15,11 +18,24 @@ namespace digihead::test {
 
 inline QString qpath(const std::filesystem::path& p) { return QString::fromStdString(p.string()); }
 
+/// A temporary folder holding the workbench's settings file and a place for a drive.
+struct WorkbenchFixture {
+  TempDir tmp;
+  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
+  std::filesystem::path drive = tmp / "drive";
+};
+
 /// Shows `w` and waits until it is the active window, so window shortcuts fire.
 inline bool showActive(QWidget& w) {
   w.show();
   w.activateWindow();
   return QTest::qWaitForWindowActive(&w);
+}
+
+/// Opens `drive` in the window `w` quietly (asking nothing) and waits until its first frame is shown.
+template <typename Window>
+bool openAndWait(Window& w, const std::filesystem::path& drive) {
+  return w.openDrive(qpath(drive), true) && w.waitForFrame();
 }
 
 /// Pixels of `m` equal to `value`.

@@ -32,25 +32,14 @@
 #include "widget_test_support.h"
 
 using namespace digihead;
+using digihead::test::shiftEstimate;
 using digihead::test::qpath;
 
 namespace {
 
 constexpr int kW = 64, kH = 48;
 
-struct Fixture {
-  digihead::test::TempDir tmp;
-  WorkbenchSettings settings{qpath(tmp / "settings.ini")};
-  std::filesystem::path drive = tmp / "drive";
-};
-
-MovementEstimate estimate(int frame, double shift) {
-  MovementEstimate e;
-  e.frame = frame;
-  e.shiftX = shift;
-  e.shiftY = 0;
-  return e;
-}
+using Fixture = digihead::test::WorkbenchFixture;
 
 // `count` 320×240 PNG frames of a textured canvas panning 4 px a frame, lag 2.
 void writePanDrive(const std::filesystem::path& dir, int count) {
@@ -87,7 +76,7 @@ TEST(WorkbenchGuidance, NextFrameDueFollowsTheThesisSamplingForDotsAndRegions) {
   EXPECT_TRUE(w.guidanceText().startsWith("Due: 2 dots, 2 regions"));
   // Turning (a non-Center class) between frames 30 and 60 adds every 10th frame there.
   std::vector<MovementEstimate> det;
-  for (int t = 10; t < 250; ++t) det.push_back(estimate(t, t >= 30 && t <= 60 ? 8.0 : 0.0));
+  for (int t = 10; t < 250; ++t) det.push_back(shiftEstimate(t, t >= 30 && t <= 60 ? 8.0 : 0.0));
   w.session()->setDetectedMovement(det);
   EXPECT_EQ(w.session()->framesDue(false), (std::vector<int>{30, 40, 50, 60, 100, 200}));
   EXPECT_EQ(w.guidanceText(), "Due: 6 dots, 6 regions");
@@ -150,7 +139,7 @@ TEST(WorkbenchGuidance, CarriesThePreviousMaskShiftedByTheDetectedMovement) {
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   std::vector<MovementEstimate> det;
-  for (int t = 0; t < 30; ++t) det.push_back(estimate(t, 20.0));  // 2 px per frame (lag 10)
+  for (int t = 0; t < 30; ++t) det.push_back(shiftEstimate(t, 20.0));  // 2 px per frame (lag 10)
   w.session()->setDetectedMovement(det);
   w.showPane(MainWindow::kRegionsPane);
   w.showFrame(8);
@@ -195,7 +184,7 @@ TEST(WorkbenchGuidance, PropagatesThePaintedMaskOverTheNextFramesAsHandMasks) {
   EXPECT_EQ(store.maskFrames(), (std::vector<int>{12}));
 
   std::vector<MovementEstimate> det;
-  for (int t = 0; t < 30; ++t) det.push_back(estimate(t, 25.0));  // 2.5 px per frame (lag 10)
+  for (int t = 0; t < 30; ++t) det.push_back(shiftEstimate(t, 25.0));  // 2.5 px per frame (lag 10)
   w.session()->setDetectedMovement(det);
   ASSERT_GT(w.propagateMask(3), 0);
   w.jobs()->waitForAll();
@@ -253,7 +242,7 @@ TEST(WorkbenchGuidance, ACancelledPropagationKeepsOnlyWholeMasksOfTheFirstFrames
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   std::vector<MovementEstimate> det;
-  for (int t = 0; t < 600; ++t) det.push_back(estimate(t, 10.0));  // 1 px per frame
+  for (int t = 0; t < 600; ++t) det.push_back(shiftEstimate(t, 10.0));  // 1 px per frame
   w.session()->setDetectedMovement(det);
   w.showPane(MainWindow::kRegionsPane);
   w.showFrame(2);
@@ -306,7 +295,7 @@ TEST(WorkbenchGuidance, StartsTheMaskFromTheGridOfTheFramesClass) {
   EXPECT_EQ(got.at<uchar>(30, 5), 1);
   EXPECT_EQ(got.at<uchar>(5, 5), 2);
   EXPECT_EQ(got.at<uchar>(21, 5), 0);  // cell rows 20–23 mix both: unsure at 0.9
-  w.session()->setDetectedMovement({estimate(12, 6.0)});  // Right3 on a 64-px frame
+  w.session()->setDetectedMovement({shiftEstimate(12, 6.0)});  // Right3 on a 64-px frame
   QTest::keyClick(&w, Qt::Key_G);
   EXPECT_EQ(digihead::test::countValue(w.crayonPane()->canvas()->mask(), 2), kW * kH);
 }
@@ -499,8 +488,7 @@ TEST(WorkbenchGuidance, AnUnreadableFrameIsNamedOnTheMovementPaneAndTheDetection
   writePanDrive(f.drive, 24);
   corruptFrame(f.drive, 12);
   MainWindow w(&f.settings);
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   // Frame 11 prefetches 12, which fails before it is shown: stepping onto it must still say why it is blank.
   w.showFrame(11);
   ASSERT_TRUE(w.waitForFrame());
@@ -533,8 +521,7 @@ TEST(WorkbenchGuidance, AFrameWithoutItsPartnerTMinusLagIsNotDueAndRefusesADot) 
   digihead::test::writeImageDrive(f.drive, 0, 250, cv::Size(kW, kH));  // lag 10
   MainWindow w(&f.settings);
   ASSERT_TRUE(digihead::test::showActive(w));
-  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
-  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
   EXPECT_EQ(w.session()->framesDue(false), (std::vector<int>{100, 200}));  // frame 0 has no frame −10
   EXPECT_EQ(w.session()->framesDue(true), (std::vector<int>{0, 100, 200}));  // a mask needs no partner
   EXPECT_EQ(w.currentFrame(), 0);
