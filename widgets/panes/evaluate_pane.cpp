@@ -36,6 +36,9 @@
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <cmath>
+#include <iterator>
+#include <tuple>
+#include <utility>
 
 #include "common/error.h"
 #include "drive/output_guard.h"
@@ -121,6 +124,22 @@ QChartView* makeChart(const QString& title, const QString& xTitle, double xMin, 
   view->setRenderHint(QPainter::Antialiasing);
   view->setMinimumSize(260, 200);  // two side by side still leave the controls their width at 1024 px
   return view;
+}
+
+// A slider over [from, to] hundredths and a spin box showing the same fraction,
+// named `name` + "Slider" and `name` + "Spin".
+std::pair<QSlider*, QDoubleSpinBox*> fractionControls(const QString& name, int from, int to, int value) {
+  auto* slider = new QSlider(Qt::Horizontal);
+  slider->setObjectName(name + "Slider");
+  slider->setRange(from, to);
+  slider->setValue(value);
+  auto* spin = new QDoubleSpinBox;
+  spin->setObjectName(name + "Spin");
+  spin->setRange(from / 100.0, to / 100.0);
+  spin->setSingleStep(0.01);
+  spin->setDecimals(2);
+  spin->setValue(value / 100.0);
+  return {slider, spin};
 }
 
 }  // namespace
@@ -270,20 +289,16 @@ QGroupBox* EvaluatePane::buildDrivesBox() {
   form->addRow(tr("Train"), pick(m_train));
   form->addRow(tr("Test"), pick(m_test));
   auto* srcRow = new QGridLayout;
-  srcRow->addWidget(new QLabel(tr("Train masks")), 0, 0);
-  srcRow->addWidget(m_trainMasks, 0, 1);
-  srcRow->addWidget(new QLabel(tr("Train classes")), 0, 2);
-  srcRow->addWidget(m_trainClasses, 0, 3);
-  srcRow->addWidget(new QLabel(tr("Gold")), 1, 0);
-  srcRow->addWidget(m_gold, 1, 1);
-  srcRow->addWidget(new QLabel(tr("Test frames")), 1, 2);
-  srcRow->addWidget(m_testFrames, 1, 3);
-  srcRow->addWidget(new QLabel(tr("Test classes")), 2, 0);
-  srcRow->addWidget(m_testClasses, 2, 1);
-  srcRow->addWidget(new QLabel(tr("Cell")), 2, 2);
-  srcRow->addWidget(m_cell, 2, 3);
-  srcRow->addWidget(new QLabel(tr("Draws")), 3, 0);
-  srcRow->addWidget(m_repeats, 3, 1);
+  // Labelled controls two to a row, in reading order.
+  const std::pair<QString, QWidget*> sources[] = {
+      {tr("Train masks"), m_trainMasks},   {tr("Train classes"), m_trainClasses},
+      {tr("Gold"), m_gold},                {tr("Test frames"), m_testFrames},
+      {tr("Test classes"), m_testClasses}, {tr("Cell"), m_cell},
+      {tr("Draws"), m_repeats}};
+  for (int i = 0; i < static_cast<int>(std::size(sources)); ++i) {
+    srcRow->addWidget(new QLabel(sources[i].first), i / 2, 2 * (i % 2));
+    srcRow->addWidget(sources[i].second, i / 2, 2 * (i % 2) + 1);
+  }
   srcRow->addWidget(m_loadButton, 3, 3);
   form->addRow(srcRow);
   form->addRow(m_dataInfo);
@@ -291,26 +306,8 @@ QGroupBox* EvaluatePane::buildDrivesBox() {
 }
 
 QGroupBox* EvaluatePane::buildPointBox() {
-  m_thresholdSlider = new QSlider(Qt::Horizontal);
-  m_thresholdSlider->setObjectName("evalThresholdSlider");
-  m_thresholdSlider->setRange(50, 99);
-  m_thresholdSlider->setValue(90);
-  m_thresholdSpin = new QDoubleSpinBox;
-  m_thresholdSpin->setObjectName("evalThresholdSpin");
-  m_thresholdSpin->setRange(0.50, 0.99);
-  m_thresholdSpin->setSingleStep(0.01);
-  m_thresholdSpin->setDecimals(2);
-  m_thresholdSpin->setValue(0.90);
-  m_subsampleSlider = new QSlider(Qt::Horizontal);
-  m_subsampleSlider->setObjectName("evalSubsampleSlider");
-  m_subsampleSlider->setRange(5, 100);
-  m_subsampleSlider->setValue(10);
-  m_subsampleSpin = new QDoubleSpinBox;
-  m_subsampleSpin->setObjectName("evalSubsampleSpin");
-  m_subsampleSpin->setRange(0.05, 1.0);
-  m_subsampleSpin->setSingleStep(0.01);
-  m_subsampleSpin->setDecimals(2);
-  m_subsampleSpin->setValue(0.10);
+  std::tie(m_thresholdSlider, m_thresholdSpin) = fractionControls("evalThreshold", 50, 99, 90);
+  std::tie(m_subsampleSlider, m_subsampleSpin) = fractionControls("evalSubsample", 5, 100, 10);
   auto link = [this](QSlider* s, QDoubleSpinBox* b) {
     connect(s, &QSlider::valueChanged, this, [this, b](int v) {
       // Leave the spin box alone when it already says this (the user may be typing in it).

@@ -27,6 +27,12 @@ namespace digihead {
 namespace {
 constexpr int kThumbWidth = 140;
 constexpr int kThumbsPerRow = 4;
+
+// `widget` after a label naming it, in a row of controls.
+void addLabelled(QBoxLayout* row, const QString& label, QWidget* widget) {
+  row->addWidget(new QLabel(label));
+  row->addWidget(widget);
+}
 }
 
 GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
@@ -73,12 +79,9 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
   auto* bar = new QHBoxLayout;
   bar->addWidget(buildA);
   bar->addWidget(openA);
-  bar->addWidget(new QLabel(tr("Masks")));
-  bar->addWidget(m_masksBox);
-  bar->addWidget(new QLabel(tr("Mode")));
-  bar->addWidget(m_modeBox);
-  bar->addWidget(new QLabel(tr("Cell")));
-  bar->addWidget(m_cell);
+  addLabelled(bar, tr("Masks"), m_masksBox);
+  addLabelled(bar, tr("Mode"), m_modeBox);
+  addLabelled(bar, tr("Cell"), m_cell);
   bar->addStretch();
 
   m_thumbHost = new QWidget;
@@ -101,8 +104,7 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
   auto* ov = new QVBoxLayout(overlayBox);
   ov->addWidget(m_overlay, 1);
   auto* opRow = new QHBoxLayout;
-  opRow->addWidget(new QLabel(tr("Opacity")));
-  opRow->addWidget(m_opacity);
+  addLabelled(opRow, tr("Opacity"), m_opacity);
   ov->addLayout(opRow);
   ov->addWidget(m_overlayInfo);
 
@@ -139,10 +141,8 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
   auto* cRow = new QHBoxLayout;
   cRow->addWidget(buildB);
   cRow->addWidget(openB);
-  cRow->addWidget(new QLabel(tr("Class")));
-  cRow->addWidget(m_compareClass);
-  cRow->addWidget(new QLabel(tr("Threshold")));
-  cRow->addWidget(m_compareThreshold);
+  addLabelled(cRow, tr("Class"), m_compareClass);
+  addLabelled(cRow, tr("Threshold"), m_compareThreshold);
   cv->addLayout(cRow);
   cv->addWidget(m_compareView, 1);
   cv->addWidget(m_compareInfo);
