@@ -87,6 +87,11 @@ MovementDetectorOptions kltOptions(const BendScene& s) {
   return o;
 }
 
+// The posed klt estimate from `earlier` to the frame after the bend (ground from the horizon down).
+MovementEstimate posedKltAcross(const BendScene& s, const Bend& b, const cv::Mat& earlier) {
+  return createMovementDetector("klt", kltOptions(s))->estimate(earlier, s.later(earlier, b.ground, b.infinity, s.horizonRow()));
+}
+
 }  // namespace
 
 // The centre looks at the road 12 m ahead: its content moves by the rotation
@@ -97,9 +102,7 @@ TEST(KltPose, CentreOnTheNearGroundMovesWithItsParallax) {
   for (const double yaw : {-3.0, 3.0}) {
     const Bend b = bend(s, yaw, 1.5);
     ASSERT_GT(std::abs(b.truth - b.rotationOnly), 2.0) << "the scene must have parallax at the centre";
-    const cv::Mat earlier = test::texturedCanvas(s.size, 7);
-    const cv::Mat later = s.later(earlier, b.ground, b.infinity, s.horizonRow());
-    const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
+    const MovementEstimate e = posedKltAcross(s, b, test::texturedCanvas(s.size, 7));
     ASSERT_TRUE(e.valid());
     EXPECT_NEAR(e.shiftX, b.truth, 1.0) << "yaw " << yaw << ", rotation alone " << b.rotationOnly;
   }
@@ -153,8 +156,7 @@ TEST(KltPose, CentreOnTheRoadWhoseNearPartIsUntracked) {
     // Blank road from 4 rows below the centre down: no corners there.
     earlier(cv::Rect(0, static_cast<int>(s.c.y) + 4, s.size.width, s.size.height - static_cast<int>(s.c.y) - 4))
         .setTo(cv::Scalar::all(128));
-    const cv::Mat later = s.later(earlier, b.ground, b.infinity, s.horizonRow());
-    const MovementEstimate e = createMovementDetector("klt", kltOptions(s))->estimate(earlier, later);
+    const MovementEstimate e = posedKltAcross(s, b, earlier);
     ASSERT_TRUE(e.valid());
     EXPECT_NEAR(e.shiftX, b.truth, 0.5) << "yaw " << yaw << ", rotation alone " << b.rotationOnly;
   }
