@@ -284,7 +284,7 @@ TEST(WorkbenchGuidance, OpeningAnotherDriveEndsAPropagationBeforeItWritesIntoThe
   ASSERT_TRUE(digihead::test::showActive(w));
   ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
   std::vector<MovementEstimate> det;
-  for (int t = 0; t < 600; ++t) det.push_back(estimate(t, 10.0));
+  for (int t = 0; t < 600; ++t) det.push_back(shiftEstimate(t, 10.0));
   w.session()->setDetectedMovement(det);
   w.showPane(MainWindow::kRegionsPane);
   w.showFrame(2);
