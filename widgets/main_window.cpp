@@ -112,7 +112,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   m_tabs->setObjectName("paneTabs");
   m_tabs->setDocumentMode(true);
   m_tabs->setFocusPolicy(Qt::NoFocus);
-  m_movement = new MovementPane(m_tabs);
+  m_movement = new MovementPane(m_session, m_tabs);
   m_crayon = new CrayonPane(m_tabs);
   m_tabs->addTab(m_movement, QIcon(":/icons/dot.svg"), tr("Movement dots"));
   m_tabs->addTab(m_crayon, QIcon(":/icons/safe.svg"), tr("Regions"));
@@ -372,8 +372,6 @@ void MainWindow::wireActions() {
   connect(a->acceptSuggestion, &QAction::triggered, m_movement, &MovementPane::acceptSuggestion);
   connect(a->showBands, &QAction::toggled, m_movement, &MovementPane::setShowBands);
   connect(m_movement, &MovementPane::advanceRequested, this, [this] { step(kAcceptStep); });
-  connect(m_movement, &MovementPane::dotsChanged, this, [this] { m_session->setMovementDots(m_movement->dots()); });
-  connect(m_movement, &MovementPane::saveFailed, this, &MainWindow::reportError);
   connect(m_movement, &MovementPane::dotRefused, this, [this](const QString& why) { statusBar()->showMessage(why, 5000); });
   connect(m_movement, &MovementPane::showSuggestionChanged, this, [this] { requestSuggestion(); });
 
@@ -409,6 +407,7 @@ void MainWindow::wireActions() {
   });
   connect(m_session, &DriveSession::message, statusBar(), &QStatusBar::showMessage);
   connect(m_session, &DriveSession::failed, this, &MainWindow::reportError);
+  connect(m_session, &DriveSession::saveFailed, this, &MainWindow::reportError);
 
   connect(m_tabs, &QTabWidget::currentChanged, this, &MainWindow::showPane);
   connect(m_timeline, &TimelineWidget::frameRequested, this, &MainWindow::showFrame);
@@ -535,12 +534,6 @@ void MainWindow::setAnnotationStores(const PendingDrive& pending) {
   const cv::Size size = pending.frames->source().frameSize();
   const QSize qsize(size.width, size.height);
   const AnnotationStore store(drive.annotationsDir());
-  try {
-    m_movement->setStore(store, qsize, drive.movementLag());
-  } catch (const std::exception& e) {  // changed on disk since the session read it
-    m_movement->setStore(std::nullopt, {}, drive.movementLag());
-    reportError(QString::fromLocal8Bit(e.what()));
-  }
   m_crayon->setStore(store, AnnotationStore(drive.annotationsDir() / "recovery"), qsize);
   resetCrayonModes();
 }
@@ -782,7 +775,7 @@ void MainWindow::jumpAnnotated(int direction) {
   if (!m_session->isOpen()) return;
   std::vector<int> frames;
   if (m_tabs->currentIndex() == 0) {
-    for (const auto& [f, dot] : m_movement->dots().dots()) frames.push_back(f);
+    for (const auto& [f, dot] : m_session->movementDots().dots()) frames.push_back(f);
   } else {
     frames = m_session->annotations().maskFrames();
   }
@@ -798,7 +791,7 @@ void MainWindow::jumpAnnotated(int direction) {
 void MainWindow::updateMarkers() {
   if (!m_session->isOpen()) return;
   std::set<int> dots;
-  for (const auto& [f, d] : m_movement->dots().dots()) dots.insert(f);
+  for (const auto& [f, d] : m_session->movementDots().dots()) dots.insert(f);
   m_timeline->setMovementMarks(std::move(dots));
   std::vector<int> masks = m_session->annotations().maskFrames();
   m_timeline->setRegionMarks(std::set<int>(masks.begin(), masks.end()));
@@ -1036,7 +1029,7 @@ void MainWindow::updateStatus() {
   QString text = tr("Frame %1 / %2").arg(m_frame).arg(src.lastFrame());
   if (!src.has(m_frame)) text += tr(" — missing from the drive");
   m_frameLabel->setText(text);
-  const MovementDot* d = m_movement->dots().find(m_frame);
+  const MovementDot* d = m_session->movementDots().find(m_frame);
   if (d) {
     const cv::Size size = src.frameSize();
     const double shift = d->x - imageCentre(size).x;

@@ -4,8 +4,10 @@
 
 #include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
+#include "jobs/job_runner.h"
 #include "main_window.h"
 #include "panes/movement_pane.h"
+#include "session/drive_session.h"
 #include "test_support.h"
 #include "views/overlay_colors.h"
 #include "widget_test_support.h"
@@ -15,16 +17,20 @@ using digihead::test::qpath;
 
 namespace {
 
-// A pane whose frame-t view maps widget pixels 1:1 onto a 200×100 frame.
+// A pane on a session's open 200×100 drive (lag 10) whose frame-t view maps
+// widget pixels 1:1 onto the frame.
 struct PaneFixture {
   digihead::test::TempDir tmp;
-  AnnotationStore store{tmp / "annotations"};
-  MovementPane pane;
+  AnnotationStore store{tmp / "drive" / "annotations"};
+  JobRunner jobs;
+  DriveSession session{&jobs};
+  MovementPane pane{&session};
   QImage frame{200, 100, QImage::Format_RGB32};
 
   PaneFixture() {
+    digihead::test::writeImageDrive(tmp / "drive", 0, 43, cv::Size(200, 100));
+    session.adopt(session.load(qpath(tmp / "drive")));
     frame.fill(QColor(40, 40, 40));
-    pane.setStore(store, frame.size(), 10);
     pane.setFrames(42, frame, frame);
     pane.currentView()->setFixedSize(200, 100);
     pane.previousView()->setFixedSize(200, 100);
@@ -54,7 +60,7 @@ TEST(MovementPane, DragAdjustsTheDotInOneUndoStep) {
   QTest::mouseMove(f.view(), QPoint(120, 52));
   QTest::mouseMove(f.view(), QPoint(150, 55));
   QTest::mouseRelease(f.view(), Qt::LeftButton, {}, QPoint(151, 55));
-  const MovementDot* d = f.pane.dots().find(42);
+  const MovementDot* d = f.session.movementDots().find(42);
   ASSERT_NE(d, nullptr);
   EXPECT_DOUBLE_EQ(d->x, 151);
   EXPECT_DOUBLE_EQ(d->y, 55);

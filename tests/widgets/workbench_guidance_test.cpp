@@ -498,7 +498,7 @@ TEST(WorkbenchGuidance, DetectMovementRecalibratesTheDetectorFromTheSavedHandDot
   ASSERT_TRUE(QTest::qWaitFor([&] { return w.session()->detectionCalibration()->dots() == dots.size() + 3; }, 10000)) << w.session()->detectionCalibration()->dots();
   w.jobs()->waitForAll();
   EXPECT_GE(w.session()->recalibrations(), 2);
-  const MovementCalibration refit = MovementCalibration::fit(goldFromDots(w.movementPane()->dots(), {320, 240}), klt);
+  const MovementCalibration refit = MovementCalibration::fit(goldFromDots(w.session()->movementDots(), {320, 240}), klt);
   EXPECT_EQ(w.session()->detectionCalibration()->rotationGain(), refit.rotationGain());
   EXPECT_GT(refit.rotationGain(), before + 0.01);
   for (const MovementEstimate& e : klt) {
@@ -589,7 +589,7 @@ TEST(WorkbenchGuidance, AFrameWithoutItsPartnerTMinusLagIsNotDueAndRefusesADot) 
   ASSERT_TRUE(w.waitForFrame());
   MovementFrameView* view = w.movementPane()->currentView();
   QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
-  EXPECT_EQ(w.movementPane()->dots().size(), 0u);
+  EXPECT_EQ(w.session()->movementDots().size(), 0u);
   EXPECT_EQ(AnnotationStore(f.drive / "annotations").readMovement().size(), 0u);
   EXPECT_TRUE(w.statusBar()->currentMessage().contains("frame t − 10 is not in the drive"))
       << w.statusBar()->currentMessage().toStdString();
@@ -597,7 +597,7 @@ TEST(WorkbenchGuidance, AFrameWithoutItsPartnerTMinusLagIsNotDueAndRefusesADot) 
   w.showFrame(10);
   ASSERT_TRUE(w.waitForFrame());
   QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
-  EXPECT_EQ(w.movementPane()->dots().size(), 1u);
+  EXPECT_EQ(w.session()->movementDots().size(), 1u);
 }
 
 TEST(WorkbenchGuidance, CopyWithoutAnEarlierMaskAndCarryWithoutADetectionSayWhy) {

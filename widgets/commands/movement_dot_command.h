@@ -1,22 +1,22 @@
 #pragma once
 
 #include <QUndoCommand>
-#include <functional>
 #include <optional>
 
 #include "drive/annotation_store.h"
 
 namespace digihead {
 
+class DriveSession;
+
 /// Places, moves, removes or accepts the movement dot of one frame. Holds the
-/// dot before and after (nullopt = no dot) and hands them to `apply`, which
-/// updates the model and saves it. One command per user action: a drag is
-/// one step, pushed on release.
+/// dot before and after (nullopt = no dot) and sets it in the session, which
+/// owns the dots and saves them. One command per user action: a drag is one
+/// step, pushed on release. The stack holding it is cleared when another
+/// drive opens, so it never edits a drive it was not made on.
 class MovementDotCommand : public QUndoCommand {
  public:
-  using Apply = std::function<void(int frame, const std::optional<MovementDot>& dot)>;
-
-  MovementDotCommand(Apply apply, int frame, std::optional<MovementDot> before, std::optional<MovementDot> after,
+  MovementDotCommand(DriveSession* session, int frame, std::optional<MovementDot> before, std::optional<MovementDot> after,
                      const QString& text, QUndoCommand* parent = nullptr);
 
   void redo() override;
@@ -24,7 +24,9 @@ class MovementDotCommand : public QUndoCommand {
   int frame() const { return m_frame; }
 
  private:
-  Apply m_apply;
+  void apply(const std::optional<MovementDot>& dot);
+
+  DriveSession* m_session;
   int m_frame;
   std::optional<MovementDot> m_before;
   std::optional<MovementDot> m_after;

@@ -11,14 +11,16 @@
 
 #include "commands/movement_dot_command.h"
 #include "common/image_geometry.h"
+#include "session/drive_session.h"
 
 namespace digihead {
 
 namespace {
 double roundCentipixel(double v) { return std::round(v * 100.0) / 100.0; }
+constexpr int kLagWithoutDrive = 10;  // a drive's default movement_lag
 }  // namespace
 
-MovementPane::MovementPane(QWidget* parent) : QWidget(parent) {
+MovementPane::MovementPane(DriveSession* session, QWidget* parent) : QWidget(parent), m_session(session) {
   setObjectName("movementPane");
   m_undo = new QUndoStack(this);
   m_previous = new MovementFrameView(false, this);
@@ -53,21 +55,25 @@ MovementPane::MovementPane(QWidget* parent) : QWidget(parent) {
   connect(m_current, &MovementFrameView::dotEdited, this, &MovementPane::placeDot);
   connect(m_bandsBox, &QCheckBox::toggled, this, &MovementPane::setShowBands);
   connect(m_suggestionBox, &QCheckBox::toggled, this, &MovementPane::setShowSuggestion);
+  connect(m_session, &DriveSession::driveOpened, this, &MovementPane::driveOpened);
+  connect(m_session, &DriveSession::movementDotsChanged, this, &MovementPane::refresh);
   m_current->setBands(&m_classifier);
   refresh();
 }
 
-void MovementPane::setStore(std::optional<AnnotationStore> store, QSize frameSize, int lag) {
-  MovementDots dots;
-  if (store) dots = store->readMovement(cv::Size(frameSize.width(), frameSize.height()));
-  m_store = std::move(store);
-  m_dots = std::move(dots);
-  m_frameSize = frameSize;
-  m_lag = lag;
+void MovementPane::driveOpened() {
+  // The undo steps and suggestions were the previous drive's.
   m_suggestions.clear();
   m_undo->clear();
   refresh();
-  emit dotsChanged();
+}
+
+int MovementPane::lag() const { return m_session->drive() ? m_session->drive()->movementLag() : kLagWithoutDrive; }
+
+QSize MovementPane::frameSize() const {
+  if (!m_session->isOpen()) return {};
+  const cv::Size size = m_session->frames().frameSize();
+  return QSize(size.width, size.height);
 }
 
 void MovementPane::setFrames(int frame, const QImage& previous, const QImage& current, const QString& previousError,
@@ -77,9 +83,10 @@ void MovementPane::setFrames(int frame, const QImage& previous, const QImage& cu
   m_currentError = current.isNull() ? currentError : QString();
   m_previous->setImage(previous);
   m_current->setImage(current);
-  m_previous->setCaption(!m_previousError.isEmpty() ? tr("t − %1 = frame %2: cannot be read").arg(m_lag).arg(frame - m_lag)
-                         : previous.isNull()        ? tr("t − %1: not in the drive").arg(m_lag)
-                                                    : tr("t − %1 = frame %2").arg(m_lag).arg(frame - m_lag));
+  const int lag = this->lag();
+  m_previous->setCaption(!m_previousError.isEmpty() ? tr("t − %1 = frame %2: cannot be read").arg(lag).arg(frame - lag)
+                         : previous.isNull()        ? tr("t − %1: not in the drive").arg(lag)
+                                                    : tr("t − %1 = frame %2").arg(lag).arg(frame - lag));
   m_current->setCaption(m_currentError.isEmpty() ? tr("t = frame %1").arg(frame) : tr("t = frame %1: cannot be read").arg(frame));
   refresh();
 }
@@ -130,9 +137,9 @@ bool MovementPane::showBands() const { return m_bandsBox->isChecked(); }
 bool MovementPane::showSuggestion() const { return m_suggestionBox->isChecked(); }
 
 bool MovementPane::placeDot(QPointF dot) {
-  if (!m_store || m_current->image().isNull()) return false;
+  if (!m_session->isOpen() || m_current->image().isNull()) return false;
   if (m_previous->image().isNull()) {
-    emit dotRefused(tr("No dot on frame %1: frame t − %2 is not in the drive.").arg(m_frame).arg(m_lag));
+    emit dotRefused(tr("No dot on frame %1: frame t − %2 is not in the drive.").arg(m_frame).arg(lag()));
     return false;
   }
   MovementDot d;
@@ -140,55 +147,40 @@ bool MovementPane::placeDot(QPointF dot) {
   d.x = roundCentipixel(dot.x());
   d.y = roundCentipixel(dot.y());
   std::optional<MovementDot> before;
-  if (const MovementDot* old = m_dots.find(m_frame)) {
+  const MovementDots& dots = m_session->movementDots();
+  if (const MovementDot* old = dots.find(m_frame)) {
     before = *old;
     d.extras = old->extras;
   }
-  d.extras.resize(m_dots.extraColumns().size(), 0.0);
-  m_undo->push(new MovementDotCommand([this](int f, const std::optional<MovementDot>& v) { apply(f, v); }, m_frame,
-                                      before, d, before ? tr("Move dot") : tr("Place dot")));
+  d.extras.resize(dots.extraColumns().size(), 0.0);
+  m_undo->push(new MovementDotCommand(m_session, m_frame, before, d, before ? tr("Move dot") : tr("Place dot")));
   return true;
 }
 
 bool MovementPane::deleteDot() {
-  const MovementDot* old = m_dots.find(m_frame);
-  if (!m_store || !old) return false;
-  m_undo->push(new MovementDotCommand([this](int f, const std::optional<MovementDot>& v) { apply(f, v); }, m_frame,
-                                      *old, std::nullopt, tr("Delete dot")));
+  const MovementDot* old = m_session->movementDots().find(m_frame);
+  if (!m_session->isOpen() || !old) return false;
+  m_undo->push(new MovementDotCommand(m_session, m_frame, *old, std::nullopt, tr("Delete dot")));
   return true;
 }
 
 bool MovementPane::acceptSuggestion() {
   if (!hasSuggestion() || m_current->image().isNull()) return false;
   const MovementEstimate& e = m_suggestions.at(m_frame).estimate;
-  const cv::Point2d c = imageCentre(cv::Size(m_frameSize.width(), m_frameSize.height()));
+  const QSize size = frameSize();
+  const cv::Point2d c = imageCentre(cv::Size(size.width(), size.height()));
   const double sy = e.shiftY == e.shiftY ? e.shiftY : 0.0;
-  if (!placeDot(QPointF(std::clamp(c.x + e.shiftX, 0.0, m_frameSize.width() - 1.0),
-                        std::clamp(c.y + sy, 0.0, m_frameSize.height() - 1.0))))
+  if (!placeDot(QPointF(std::clamp(c.x + e.shiftX, 0.0, size.width() - 1.0), std::clamp(c.y + sy, 0.0, size.height() - 1.0))))
     return false;
   emit advanceRequested();
   return true;
 }
 
-void MovementPane::apply(int frame, const std::optional<MovementDot>& dot) {
-  if (dot) m_dots.set(*dot);
-  else m_dots.remove(frame);
-  save();
-  refresh();
-  emit dotsChanged();
-}
-
-void MovementPane::save() {
-  if (!m_store) return;
-  try {
-    m_store->writeMovement(m_dots);
-  } catch (const std::exception& e) {
-    emit saveFailed(QString::fromLocal8Bit(e.what()));
-  }
-}
-
 void MovementPane::refresh() {
-  const MovementDot* d = m_dots.find(m_frame);
+  const MovementDots& dots = m_session->movementDots();
+  const MovementDot* d = dots.find(m_frame);
+  const QSize size = frameSize();
+  const int lag = this->lag();
   m_current->setDot(d ? std::optional<QPointF>(QPointF(d->x, d->y)) : std::nullopt);
   auto it = m_suggestions.find(m_frame);
   m_current->setSuggestion(it == m_suggestions.end() ? std::nullopt : std::optional<MovementSuggestion>(it->second));
@@ -197,28 +189,28 @@ void MovementPane::refresh() {
     // A blank view says why: the frame is listed but cannot be decoded.
     const bool current = !m_currentError.isEmpty();
     m_info->setText(tr("Frame %1 cannot be read (%2); no dot can be placed here.")
-                        .arg(current ? m_frame : m_frame - m_lag)
+                        .arg(current ? m_frame : m_frame - lag)
                         .arg(current ? m_currentError : m_previousError));
     return;
   }
-  if (!m_store) {
+  if (!m_session->isOpen()) {
     text = tr("Open a drive to annotate movement.");
-  } else if (d && m_frameSize.width() > 0) {
-    const double shift = d->x - imageCentre(cv::Size(m_frameSize.width(), m_frameSize.height())).x;
-    const MovementClass cls = m_classifier.classify(shift, m_frameSize.width());
+  } else if (d && size.width() > 0) {
+    const double shift = d->x - imageCentre(cv::Size(size.width(), size.height())).x;
+    const MovementClass cls = m_classifier.classify(shift, size.width());
     text = tr("Dot (%1, %2) · shift %3 px · %4")
                .arg(d->x, 0, 'f', 1)
                .arg(d->y, 0, 'f', 1)
                .arg(shift >= 0 ? "+" + QString::number(shift, 'f', 1) : QString::number(shift, 'f', 1))
                .arg(QString::fromStdString(m_classifier.name(cls)));
   } else if (m_previous->image().isNull() && !m_current->image().isNull()) {
-    text = tr("No dot here: frame t − %1 is not in the drive.").arg(m_lag);
+    text = tr("No dot here: frame t − %1 is not in the drive.").arg(lag);
   } else {
-    text = tr("Click frame t where the centre of frame t − %1 is now seen.").arg(m_lag);
+    text = tr("Click frame t where the centre of frame t − %1 is now seen.").arg(lag);
   }
   if (it != m_suggestions.end() && it->second.estimate.valid())
     text += tr("  ·  suggestion %1 px (A accepts)").arg(it->second.estimate.shiftX, 0, 'f', 1);
-  text += tr("  ·  %n frame(s) annotated", nullptr, static_cast<int>(m_dots.size()));
+  text += tr("  ·  %n frame(s) annotated", nullptr, static_cast<int>(dots.size()));
   m_info->setText(text);
 }
 

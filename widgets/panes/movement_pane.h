@@ -3,9 +3,7 @@
 #include <QImage>
 #include <QWidget>
 #include <map>
-#include <optional>
 
-#include "drive/annotation_store.h"
 #include "movement/movement_classifier.h"
 #include "views/movement_frame_view.h"
 
@@ -15,19 +13,20 @@ class QUndoStack;
 
 namespace digihead {
 
+class DriveSession;
+
 /// The movement-dot pane (thesis Figures 11 and 13): frame t−lag beside frame
 /// t, each with its centre line. A click on frame t places the aqua dot where
 /// the centre of frame t−lag is now seen; drag adjusts it, deleteDot()
-/// removes it. Every change is one undo step and is saved at once to
-/// annotations/movement.csv (atomically, through AnnotationStore), so there is
-/// never unsaved dot work to lose.
+/// removes it. Every change is one undo step. The dots are the session's
+/// (DriveSession saves each change at once); the pane shows them as the
+/// session reports them and clears its undo steps and suggestions when
+/// another drive opens.
 class MovementPane : public QWidget {
   Q_OBJECT
  public:
-  explicit MovementPane(QWidget* parent = nullptr);
+  explicit MovementPane(DriveSession* session, QWidget* parent = nullptr);
 
-  /// Loads the drive's dots. @throws InputError if movement.csv is malformed.
-  void setStore(std::optional<AnnotationStore> store, QSize frameSize, int lag);
   /// Shows frame t and frame t−lag (a null image when t−lag is not in the drive).
   /// A non-empty error says why a listed frame is blank (it cannot be decoded);
   /// the pane names it instead of showing an empty view.
@@ -36,7 +35,6 @@ class MovementPane : public QWidget {
   void setClassifier(const MovementClassifier& c);
 
   int frame() const { return m_frame; }
-  const MovementDots& dots() const { return m_dots; }
   QUndoStack* undoStack() const { return m_undo; }
   MovementFrameView* previousView() const { return m_previous; }
   MovementFrameView* currentView() const { return m_current; }
@@ -66,27 +64,22 @@ class MovementPane : public QWidget {
   bool acceptSuggestion();
 
  signals:
-  /// The set of annotated frames changed (timeline markers).
-  void dotsChanged();
   /// The suggestion overlay was switched on or off.
   void showSuggestionChanged(bool on);
   /// The user accepted a suggestion: go to the next frame to annotate.
   void advanceRequested();
-  /// Saving failed; the message names the file.
-  void saveFailed(const QString& message);
   /// A dot was not placed; the message says why.
   void dotRefused(const QString& message);
 
  private:
-  void apply(int frame, const std::optional<MovementDot>& dot);
+  void driveOpened();
   void refresh();
-  void save();
+  /// The open drive's movement lag and frame size (the defaults while none is open).
+  int lag() const;
+  QSize frameSize() const;
 
-  std::optional<AnnotationStore> m_store;
-  MovementDots m_dots;
+  DriveSession* m_session;
   MovementClassifier m_classifier;
-  QSize m_frameSize;
-  int m_lag = 10;
   int m_frame = 0;
   QString m_previousError, m_currentError;  // why frame t − lag / t is blank (unreadable)
   std::map<int, MovementSuggestion> m_suggestions;

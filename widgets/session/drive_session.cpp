@@ -80,10 +80,10 @@ DriveSession::DriveSession(JobRunner* jobs, QObject* parent) : QObject(parent), 
 DriveSession::~DriveSession() = default;
 
 PendingDrive DriveSession::load(const QString& dir) const {
-  PendingDrive p{Drive::open(dir.toStdString()), nullptr, std::nullopt, false};
+  PendingDrive p{Drive::open(dir.toStdString()), nullptr, std::nullopt, {}, false};
   p.frames = std::make_unique<FrameCache>(p.drive.openFrames(), kCacheFrames);
   // Read movement.csv now, so a malformed file is reported before any pane changes.
-  AnnotationStore(p.drive.annotationsDir()).readMovement(p.frames->source().frameSize());
+  p.dots = AnnotationStore(p.drive.annotationsDir()).readMovement(p.frames->source().frameSize());
   std::error_code ec;
   p.reopened = m_drive && std::filesystem::equivalent(m_drive->dir(), p.drive.dir(), ec);
   return p;
@@ -101,6 +101,7 @@ void DriveSession::adopt(PendingDrive pending) {
   m_drive = std::move(pending.drive);
   m_frames = std::move(pending.frames);
   if (!pending.reopened) m_lock = std::move(pending.lock);  // releases the previous drive's lock
+  m_dots = std::move(pending.dots);
   m_detected.clear();
   m_detectedBase.reset();
   m_detectionCalibration.reset();
@@ -117,8 +118,26 @@ void DriveSession::releaseLock() {
   if (m_lock) m_lock->release();
 }
 
-void DriveSession::setMovementDots(const MovementDots& dots) {
-  m_dots = dots;
+void DriveSession::setMovementDot(const MovementDot& dot) {
+  if (!isOpen()) return;
+  m_dots.set(dot);
+  movementDotChanged(dot.frame);
+}
+
+bool DriveSession::removeMovementDot(int frame) {
+  if (!isOpen() || !m_dots.remove(frame)) return false;
+  movementDotChanged(frame);
+  return true;
+}
+
+void DriveSession::movementDotChanged(int frame) {
+  // Saved with every change, so there is never unsaved dot work to lose.
+  try {
+    annotations().writeMovement(m_dots);
+  } catch (const std::exception& e) {
+    emit saveFailed(QString::fromLocal8Bit(e.what()));
+  }
+  emit movementDotsChanged(frame);
   emit annotationsChanged();
   if (m_detectedBase) m_recalibrateTimer->start();
 }

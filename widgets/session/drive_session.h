@@ -31,13 +31,15 @@ struct PendingDrive {
   Drive drive;
   std::unique_ptr<FrameCache> frames;
   std::optional<DriveLock> lock;
+  MovementDots dots;      ///< annotations/movement.csv as load() read it
   bool reopened = false;  ///< the session's drive again: it keeps the lock it holds
 };
 
 /// The open drive and what the workbench knows about it: its frames and lock,
-/// the hand movement dots (as the movement pane last reported them), the
-/// drive-wide movement detection with its calibration, and the thesis's
-/// sampling schedule. Panes observe it (driveOpened(), detectionChanged(),
+/// the hand movement dots (their one owner: the movement pane edits them
+/// here, every change saved at once), the drive-wide movement detection with
+/// its calibration, and the thesis's sampling schedule. Panes observe it
+/// (driveOpened(), detectionChanged(), movementDotsChanged(),
 /// annotationsChanged()); the main window only shows what it says. Detection,
 /// its refits and reloading the kept detection run on the given JobRunner.
 class DriveSession : public QObject {
@@ -75,11 +77,16 @@ class DriveSession : public QObject {
   /// The class bands (from the settings) every class the session gives uses.
   void setClassifier(const MovementClassifier& c) { m_classifier = c; }
   const MovementClassifier& classifier() const { return m_classifier; }
-  /// The drive's hand movement dots, after each change (the movement pane
-  /// edits them); a calibrated detection is refitted on them once they pause.
-  /// Emits annotationsChanged().
-  void setMovementDots(const MovementDots& dots);
+  /// The open drive's hand movement dots (read when it opened; none while no drive is open).
   const MovementDots& movementDots() const { return m_dots; }
+  /// Places or replaces the dot of `dot.frame` and saves movement.csv at once
+  /// (atomically; a failure emits saveFailed() and the dot stays). A
+  /// calibrated detection is refitted on the dots once they pause. Emits
+  /// movementDotsChanged() and annotationsChanged(). Ignored while no drive is open.
+  void setMovementDot(const MovementDot& dot);
+  /// Removes the dot of `frame`, saving and emitting as setMovementDot() does;
+  /// false (and nothing emitted) if it had none.
+  bool removeMovementDot(int frame);
   /// Region masks were saved or imported. Emits annotationsChanged().
   void masksChanged() { emit annotationsChanged(); }
 
@@ -122,8 +129,12 @@ class DriveSession : public QObject {
   void detectionMethodChanged();
   /// The detection changed (a new one or a refit; opening a drive clears it before driveOpened()).
   void detectionChanged();
+  /// The hand dot of `frame` was placed, moved or removed (followed by annotationsChanged()).
+  void movementDotsChanged(int frame);
   /// Hand dots or region masks changed.
   void annotationsChanged();
+  /// Saving the movement dots failed; the message names the file.
+  void saveFailed(const QString& message);
   /// Something to tell the user in the status bar.
   void message(const QString& text, int timeoutMs);
   /// A job failed; the message says why.
@@ -131,6 +142,8 @@ class DriveSession : public QObject {
 
  private:
   void recalibrateDetection();
+  /// Saves the dots and tells the observers that `frame`'s dot changed.
+  void movementDotChanged(int frame);
   /// " — skipped 2 unreadable frames: 12, 40" for the status bar; empty if none was skipped.
   static QString skippedFramesNote(const UnreadableFrames& unreadable);
 
