@@ -346,14 +346,29 @@ void MainWindow::wireActions() {
     updateAutoLayer();
   });
   connect(a->learnFromCorrections, &QAction::toggled, m_review, &ReviewQueue::setLearnFromCorrections);
-  // Learn from corrections: rebuild the grids from the hand masks (a job), then re-annotate (a job).
+  // Learn from corrections: rebuild the grids or retrain the classifier on the hand masks (a job), whichever
+  // annotated the drive, then re-annotate with it (a job).
   connect(m_review, &ReviewQueue::relearnRequested, this, [this] {
-    if (!m_session->isOpen() || m_grids->buildFromDrive(QString::fromStdString(m_session->drive()->dir().string())) == 0)
+    const std::optional<Annotator> kind = m_review->lastAnnotator();
+    if (!m_session->isOpen() || !kind) return m_review->relearnHandled();
+    if (*kind != Annotator::Grid) {
+      if (m_assistant->relearnFromDrive() == 0) return m_review->relearnHandled();
+      statusBar()->showMessage(tr("Learning from the corrections: retraining the classifier…"), 5000);
+    } else if (m_grids->buildFromDrive(QString::fromStdString(m_session->drive()->dir().string())) == 0) {
       m_review->relearnHandled();
-    else statusBar()->showMessage(tr("Learning from the corrections: rebuilding the grids…"), 5000);
+    } else {
+      statusBar()->showMessage(tr("Learning from the corrections: rebuilding the grids…"), 5000);
+    }
+  });
+  connect(m_assistant, &AppearanceAssistant::relearnFinished, this, [this](bool ok, const QString& message) {
+    if (!m_review->relearnPending() || m_review->lastAnnotator() == Annotator::Grid) return;
+    m_review->relearnHandled();
+    if (!ok) return reportError(message);
+    statusBar()->showMessage(message, 5000);
+    if (const std::optional<Annotator> kind = m_review->lastAnnotator()) annotateDrive(*kind);
   });
   connect(m_grids, &GridsPane::gridsChanged, this, [this] {
-    if (!m_review->relearnPending()) return;
+    if (!m_review->relearnPending() || m_review->lastAnnotator() != Annotator::Grid) return;
     m_review->relearnHandled();
     annotateDrive(Annotator::Grid);
   });

@@ -17,6 +17,7 @@
 #include "main_window.h"
 #include "panes/crayon_pane.h"
 #include "session/appearance_assistant.h"
+#include "session/review_queue.h"
 #include "test_support.h"
 #include "views/crayon_canvas.h"
 #include "widget_test_support.h"
@@ -201,4 +202,50 @@ TEST(AppearanceAssist, OneLabelAloneTrainsNothingAndSaysWhy) {
   ASSERT_TRUE(QTest::qWaitFor([&] { return !assist->busy(); }, 20000));
   EXPECT_FALSE(assist->hasModel());
   EXPECT_TRUE(canvas->prediction().empty());
+}
+
+TEST(AppearanceAssist, AfterAClassifierRunACorrectionRetrainsOnTheHandMasksAndReannotatesTheDrive) {
+  Fixture f;
+  writeTwoTextureDrive(f.drive, 6);
+  // Frame 1 painted as it looks: the grey half safe, the green half unsafe; every frame Center.
+  cv::Mat painted(kH, kW, CV_8UC1, cv::Scalar(kSafe));
+  painted.colRange(kBoundary, kW).setTo(kUnsafe);
+  const AnnotationStore store(f.drive / "annotations");
+  store.writeMask(1, painted);
+  MovementDots dots;
+  for (int frame = 0; frame < 6; ++frame) dots.set({frame, kW / 2.0, kH / 2.0, {}});
+  store.writeMovement(dots);
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::openAndWait(w, f.drive));
+  w.jobs()->waitForAll();
+  w.reviewQueue()->setRelearnDelay(50);
+  AppearanceAssistant* assist = w.appearanceAssistant();
+  // A first model from the hand masks (Assist stays off), then the drive annotated with it.
+  ASSERT_GT(assist->relearnFromDrive(), 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return assist->hasModel(); }, 30000));
+  ASSERT_EQ(assist->lastStats().frames, 1);
+  ASSERT_GT(w.annotateDrive(Annotator::Classifier), 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.reviewQueue()->running(); }, 30000));
+  const cv::Point grey(20, kH / 2), green(kW - 20, kH / 2);
+  ASSERT_EQ(w.reviewQueue()->autoMask(4).at<uchar>(grey), kSafe);
+  ASSERT_EQ(w.reviewQueue()->autoMask(4).at<uchar>(green), kUnsafe);
+
+  // The annotator corrects frame 3: the green is safe there. Saved, it retrains on frames 1 and 3 in the
+  // background (green now safe in one, unsafe in the other: no longer sure) and re-annotates the drive.
+  w.showPane(MainWindow::kRegionsPane);
+  w.showFrame(3);
+  ASSERT_TRUE(w.waitForFrame());
+  ASSERT_TRUE(w.crayonPane()->startFrom(cv::Mat(kH, kW, CV_8UC1, cv::Scalar(kSafe)), "correct"));
+  ASSERT_TRUE(w.crayonPane()->save());
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&] {
+        return assist->trainCount() == 2 && !w.reviewQueue()->relearnPending() && !w.reviewQueue()->running() &&
+               w.reviewQueue()->autoMask(4).at<uchar>(green) != kUnsafe;
+      },
+      30000));
+  EXPECT_EQ(assist->lastStats().frames, 2);
+  EXPECT_EQ(w.reviewQueue()->autoMask(4).at<uchar>(grey), kSafe);
+  // The hand masks are as painted.
+  EXPECT_EQ(cv::countNonZero(store.readMask(1) != painted), 0);
+  EXPECT_EQ(cv::countNonZero(store.readMask(3) != kSafe), 0);
 }

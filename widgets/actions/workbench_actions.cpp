@@ -118,8 +118,8 @@ WorkbenchActions::WorkbenchActions(QUndoGroup* undoGroup, QObject* parent) : QOb
   learnFromCorrections = make("actionLearnFromCorrections", tr("&Learn From Corrections"), {});
   learnFromCorrections->setCheckable(true);
   learnFromCorrections->setChecked(true);
-  learnFromCorrections->setStatusTip(tr("After a grid run, each saved correction or accept rebuilds the grids and "
-                                        "re-annotates the drive in the background"));
+  learnFromCorrections->setStatusTip(tr("After Annotate Drive, each saved correction or accept rebuilds the grids "
+                                        "(or retrains the classifier) and re-annotates the drive in the background"));
 
   nextDue = make("actionNextDue", tr("Next Frame &Due"), Qt::Key_N);
   nextDue->setStatusTip(tr("The next frame the thesis's sampling asks for (every 100th; every 10th while turning)"));

@@ -36,11 +36,13 @@ AppearanceAssistant::AppearanceAssistant(JobRunner* jobs, QObject* parent) : QOb
 
 AppearanceAssistant::~AppearanceAssistant() {
   if (m_job && m_jobs) m_jobs->cancel(m_job);
+  if (m_relearnJob && m_jobs) m_jobs->cancel(m_relearnJob);
 }
 
 void AppearanceAssistant::setDrive(std::optional<Drive> drive, ClassOf classOf) {
   if (m_job && m_jobs) m_jobs->cancel(m_job);
-  m_job = 0;
+  if (m_relearnJob && m_jobs) m_jobs->cancel(m_relearnJob);
+  m_job = m_relearnJob = 0;
   ++m_generation;
   m_delay.stop();
   m_drive = std::move(drive);
@@ -148,6 +150,54 @@ void AppearanceAssistant::start(bool retrain) {
         if (!out->labels.empty()) emit predictionReady(frame, out->labels);
         if (frame != m_frame && m_model) start(false);  // the user moved on meanwhile: predict the frame now shown
       });
+}
+
+int AppearanceAssistant::relearnFromDrive() {
+  if (!m_drive || !m_jobs) return 0;
+  if (m_relearnJob) m_jobs->cancel(m_relearnJob);  // the newer corrections win
+  std::vector<int> saved = AnnotationStore(m_drive->annotationsDir()).maskFrames();
+  if (static_cast<int>(saved.size()) > kRelearnFrames) {
+    std::vector<int> spread;
+    for (int i = 0; i < kRelearnFrames; ++i) spread.push_back(saved[saved.size() * static_cast<std::size_t>(i) / kRelearnFrames]);
+    saved = std::move(spread);
+  }
+  std::vector<std::pair<int, MovementClass>> frames;
+  for (int f : saved) frames.emplace_back(f, m_classOf ? m_classOf(f) : 0);
+  const int generation = m_generation;
+  auto out = std::make_shared<AssistOutcome>();
+  m_relearnJob = m_jobs->start(
+      tr("Retraining the classifier on the hand masks"),
+      [drive = *m_drive, frames, options = m_options, out](const JobControl& job) {
+        const auto source = drive.openFrames();
+        const AnnotationStore store(drive.annotationsDir());
+        std::vector<AppearanceTrainingFrame> training;
+        for (const auto& [f, c] : frames) {
+          if (job.stopRequested()) throw JobCancelled{};
+          const cv::Mat bgr = source->read(f, FrameMode::Color);
+          training.push_back({bgr, store.readMask(f, bgr.size()), c});
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        try {
+          out->model = std::make_shared<const AppearanceModel>(trainAppearance(training, options, job, &out->stats));
+        } catch (const std::invalid_argument&) {
+          out->message = QObject::tr("Nothing to relearn the classifier from: the hand masks need both safe and unsafe.");
+        }
+        out->trainSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return QVariant();
+      },
+      [this, generation, out](const JobResult& r) {
+        if (generation != m_generation) return;  // another drive meanwhile
+        m_relearnJob = 0;
+        if (r.outcome == JobResult::Outcome::Failed) return emit relearnFinished(false, tr("Relearning failed: %1").arg(r.error));
+        if (r.outcome != JobResult::Outcome::Finished) return emit relearnFinished(false, tr("Relearning cancelled."));
+        if (!out->model) return emit relearnFinished(false, out->message);
+        m_model = out->model;
+        m_stats = out->stats;
+        m_trainSeconds = out->trainSeconds;
+        ++m_trained;
+        emit relearnFinished(true, tr("Classifier: retrained on %1 hand frames (%2 s).").arg(m_stats.frames).arg(m_trainSeconds, 0, 'f', 2));
+      });
+  return m_relearnJob;
 }
 
 }  // namespace digihead

@@ -57,6 +57,15 @@ class AppearanceAssistant : public QObject {
   /// `frame` is now shown (with its mask): predict with the current model.
   void frameShown(int frame, const cv::Mat& mask);
 
+  /// Learn from corrections after an Annotate Drive with the classifier:
+  /// retrains on the drive's saved hand masks (every one, spread evenly over
+  /// the drive beyond kRelearnFrames) in the background, whether or not
+  /// Assist is on; relearnFinished() follows. Returns the job's id, 0 when no
+  /// drive is open.
+  int relearnFromDrive();
+  /// The most hand frames a relearn trains on: about 4 s of training.
+  static constexpr int kRelearnFrames = 50;
+
   bool hasModel() const { return m_model != nullptr; }
   const AppearanceModel* model() const { return m_model.get(); }
   /// Retrains finished since setDrive() (tests, status).
@@ -71,6 +80,8 @@ class AppearanceAssistant : public QObject {
   void predictionReady(int frame, const cv::Mat& labels);
   /// What the assistant is doing, for the pane's info line.
   void statusChanged(const QString& text);
+  /// A relearnFromDrive() ended: `ok` with the new model in place, else why not.
+  void relearnFinished(bool ok, const QString& message);
 
  private:
   void start(bool retrain);
@@ -87,6 +98,7 @@ class AppearanceAssistant : public QObject {
   cv::Mat m_mask;  // the frame's current painting (a copy)
   std::shared_ptr<const AppearanceModel> m_model;
   int m_job = 0;
+  int m_relearnJob = 0;
   int m_generation = 0;
   int m_trained = 0;
   AppearanceTrainingStats m_stats;

@@ -249,9 +249,9 @@ void ReviewQueue::setMovementConfidence(std::map<int, double> confidence) {
 }
 
 void ReviewQueue::setHandFrames(std::vector<int> frames) {
-  // A frame the tool had annotated that now has a hand mask is a correction (or an accept): something to learn.
-  // Only the grids are relearnt here: Classifier Assist retrains from the painting itself.
-  if (m_learn && m_lastKind == Annotator::Grid)
+  // A frame the tool had annotated that now has a hand mask is a correction (or an accept): something to learn
+  // (the window rebuilds the grids or retrains the classifier, whichever annotated the drive).
+  if (m_learn && m_lastKind)
     for (int f : frames)
       if (hasAuto(f) && !std::binary_search(m_hand.begin(), m_hand.end(), f)) {
         m_relearnTimer.start();

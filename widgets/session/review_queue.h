@@ -62,9 +62,10 @@ class ReviewQueue : public QObject {
   const ReviewOrderOptions& options() const { return m_options; }
 
   /// Learn from corrections: when a frame with an auto mask gets a hand mask
-  /// (a correction saved, or Accept) after a grid run, relearnRequested() is
+  /// (a correction saved, or Accept) after an auto run, relearnRequested() is
   /// emitted once the saves pause (relearnDelay()); the window rebuilds the
-  /// grids and re-annotates, then calls relearnHandled().
+  /// grids or retrains the classifier (lastAnnotator()) and re-annotates, then
+  /// calls relearnHandled().
   void setLearnFromCorrections(bool on);
   bool learnsFromCorrections() const { return m_learn; }
   void setRelearnDelay(int ms) { m_relearnTimer.setInterval(ms); }
