@@ -527,7 +527,8 @@ bool MainWindow::lockDrive(PendingDrive& pending, bool quiet) {
 }
 
 void MainWindow::endDriveJobs() {
-  // Both stop at the next frame or file, each written whole: the wait is short.
+  // Each stops at the next frame or file, written whole: the wait is short.
+  m_review->endRun();
   if (m_propagateJob) m_jobs->cancelAndWait(m_propagateJob);
   while (!m_importJobs.empty()) {
     const auto [key, id] = *m_importJobs.begin();

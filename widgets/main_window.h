@@ -172,8 +172,8 @@ class MainWindow : public QMainWindow {
   std::optional<PendingDrive> readDrive(const QString& dir, bool quiet);
   bool lockDrive(PendingDrive& pending, bool quiet);
   bool resolveUnsavedBeforeOpening(bool quiet);
-  /// Cancels the jobs writing into the open drive (Propagate, Import Labels)
-  /// and waits for them: none may write into a drive the window lets go of.
+  /// Cancels the jobs writing into the open drive (Annotate Drive, Propagate,
+  /// Import Labels) and waits for them: none may write into a drive the window lets go of.
   void endDriveJobs();
   void setAnnotationStores(const PendingDrive& pending);
   /// The panes onto the session's new drive (driveOpened()).

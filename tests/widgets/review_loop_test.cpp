@@ -344,3 +344,50 @@ TEST(ReviewLoop, ASavedCorrectionRebuildsTheGridsAndReannotatesInTheBackground) 
   EXPECT_EQ(f.w->jobs()->runningCount(), 0);
   EXPECT_EQ(f.w->gridsPane()->framesBehind(0), 2u);
 }
+
+TEST(ReviewLoop, OpeningAnotherDriveEndsAnAnnotateDriveRunBeforeItWritesIntoTheOldOne) {
+  digihead::test::WorkbenchFixture f;
+  constexpr int kMany = 400, kBigW = 320, kBigH = 240;  // long enough that the open lands mid-run
+  digihead::test::writeImageDrive(f.drive, 0, kMany, cv::Size(kBigW, kBigH));
+  const fs::path other = f.tmp / "other";
+  digihead::test::writeImageDrive(other, 0, 10, cv::Size(kBigW, kBigH));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  cv::Mat grid(kBigH, kBigW, CV_8UC1, cv::Scalar(1));
+  grid.rowRange(kBigH / 2, kBigH).setTo(2);
+  PGridSet set;
+  set.add(0, grid);
+  w.gridsPane()->setGrids(set);
+  // The other drive is opened once a few frames are written, while the run goes on.
+  bool opened = false, runningAtOpen = false, runningAfterOpen = true;
+  std::vector<fs::path> filesAtOpen;
+  int job = 0;
+  QObject::connect(w.jobs(), &JobRunner::jobProgress, &w, [&](int id, qint64 done, qint64) {
+    if (opened || id != job || done < 3) return;
+    runningAtOpen = !w.jobs()->title(job).isEmpty();
+    opened = w.openDrive(qpath(other), true);
+    runningAfterOpen = !w.jobs()->title(job).isEmpty();
+    filesAtOpen = filesUnder(f.drive / "auto");
+  });
+  job = w.annotateDrive(Annotator::Grid);
+  ASSERT_GT(job, 0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return opened; }, 20000));
+  EXPECT_TRUE(runningAtOpen);
+  EXPECT_FALSE(runningAfterOpen);  // ended before openDrive() returned
+  EXPECT_FALSE(w.reviewQueue()->running());
+  ASSERT_TRUE(QTest::qWaitFor([&] { return w.jobs()->runningCount() == 0; }, 20000));
+  QCoreApplication::processEvents();
+  // Nothing was written into the old drive after it was let go of; what was is whole.
+  EXPECT_EQ(filesUnder(f.drive / "auto"), filesAtOpen);
+  std::size_t masks = 0;
+  for (const fs::path& p : filesAtOpen) {
+    if (p == "summary.json") continue;
+    const cv::Mat m = cv::imread((f.drive / "auto" / p).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(m.size(), cv::Size(kBigW, kBigH)) << p;
+    masks += p.parent_path() == "regions";
+  }
+  EXPECT_GE(masks, 3u);
+  EXPECT_LT(masks, static_cast<std::size_t>(kMany));
+  EXPECT_FALSE(fs::exists(other / "auto"));
+  EXPECT_EQ(w.reviewQueue()->autoFrames(), 0u);  // the new drive's queue holds nothing of the old one
+}

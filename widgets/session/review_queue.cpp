@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <unordered_map>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -124,6 +125,13 @@ void ReviewQueue::setLearnFromCorrections(bool on) {
 ReviewQueue::~ReviewQueue() {
   if (m_jobs && m_annotateJob) m_jobs->cancel(m_annotateJob);
   if (m_jobs && m_loadJob) m_jobs->cancel(m_loadJob);
+}
+
+void ReviewQueue::endRun() {
+  if (!m_jobs || !m_annotateJob) return;
+  ++m_generation;  // its result belongs to the drive let go of
+  const int id = std::exchange(m_annotateJob, 0);
+  m_jobs->cancelAndWait(id);
 }
 
 int ReviewQueue::setDrive(std::optional<Drive> drive) {

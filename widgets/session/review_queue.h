@@ -53,6 +53,10 @@ class ReviewQueue : public QObject {
   int annotate(std::shared_ptr<const FrameAnnotator> annotator, FrameShifts shifts);
   bool running() const { return m_annotateJob != 0; }
   int annotateJob() const { return m_annotateJob; }
+  /// Cancels a running Annotate Drive and waits for it, without reporting it:
+  /// the drive is being let go of, so nothing may be written into it after
+  /// this returns (its last file is written whole).
+  void endRun();
 
   /// Movement confidence per frame (the window's detection): reorders the queue.
   void setMovementConfidence(std::map<int, double> confidence);
