@@ -391,3 +391,25 @@ TEST(ReviewLoop, OpeningAnotherDriveEndsAnAnnotateDriveRunBeforeItWritesIntoTheO
   EXPECT_FALSE(fs::exists(other / "auto"));
   EXPECT_EQ(w.reviewQueue()->autoFrames(), 0u);  // the new drive's queue holds nothing of the old one
 }
+
+TEST(ReviewLoop, TheTimelinesDoubtRowSpansTheDrivesRangeOfDoubt) {
+  TimelineWidget t;
+  t.setRange(0, 9);
+  t.resize(408, 46);
+  t.setDoubt({{1, 0.1}, {5, 0.3}, {8, 0.2}});  // doubts as real drives give them: close together
+  EXPECT_DOUBLE_EQ(t.doubtBrightness(0.1), TimelineWidget::kMinDoubtBrightness);
+  EXPECT_DOUBLE_EQ(t.doubtBrightness(0.2), 0.6);
+  EXPECT_DOUBLE_EQ(t.doubtBrightness(0.3), 1.0);
+  const QImage img = t.grab().toImage();
+  const int y = static_cast<int>(4 + 38.0 * 7 / 8);  // the middle of the fourth row of the track (4 … 42)
+  auto at = [&](int frame) { return img.pixelColor(static_cast<int>(t.xOf(frame)), y); };
+  auto scaled = [](double k) {
+    return QColor::fromRgbF(kDoubtColor.redF() * k, kDoubtColor.greenF() * k, kDoubtColor.blueF() * k);
+  };
+  EXPECT_EQ(at(5), kDoubtColor);  // the most doubtful frame: full magenta
+  EXPECT_EQ(at(8), scaled(0.6));
+  EXPECT_EQ(at(1), scaled(TimelineWidget::kMinDoubtBrightness));
+  EXPECT_EQ(at(3), QColor(40, 42, 46));  // no doubt (a hand frame): the track
+  t.setDoubt({{2, 0.25}});  // one level of doubt: shown in full
+  EXPECT_DOUBLE_EQ(t.doubtBrightness(0.25), 1.0);
+}

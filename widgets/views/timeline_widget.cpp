@@ -62,7 +62,20 @@ int TimelineWidget::frameAt(double x) const {
 
 void TimelineWidget::setDoubt(std::map<int, double> doubt) {
   m_doubt = std::move(doubt);
+  m_doubtMin = m_doubtMax = 0;
+  if (!m_doubt.empty()) {
+    const auto [lo, hi] = std::minmax_element(m_doubt.begin(), m_doubt.end(),
+                                              [](const auto& a, const auto& b) { return a.second < b.second; });
+    m_doubtMin = lo->second;
+    m_doubtMax = hi->second;
+  }
   update();
+}
+
+double TimelineWidget::doubtBrightness(double doubt) const {
+  if (!(m_doubtMax > m_doubtMin)) return 1;  // one level of doubt: all equally worth a look
+  const double r = std::clamp((doubt - m_doubtMin) / (m_doubtMax - m_doubtMin), 0.0, 1.0);
+  return kMinDoubtBrightness + (1 - kMinDoubtBrightness) * r;
 }
 
 void TimelineWidget::paintEvent(QPaintEvent*) {
@@ -81,7 +94,7 @@ void TimelineWidget::paintEvent(QPaintEvent*) {
   }
   for (const auto& [frame, d] : m_doubt) {
     if (frame < m_first || frame > m_last) continue;
-    const double k = std::clamp(d, 0.0, 1.0);
+    const double k = doubtBrightness(d);
     p.fillRect(QRectF(xOf(frame) - w / 2, t.top() + 3 * rowH, w, rowH),
                QColor::fromRgbF(kDoubtColor.redF() * k, kDoubtColor.greenF() * k, kDoubtColor.blueF() * k));
   }

@@ -30,9 +30,16 @@ class TimelineWidget : public QWidget {
   const std::map<int, MovementClass>& detectedClasses() const { return m_classes; }
 
   /// Review doubt per frame (0 … 1, ReviewQueue's scores): drawn as a fourth
-  /// row, magenta as bright as the doubt; empty hides the row.
+  /// row in magenta, scaled to the drive's range (doubtBrightness()); empty
+  /// hides the row.
   void setDoubt(std::map<int, double> doubt);
   const std::map<int, double>& doubt() const { return m_doubt; }
+  /// How bright (kMinDoubtBrightness … 1) the row draws a doubt: the drive's
+  /// least doubtful frame dimmest, its most doubtful full magenta. Real doubts
+  /// cluster (0.05–0.4 on the sample drives), so drawn as they are the row
+  /// hardly showed against the dark track; the order is what the row is for.
+  double doubtBrightness(double doubt) const;
+  static constexpr double kMinDoubtBrightness = 0.2;
 
   /// x (widget px) of a frame's centre on the track, and the inverse.
   double xOf(int frame) const;
@@ -58,6 +65,7 @@ class TimelineWidget : public QWidget {
   std::set<int> m_regions;
   std::map<int, MovementClass> m_classes;
   std::map<int, double> m_doubt;
+  double m_doubtMin = 0, m_doubtMax = 0;
   int m_bands = 6;
 };
 
