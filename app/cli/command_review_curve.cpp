@@ -23,7 +23,7 @@ void addReviewCurveCommand(CLI::App& app) {
   struct Options {
     std::string drive, gold = "annotations", classes = "klt", annotator = "classifier", orders = "doubt,sequential";
     std::string levels = "0.5,0.6,0.7,0.8", reach = "0.97,0.98,0.99,0.995,0.999", gridMode = "shrink", plot;
-    std::string regionDoubt = "unsure";
+    std::string regionDoubt = "unsure", firstFrame = "middle";
     int maxHand = 30, every = 1, cell = 5;
     double targetAccuracy = 0.97, targetCompleteness = 0.7, threshold = 0.9, roiTop = 0.5;
     AppearanceForestOptions forest;
@@ -43,6 +43,9 @@ void addReviewCurveCommand(CLI::App& app) {
                   "The doubt order's region doubt: unsure (share of unsure pixels, as the workbench) or expected-error")
       ->capture_default_str();
   cmd->add_option("--max-hand", opt->maxHand, "Steps: 1 … this many hand frames")->capture_default_str();
+  cmd->add_option("--first", opt->firstFrame,
+                  "The doubt order's first frame: middle (of the pool) or representative (the appearance medoid)")
+      ->capture_default_str();
   cmd->add_option("--every", opt->every, "The frames an order may paint: every k-th frame with a gold mask (all are scored)")
       ->capture_default_str();
   cmd->add_option("--target-accuracy", opt->targetAccuracy, "The accuracy an order must reach …")->capture_default_str();
@@ -74,6 +77,7 @@ void addReviewCurveCommand(CLI::App& app) {
     ro.completenessLevels = fractionList(opt->levels, "--completeness");
     ro.reachLevels = fractionList(opt->reach, "--reach");
     ro.regionDoubt = parseRegionDoubt(opt->regionDoubt);
+    ro.firstFrame = parseFirstFrame(opt->firstFrame);
     ro.maxHandFrames = opt->maxHand;
     ro.every = opt->every;
     ro.targetAccuracy = opt->targetAccuracy;

@@ -14,7 +14,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "annotate/representative_frame.h"
 #include "common/enum_names.h"
+#include "drive/drive.h"
+#include "drive/frame_source.h"
 #include "eval/appearance_evaluation.h"
 
 namespace digihead {
@@ -22,6 +25,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kRepresentativeCompared = 500;  // frames compared for the first pick: bounded on long drives
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -235,6 +239,8 @@ constexpr EnumName<ReviewOrderKind> kReviewOrderNames[] = {
     {ReviewOrderKind::Doubt, "doubt"}, {ReviewOrderKind::Sequential, "sequential"}, {ReviewOrderKind::Random, "random"}};
 constexpr EnumName<RegionDoubt> kRegionDoubtNames[] = {{RegionDoubt::UnsureShare, "unsure"},
                                                        {RegionDoubt::ExpectedError, "expected-error"}};
+constexpr EnumName<FirstFrame> kFirstFrameNames[] = {{FirstFrame::Middle, "middle"},
+                                                     {FirstFrame::Representative, "representative"}};
 
 std::string reviewOrderKindName(ReviewOrderKind order) { return enumName(kReviewOrderNames, order); }
 
@@ -243,6 +249,12 @@ std::string regionDoubtName(RegionDoubt measure) { return enumName(kRegionDoubtN
 
 RegionDoubt parseRegionDoubt(const std::string& name) {
   return enumFromName(kRegionDoubtNames, name, "region doubt", "unsure or expected-error");
+}
+
+std::string firstFrameName(FirstFrame rule) { return enumName(kFirstFrameNames, rule); }
+
+FirstFrame parseFirstFrame(const std::string& name) {
+  return enumFromName(kFirstFrameNames, name, "first frame", "middle or representative");
 }
 
 ReviewOrderKind parseReviewOrderKind(const std::string& name) {
@@ -287,6 +299,7 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
   ReviewCurves out;
   out.annotator = annotatorName(options.annotator);
   out.regionDoubt = regionDoubtName(options.regionDoubt);
+  out.firstFrame = firstFrameName(options.firstFrame);
   out.levels = options.completenessLevels;
   out.reachLevels = options.reachLevels;
   out.targetAccuracy = options.targetAccuracy;
@@ -295,6 +308,16 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
   out.frames = data.testFrames().size();
   out.pool = pool.size();
   const std::size_t steps = std::min(pool.size(), static_cast<std::size_t>(options.maxHandFrames));
+  // The Doubt order's first frame: nothing is known before any painting but what the frames look like.
+  std::size_t doubtFirst = pool[pool.size() / 2];
+  if (options.firstFrame == FirstFrame::Representative &&
+      std::find(options.orders.begin(), options.orders.end(), ReviewOrderKind::Doubt) != options.orders.end()) {
+    std::vector<int> candidates;
+    for (std::size_t i : pool) candidates.push_back(data.trainFrames()[i].frame);
+    const std::unique_ptr<FrameSource> frames = Drive::open(train[0].drive).openFrames();
+    const int frame = representativeFrame(*frames, candidates, sweep.roi, kRepresentativeCompared, {{}, job.stop});
+    doubtFirst = poolOfFrame.at(frame);
+  }
   const ReviewSimulation sim(data, train, test, sweep, options);
   const std::size_t total = steps * options.orders.size();
   std::size_t done = 0;
@@ -322,7 +345,7 @@ ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrain
           added = data.trainFrames()[hand.back()].frame;
           break;
         case ReviewOrderKind::Doubt: {
-          std::size_t next = pool[pool.size() / 2];
+          std::size_t next = doubtFirst;
           if (n > 1) {
             std::vector<FrameEvidence> evidence;
             std::vector<int> handFrames;
@@ -364,6 +387,7 @@ nlohmann::json ReviewCurves::toJson() const {
   nlohmann::json j;
   j["annotator"] = annotator;
   j["region_doubt"] = regionDoubt;
+  j["first_frame"] = firstFrame;
   j["frames"] = frames;
   j["pool"] = pool;
   j["completeness_levels"] = levels;

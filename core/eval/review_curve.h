@@ -33,6 +33,14 @@ std::string regionDoubtName(RegionDoubt measure);
 /// @throws std::invalid_argument for anything but "unsure", "expected-error"
 RegionDoubt parseRegionDoubt(const std::string& name);
 
+/// The Doubt order's first frame, painted before any annotator exists to doubt with:
+///  - Middle: the middle of the pool, as Sequential with n = 1;
+///  - Representative: the appearance medoid of the pool (representativeFrame()).
+enum class FirstFrame { Middle, Representative };
+std::string firstFrameName(FirstFrame rule);
+/// @throws std::invalid_argument for anything but "middle", "representative"
+FirstFrame parseFirstFrame(const std::string& name);
+
 struct ReviewCurveOptions {
   Annotator annotator = Annotator::Classifier;
   std::vector<ReviewOrderKind> orders{ReviewOrderKind::Doubt, ReviewOrderKind::Sequential};
@@ -49,6 +57,7 @@ struct ReviewCurveOptions {
   GridMode gridMode = GridMode::Shrink;  ///< the grids' mode (Annotator::Grid)
   ReviewOrderOptions doubt;            ///< the doubt score of the Doubt order
   RegionDoubt regionDoubt = RegionDoubt::UnsureShare;
+  FirstFrame firstFrame = FirstFrame::Middle;  ///< the Doubt order's first frame
   std::uint64_t seed = 1;              ///< the Random order's shuffle
 };
 
@@ -80,6 +89,7 @@ struct ReviewCurve {
 struct ReviewCurves {
   std::string annotator;
   std::string regionDoubt;  ///< regionDoubtName() of the measure the Doubt order used
+  std::string firstFrame;   ///< firstFrameName() of the Doubt order's first frame
   std::vector<double> levels;
   std::vector<double> reachLevels;
   double targetAccuracy = 0, targetCompleteness = 0, threshold = 0;
@@ -100,8 +110,8 @@ struct ReviewCurves {
 /// At each step the order proposes a frame, the "annotator" paints it (its
 /// gold mask becomes a hand mask), the annotator is retrained on every hand
 /// frame (the grids rebuilt, or the classifier trained as trainSweepDrawModel()
-/// does) and the drive re-annotated and scored. Both orders start from the
-/// same frame: the middle of the pool (Sequential with n = 1).
+/// does) and the drive re-annotated and scored. Sequential starts from the
+/// middle of the pool, Doubt from ReviewCurveOptions::firstFrame.
 /// @throws std::invalid_argument when train and test are not one drive, for a
 ///         block that is not the sweep's cell, an empty pool; InputError; JobCancelled
 ReviewCurves runReviewCurves(const SweepData& data, const std::vector<SweepTrainDrive>& train,

@@ -1,9 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <QLabel>
+#include <QRegularExpression>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSpinBox>
 
+#include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
 #include "jobs/job_runner.h"
+#include "main_window.h"
 #include "panes/grids_pane.h"
 #include "pgrid/grid_comparison.h"
 #include "test_support.h"
@@ -130,4 +136,43 @@ TEST(GridsPane, BuildsTheGridsFromADriveInABackgroundJob) {
   EXPECT_EQ(pane.framesBehind(0), 3u);
   pane.setCellSize(1);
   EXPECT_EQ(pane.classImage(0).pixel(20, 2), qRgb(0, 0, 255));
+}
+
+// The helper that looked at the workbench under Xvfb at 1024×700 found the
+// fourth column of thumbnails cut at the splitter and the comparison legend
+// drawn under the comparison view.
+TEST(GridsPane, At1024x700TheThumbnailsFitTheirColumnAndTheLegendIsNotCovered) {
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  MainWindow w(&settings);
+  w.resize(1024, 700);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  w.showPane(MainWindow::kGridsPane);
+  w.gridsPane()->setGrids(centreSet(2));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.gridsPane()->findChildren<QLabel*>(QRegularExpression("^gridsThumb")).isEmpty(); }, 10000));
+  for (int i = 0; i < 3; ++i) {
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    QCoreApplication::processEvents();
+  }
+  ASSERT_EQ(w.size(), QSize(1024, 700));
+  // Every thumbnail whole inside the scroll area's width: no sideways scrolling.
+  auto* scroll = w.gridsPane()->findChild<QScrollArea*>("gridsThumbScroll");
+  ASSERT_NE(scroll, nullptr);
+  const QList<QLabel*> thumbs = w.gridsPane()->findChildren<QLabel*>(QRegularExpression("^gridsThumb"));
+  EXPECT_EQ(thumbs.size(), 13);
+  for (QLabel* t : thumbs) {
+    const QRect r(t->mapTo(scroll->viewport(), QPoint(0, 0)), t->size());
+    EXPECT_LE(r.right(), scroll->viewport()->width()) << t->objectName().toStdString();
+  }
+  EXPECT_EQ(scroll->horizontalScrollBar()->maximum(), 0);
+  // The legend below the comparison view, not under it, and tall enough for its lines.
+  auto* view = w.gridsPane()->findChild<QWidget*>("gridsCompare");
+  auto* legend = w.gridsPane()->findChild<QLabel*>("gridsCompareInfo");
+  ASSERT_NE(view, nullptr);
+  ASSERT_NE(legend, nullptr);
+  const QRect v(view->mapTo(&w, QPoint(0, 0)), view->size());
+  const QRect l(legend->mapTo(&w, QPoint(0, 0)), legend->size());
+  EXPECT_FALSE(v.intersects(l)) << "view " << v.y() << "+" << v.height() << ", legend " << l.y();
+  EXPECT_GE(legend->height(), legend->heightForWidth(legend->width()));
+  EXPECT_EQ(legend->visibleRegion().boundingRect(), legend->rect());
 }

@@ -1,6 +1,7 @@
 #include "panes/grids_pane.h"
 
 #include <QComboBox>
+#include <QEvent>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QGridLayout>
@@ -14,6 +15,7 @@
 #include <QSpinBox>
 #include <QSplitter>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "eval/grid_training.h"
 #include "jobs/job_runner.h"
@@ -26,7 +28,8 @@ namespace digihead {
 
 namespace {
 constexpr int kThumbWidth = 140;
-constexpr int kThumbsPerRow = 4;
+constexpr int kThumbsPerRow = 4;   // the widest the columns go
+constexpr int kThumbSpacing = 6;
 
 // `widget` after a label naming it, in a row of controls.
 void addLabelled(QBoxLayout* row, const QString& label, QWidget* widget) {
@@ -85,10 +88,12 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
 
   m_thumbHost = new QWidget;
   m_thumbs = new QGridLayout(m_thumbHost);
-  m_thumbs->setSpacing(6);
-  auto* scroll = new QScrollArea;
+  m_thumbs->setSpacing(kThumbSpacing);
+  auto* scroll = m_thumbScroll = new QScrollArea;
+  scroll->setObjectName("gridsThumbScroll");
   scroll->setWidget(m_thumbHost);
   scroll->setWidgetResizable(true);
+  scroll->viewport()->installEventFilter(this);  // the columns follow its width
 
   m_overlay = new FrameView;
   m_overlay->setObjectName("gridsOverlay");
@@ -135,6 +140,10 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
                                 "purple: safe in one, unsafe in the other."));
   m_compareInfo->setObjectName("gridsCompareInfo");
   m_compareInfo->setWordWrap(true);
+  // Two lines at the narrowest: a wrapped label's minimum is one line, so in a
+  // squeezed splitter the comparison view was laid over its first line.
+  m_compareInfo->setMinimumHeight(2 * m_compareInfo->fontMetrics().lineSpacing() + 2);
+  m_compareView->setMinimumHeight(70);  // what the legend's second line takes, so the pane still fits 700 px
   auto* compareBox = new QGroupBox(tr("Two-drive comparison (Figures 53–54)"));
   auto* cv = new QVBoxLayout(compareBox);
   auto* cRow = new QHBoxLayout;
@@ -154,9 +163,9 @@ GridsPane::GridsPane(QWidget* parent) : QWidget(parent) {
   split->addWidget(right);
   split->setStretchFactor(0, 1);
   split->setStretchFactor(1, 1);
-  // Room for a row of four class images; the frame views take the rest.
-  // Room for three thumbnails (the fourth column scrolls): with four the pane
-  // alone was wider than a 1024 px window.
+  // Room for three columns of thumbnails (four made the pane alone wider than
+  // a 1024 px window); wider, they take as many columns as fit, up to four,
+  // so none is cut at the splitter.
   scroll->setMinimumWidth((kThumbsPerRow - 1) * (kThumbWidth + 14) + 40);
 
   auto* top = new QVBoxLayout(this);
@@ -311,7 +320,6 @@ void GridsPane::showThumbnails(const std::vector<QImage>& thumbs) {
   for (QLabel* l : m_thumbLabels) delete l;
   m_thumbLabels.clear();
   const MovementClassifier& k = m_a->classifier();
-  const int perRow = kThumbsPerRow;
   for (int i = 0; i < k.classCount() && i < static_cast<int>(thumbs.size()); ++i) {
     const MovementClass c = k.fromIndex(i);
     auto* image = new QLabel(m_thumbHost);
@@ -319,11 +327,34 @@ void GridsPane::showThumbnails(const std::vector<QImage>& thumbs) {
     image->setPixmap(QPixmap::fromImage(thumbs[static_cast<std::size_t>(i)]));
     auto* caption = new QLabel(classCaption(c), m_thumbHost);
     caption->setAlignment(Qt::AlignCenter);
-    m_thumbs->addWidget(image, 2 * (i / perRow), i % perRow, Qt::AlignCenter);
-    m_thumbs->addWidget(caption, 2 * (i / perRow) + 1, i % perRow, Qt::AlignCenter);
     m_thumbLabels.push_back(image);
     m_thumbLabels.push_back(caption);
   }
+  m_thumbColumns = 0;
+  layOutThumbnails();
+}
+
+int GridsPane::thumbColumnsThatFit() const {
+  const QMargins m = m_thumbs->contentsMargins();
+  const int room = m_thumbScroll->viewport()->width() - m.left() - m.right() + kThumbSpacing;
+  return std::clamp(room / (kThumbWidth + kThumbSpacing), 1, kThumbsPerRow);
+}
+
+void GridsPane::layOutThumbnails() {
+  const int columns = thumbColumnsThatFit();
+  if (columns == m_thumbColumns) return;
+  m_thumbColumns = columns;
+  for (QLabel* l : m_thumbLabels) m_thumbs->removeWidget(l);
+  for (std::size_t j = 0; j + 1 < m_thumbLabels.size(); j += 2) {
+    const int i = static_cast<int>(j / 2);
+    m_thumbs->addWidget(m_thumbLabels[j], 2 * (i / columns), i % columns, Qt::AlignCenter);
+    m_thumbs->addWidget(m_thumbLabels[j + 1], 2 * (i / columns) + 1, i % columns, Qt::AlignCenter);
+  }
+}
+
+bool GridsPane::eventFilter(QObject* watched, QEvent* e) {
+  if (watched == m_thumbScroll->viewport() && e->type() == QEvent::Resize) layOutThumbnails();
+  return QWidget::eventFilter(watched, e);
 }
 
 void GridsPane::setCurrentFrame(int frame, const QImage& image, std::optional<double> shiftX) {

@@ -15,6 +15,7 @@ class QComboBox;
 class QDoubleSpinBox;
 class QGridLayout;
 class QLabel;
+class QScrollArea;
 class QSlider;
 class QSpinBox;
 
@@ -84,6 +85,11 @@ class GridsPane : public QWidget {
   void showThumbnails(const std::vector<QImage>& thumbs);
   void updateOverlay();
   void updateComparison();
+  /// Thumbnail columns that fit the scroll area's width (at least one).
+  int thumbColumnsThatFit() const;
+  /// Places the thumbnails in that many columns (a no-op when they already are).
+  void layOutThumbnails();
+  bool eventFilter(QObject* watched, QEvent* e) override;
   void openFile(bool second);
 
   QPointer<JobRunner> m_jobs;  // the window may delete its runner before its panes
@@ -101,7 +107,9 @@ class GridsPane : public QWidget {
   QLabel* m_info;
   QGridLayout* m_thumbs;
   QWidget* m_thumbHost;
-  std::vector<QLabel*> m_thumbLabels;
+  QScrollArea* m_thumbScroll;
+  std::vector<QLabel*> m_thumbLabels;  // image, caption, image, caption, … in class order
+  int m_thumbColumns = 0;              // as laid out; follows the scroll area's width
   FrameView* m_overlay;
   QSlider* m_opacity;
   QLabel* m_overlayInfo;

@@ -4,5 +4,6 @@ digihead_stage_tests(annotate
   drive_annotation_test.cpp
   frame_annotator_test.cpp
   mask_propagation_test.cpp
+  representative_frame_test.cpp
   review_order_test.cpp
 )

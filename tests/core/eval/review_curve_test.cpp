@@ -145,6 +145,36 @@ TEST(ReviewCurve, ExpectedErrorRanksByHowWrongTheAnnotatorExpectsToBe) {
   EXPECT_THROW(parseRegionDoubt("maybe"), std::invalid_argument);
 }
 
+TEST(ReviewCurve, TheRepresentativeFirstFrameIsTheAppearanceMedoidOfThePool) {
+  test::TempDir dir;
+  writeHalvesDrive(dir / "d");
+  // Frames 0–2 black with a white left share of 0, 0.5 and 1; frame 3 blue.
+  // L1 sums: 1 + 2 + 2, 1 + 1 + 2, 2 + 1 + 2, 6: frame 1 (the middle is 2).
+  const double white[] = {0, 0.5, 1};
+  for (int f = 0; f < 4; ++f) {
+    cv::Mat img(20, 20, CV_8UC3, f == 3 ? cv::Scalar(255, 0, 0) : cv::Scalar(0, 0, 0));
+    if (f < 3) img.colRange(0, static_cast<int>(white[f] * 20)).setTo(cv::Scalar(255, 255, 255));
+    cv::imwrite((dir / "d" / "frames" / (std::string(5, '0') + std::to_string(f) + ".png")).string(), img);
+  }
+  const Simulation sim(dir / "d");
+  ReviewCurveOptions o = gridOptions();
+  o.orders = {ReviewOrderKind::Doubt, ReviewOrderKind::Sequential};
+  o.maxHandFrames = 1;
+  o.firstFrame = FirstFrame::Representative;
+  const ReviewCurves r = sim.run(o);
+  EXPECT_EQ(r.firstFrame, "representative");
+  EXPECT_EQ(r.curves[0].points[0].added, 1);
+  EXPECT_EQ(r.curves[1].points[0].added, -1);  // Sequential keeps the middle frame
+  // Frame 1's grid is right on frames 0 and 1 and wrong on the right halves of 2 and 3:
+  // 400 hand px, then 800 of 1,200 auto px correct, as frame 2 gives by symmetry.
+  EXPECT_DOUBLE_EQ(r.curves[0].points[0].accuracyAtTarget, 880.0 / 1120.0);
+  EXPECT_EQ(r.toJson()["first_frame"], "representative");
+  o.firstFrame = FirstFrame::Middle;
+  EXPECT_EQ(sim.run(o).curves[0].points[0].added, 2);
+  EXPECT_EQ(parseFirstFrame("middle"), FirstFrame::Middle);
+  EXPECT_THROW(parseFirstFrame("best"), std::invalid_argument);
+}
+
 TEST(ReviewCurve, ThePoolIsEveryKthFrameAndEveryFrameIsScored) {
   test::TempDir dir;
   writeHalvesDrive(dir / "d");
