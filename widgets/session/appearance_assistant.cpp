@@ -9,6 +9,7 @@
 #include "appearance/appearance_annotation.h"
 #include "common/error.h"
 #include "drive/annotation_store.h"
+#include "drive/frame_source.h"
 #include "jobs/job_runner.h"
 
 namespace digihead {
@@ -23,6 +24,33 @@ struct AssistOutcome {
   double trainSeconds = 0;
   QString message;  // why nothing was trained (not an error)
 };
+
+/// Appends the saved hand masks of `frames` (frame, class), with their images, to `training`.
+void addHandFrames(std::vector<AppearanceTrainingFrame>& training, FrameSource& source, const Drive& drive,
+                   const std::vector<std::pair<int, MovementClass>>& frames, const JobControl& job) {
+  const AnnotationStore store(drive.annotationsDir());
+  for (const auto& [f, c] : frames) {
+    if (job.stopRequested()) throw JobCancelled{};
+    cv::Mat bgr = source.read(f, FrameMode::Color);
+    cv::Mat mask = store.readMask(f, bgr.size());
+    training.push_back({std::move(bgr), std::move(mask), c});
+  }
+}
+
+/// Trains `out.model` on `training`, timed; false (and no model) when there is
+/// nothing to learn from yet: no frames, or only one label painted.
+bool trainInto(AssistOutcome& out, const std::vector<AppearanceTrainingFrame>& training,
+               const AppearanceOptions& options, const JobControl& job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  bool trained = true;
+  try {
+    out.model = std::make_shared<const AppearanceModel>(trainAppearance(training, options, job, &out.stats));
+  } catch (const std::invalid_argument&) {
+    trained = false;
+  }
+  out.trainSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return trained;
+}
 
 }  // namespace
 
@@ -107,20 +135,11 @@ void AppearanceAssistant::start(bool retrain) {
         if (retrain) {
           std::vector<AppearanceTrainingFrame> training;
           if (!mask.empty() && mask.size() == bgr.size() && cv::countNonZero(mask) > 0) training.push_back({bgr, mask, cls});
-          const AnnotationStore store(drive.annotationsDir());
-          for (const auto& [f, c] : neighbours) {
-            if (job.stopRequested()) throw JobCancelled{};
-            training.push_back({frames->read(f, FrameMode::Color), store.readMask(f, bgr.size()), c});
-          }
-          const auto t0 = std::chrono::steady_clock::now();
-          try {
-            out->model = std::make_shared<const AppearanceModel>(trainAppearance(training, options, job, &out->stats));
-          } catch (const std::invalid_argument&) {
-            // Nothing to learn from yet (no frames, or only one label painted).
+          addHandFrames(training, *frames, drive, neighbours, job);
+          if (!trainInto(*out, training, options, job)) {
             out->model = model;
             out->message = QObject::tr("Classifier: paint both safe and unsafe to train it.");
           }
-          out->trainSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         if (out->model) out->labels = annotateFrame(*out->model, bgr, cls, ThresholdRule(threshold)).mask;
         return QVariant();
@@ -168,21 +187,10 @@ int AppearanceAssistant::relearnFromDrive() {
   m_relearnJob = m_jobs->start(
       tr("Retraining the classifier on the hand masks"),
       [drive = *m_drive, frames, options = m_options, out](const JobControl& job) {
-        const auto source = drive.openFrames();
-        const AnnotationStore store(drive.annotationsDir());
         std::vector<AppearanceTrainingFrame> training;
-        for (const auto& [f, c] : frames) {
-          if (job.stopRequested()) throw JobCancelled{};
-          const cv::Mat bgr = source->read(f, FrameMode::Color);
-          training.push_back({bgr, store.readMask(f, bgr.size()), c});
-        }
-        const auto t0 = std::chrono::steady_clock::now();
-        try {
-          out->model = std::make_shared<const AppearanceModel>(trainAppearance(training, options, job, &out->stats));
-        } catch (const std::invalid_argument&) {
+        addHandFrames(training, *drive.openFrames(), drive, frames, job);
+        if (!trainInto(*out, training, options, job))
           out->message = QObject::tr("Nothing to relearn the classifier from: the hand masks need both safe and unsafe.");
-        }
-        out->trainSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         return QVariant();
       },
       [this, generation, out](const JobResult& r) {
