@@ -215,14 +215,6 @@ TEST(CrayonPane, ToolKeysBrushKeysAndHideKeyWorkInTheWindow) {
 
 namespace {
 
-/// Lets posted layout requests land (a label's new text relayouts its row).
-void settleLayouts() {
-  for (int i = 0; i < 3; ++i) {
-    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-    QCoreApplication::processEvents();
-  }
-}
-
 /// Where each crayon tool sits in the window.
 std::vector<int> toolPositions(MainWindow& w) {
   std::vector<int> xs;
@@ -247,7 +239,7 @@ TEST(CrayonPane, TheToolBarStaysPutWhileTheMaskStatusChangesAndFitsAt1024px) {
   ASSERT_EQ(w.width(), 1024);
   ASSERT_TRUE(digihead::test::openAndWait(w, tmp / "d"));
   w.showPane(MainWindow::kRegionsPane);
-  settleLayouts();
+  digihead::test::settleLayouts();
   const std::vector<int> noMask = toolPositions(w);  // "no mask yet"
   // Every tool is on the bar, none in the » overflow.
   QToolBar* bar = w.crayonPane()->toolBar();
@@ -260,10 +252,10 @@ TEST(CrayonPane, TheToolBarStaysPutWhileTheMaskStatusChangesAndFitsAt1024px) {
   w.crayonPane()->canvas()->paintSegment({10, 10}, {20, 10});
   w.crayonPane()->canvas()->replaceMask(w.crayonPane()->canvas()->mask(), "paint");
   ASSERT_TRUE(w.crayonPane()->hasUnsavedChanges());
-  settleLayouts();
+  digihead::test::settleLayouts();
   EXPECT_EQ(toolPositions(w), noMask);  // "unsaved changes"
   ASSERT_TRUE(w.crayonPane()->save());
-  settleLayouts();
+  digihead::test::settleLayouts();
   EXPECT_EQ(toolPositions(w), noMask);  // "mask saved"
 }
 

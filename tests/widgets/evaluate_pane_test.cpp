@@ -413,10 +413,7 @@ TEST(EvaluatePane, EveryControlKeepsAClickableSizeAt1024x700WithTheAccelerometer
   w.resize(1024, 700);
   ASSERT_TRUE(digihead::test::showActive(w));
   w.showPane(MainWindow::kEvaluatePane);
-  for (int i = 0; i < 3; ++i) {  // the pane's layouts settle once it is shown
-    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-    QCoreApplication::processEvents();
-  }
+  digihead::test::settleLayouts();  // the pane's layouts settle once it is shown
   ASSERT_EQ(w.size(), QSize(1024, 700));
   auto* dock = w.findChild<QDockWidget*>("accelDock");
   ASSERT_NE(dock, nullptr);

@@ -150,10 +150,7 @@ TEST(GridsPane, At1024x700TheThumbnailsFitTheirColumnAndTheLegendIsNotCovered) {
   w.showPane(MainWindow::kGridsPane);
   w.gridsPane()->setGrids(centreSet(2));
   ASSERT_TRUE(QTest::qWaitFor([&] { return !w.gridsPane()->findChildren<QLabel*>(QRegularExpression("^gridsThumb")).isEmpty(); }, 10000));
-  for (int i = 0; i < 3; ++i) {
-    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
-    QCoreApplication::processEvents();
-  }
+  digihead::test::settleLayouts();  // the pane's layouts settle once it is shown
   ASSERT_EQ(w.size(), QSize(1024, 700));
   // Every thumbnail whole inside the scroll area's width: no sideways scrolling.
   auto* scroll = w.gridsPane()->findChild<QScrollArea*>("gridsThumbScroll");

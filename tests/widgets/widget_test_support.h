@@ -1,5 +1,7 @@
 #pragma once
 
+#include <QCoreApplication>
+#include <QEvent>
 #include <QImage>
 #include <QString>
 #include <QTest>
@@ -24,6 +26,14 @@ struct WorkbenchFixture {
   WorkbenchSettings settings{qpath(tmp / "settings.ini")};
   std::filesystem::path drive = tmp / "drive";
 };
+
+/// Lets posted layout requests land (a label's new text, a shown pane relayouts).
+inline void settleLayouts() {
+  for (int i = 0; i < 3; ++i) {
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    QCoreApplication::processEvents();
+  }
+}
 
 /// Shows `w` and waits until it is the active window, so window shortcuts fire.
 inline bool showActive(QWidget& w) {
