@@ -24,23 +24,6 @@
 
 namespace digihead::cli {
 
-namespace {
-
-// The files one annotate run writes into OUT, for the check that none is there yet.
-std::vector<std::filesystem::path> annotateOutputFiles(const std::filesystem::path& out, const std::vector<int>& frames,
-                                                       bool confidence, bool overlay, const std::string& summaryName) {
-  std::vector<std::filesystem::path> files;
-  for (int f : frames) {
-    files.push_back(out / "regions" / frameFileName(f, "png"));
-    if (confidence) files.push_back(out / "confidence" / frameFileName(f, "png"));
-    if (overlay) files.push_back(out / "overlay" / frameFileName(f, "jpg"));
-  }
-  files.push_back(out / summaryName);
-  return files;
-}
-
-}  // namespace
-
 void addAnnotateCommand(CLI::App& app) {
   struct Options {
     std::string drive, pgrids, out, classes = "klt", trainClasses = "klt", mode = "shrink", range, annotator = "grid", model;

@@ -15,6 +15,8 @@
 #include "commands.h"
 #include "output_checks.h"
 #include "drive/drive.h"
+#include "drive/frame_source.h"
+#include "drive/output_guard.h"
 #include "pgrid/class_source.h"
 #include "pgrid/frame_subsample.h"
 
@@ -28,7 +30,7 @@ void addTrainAppearanceCommand(CLI::App& app) {
     std::uint64_t seed = 1;
     int block = 5;
     AppearanceForestOptions forest;
-    bool json = false, confidence = false;
+    bool json = false, confidence = false, overwrite = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("train-appearance", "Train the appearance classifier from painted frames");
@@ -46,6 +48,7 @@ void addTrainAppearanceCommand(CLI::App& app) {
   cmd->add_option("--annotate-out", opt->annotateOut, "Folder for --annotate-drive's regions/ and confidence/");
   cmd->add_option("--threshold", opt->threshold, "Threshold for --annotate-drive")->capture_default_str();
   cmd->add_flag("--confidence", opt->confidence, "With --annotate-drive: also write confidence/NNNNNN.png");
+  cmd->add_flag("--overwrite", opt->overwrite, "Replace the files an earlier run left in --annotate-out (default: refuse)");
   cmd->add_flag("--json", opt->json, "Summary as JSON on stdout");
   cmd->callback([opt] {
     const MaskSource masks = parseMaskSource(opt->masks);
@@ -57,6 +60,11 @@ void addTrainAppearanceCommand(CLI::App& app) {
     std::vector<std::string> readDrives = opt->train;
     readDrives.push_back(opt->annotateDrive);
     refuseOutputsInDrives({opt->out, opt->annotateOut}, readDrives);
+    // Only what this run writes may be replaced, and only when asked: checked before the training.
+    if (!opt->annotateDrive.empty() && !opt->overwrite)
+      checkNoFileToReplace(annotateOutputFiles(opt->annotateOut, Drive::open(opt->annotateDrive).openFrames()->presentFrames(),
+                                               opt->confidence, false, ""),
+                           "--overwrite");
     const AppearanceOptions ao = opt->forest.appearance(opt->block, opt->seed);
     const MovementClassifier classifier;
     // Frames and classes as build-grids takes them; a per-class sub-sample over all drives.

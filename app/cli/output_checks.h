@@ -1,5 +1,6 @@
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -12,5 +13,11 @@ namespace digihead::cli {
 /// lies in. See checkOutputOutsideDrives (drive/output_guard.h).
 /// @throws InputError naming the output and the drive
 void refuseOutputsInDrives(const std::vector<std::string>& outputs, const std::vector<std::string>& drives);
+
+/// The files a drive annotation run (annotateDrive()) writes into `out` for
+/// `frames`: regions/, confidence/ and overlay/ as asked, and `summaryName`
+/// (none when empty), for checkNoFileToReplace before any work.
+std::vector<std::filesystem::path> annotateOutputFiles(const std::filesystem::path& out, const std::vector<int>& frames,
+                                                       bool confidence, bool overlay, const std::string& summaryName);
 
 }  // namespace digihead::cli

@@ -126,6 +126,31 @@ TEST_F(SafeOutputs, AnnotateReplacesAnEarlierRunOnlyWithOverwrite) {
   EXPECT_NE(test::readText(painted), "painted");
 }
 
+TEST_F(SafeOutputs, TrainAppearanceAnnotatesIntoAFolderOnlyWithoutAnEarlierRunOrWithOverwrite) {
+  auto train = [&](const std::string& extra) {
+    return "train-appearance --train " + d() + " --classes annotations --trees 2 --block 2 --out " +
+           (dir / "m.model").string() + " --annotate-drive " + d() + " --annotate-out " + (dir / "out").string() + " " + extra;
+  };
+  ASSERT_EQ(run(train("--confidence")).exitCode, 0);
+  EXPECT_EQ(AnnotationStore(dir / "out").maskFrames().size(), 30u);
+  // A mask painted by hand into the output folder since: refused before any training, the mask kept.
+  const fs::path painted = dir / "out" / "regions" / "000005.png";
+  test::writeText(painted, "painted");
+  fs::remove(dir / "m.model");
+  const test::CommandResult again = run(train("--confidence"));
+  EXPECT_EQ(again.exitCode, 1);
+  EXPECT_EQ(again.err, "error: " + (dir / "out" / "regions" / "000000.png").string() +
+                           ": already exists (and 59 more of the files this command would write): a command replaces no "
+                           "file it did not write in this run; give --overwrite to replace them, or choose another output "
+                           "folder\n");
+  EXPECT_EQ(test::readText(painted), "painted");
+  EXPECT_FALSE(fs::exists(dir / "m.model"));
+  const test::CommandResult forced = run(train("--confidence --overwrite"));
+  ASSERT_EQ(forced.exitCode, 0) << forced.err;
+  EXPECT_NE(test::readText(painted), "painted");
+  EXPECT_EQ(test::filesUnder(drive), before);
+}
+
 TEST_F(SafeOutputs, AnnotateRefusesToReplaceASingleExistingConfidenceFile) {
   test::writeText(dir / "out" / "confidence" / "000007.png", "mine");
   const test::CommandResult r = run(annotate(dir / "out", "--confidence"));
