@@ -3,7 +3,9 @@
 #include <QChartView>
 #include <QDockWidget>
 #include <QLabel>
+#include <QLayout>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSignalSpy>
 #include <QElapsedTimer>
 #include <QDoubleSpinBox>
@@ -13,6 +15,7 @@
 #include <QStyle>
 #include <QTableWidget>
 #include <cmath>
+#include <iostream>
 
 #include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
@@ -495,4 +498,34 @@ TEST(EvaluatePane, OneFrameIsOneFrame) {
   EXPECT_TRUE(info.startsWith("1 training frame, 1 test frame (")) << info.toStdString();
   EXPECT_TRUE(info.contains("1 draw per point")) << info.toStdString();
   jobs.waitForAll();
+}
+
+TEST(EvaluatePane, TheControlsColumnFitsTheWindowAndScrollsOnlyBelowItsMinimum) {
+  for (const QSize size : {QSize(1024, 700), QSize(1280, 860), QSize(1600, 1000)}) {
+    digihead::test::TempDir tmp;
+    WorkbenchSettings settings(qpath(tmp / "s.ini"));
+    MainWindow w(&settings);
+    w.resize(size);
+    ASSERT_TRUE(digihead::test::showActive(w));
+    w.showPane(MainWindow::kEvaluatePane);
+    digihead::test::settleLayouts();
+    auto* preview = w.evaluatePane()->findChild<QWidget*>("evalPreview");
+    auto* caption = w.evaluatePane()->findChild<QWidget*>("evalPreviewInfo");
+    auto* scroll = w.evaluatePane()->findChild<QScrollArea*>("evalControlsScroll");
+    ASSERT_NE(preview, nullptr);
+    ASSERT_NE(caption, nullptr);
+    ASSERT_NE(scroll, nullptr);
+    // Its least height at its width (the wrapped captions take more lines when narrow).
+    const int viewport = scroll->viewport()->height(), minimum = scroll->widget()->layout()->totalMinimumHeightForWidth(scroll->widget()->width());
+    ASSERT_GE(minimum, scroll->widget()->minimumSizeHint().height());
+    const std::string at = std::to_string(size.width()) + "x" + std::to_string(size.height());
+    if (viewport >= minimum) {
+      // Room for it all: no scrolling, the caption's last line on screen, the preview taking the rest.
+      EXPECT_EQ(scroll->widget()->height(), viewport) << at;
+      EXPECT_LE(caption->mapTo(scroll->widget(), QPoint(0, caption->height())).y(), viewport) << at;
+      EXPECT_GT(preview->height(), preview->minimumHeight()) << at;
+    } else {
+      EXPECT_EQ(scroll->widget()->height(), minimum) << at;  // scrolls, nothing below its minimum
+    }
+  }
 }

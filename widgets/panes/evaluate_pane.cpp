@@ -194,8 +194,27 @@ EvaluatePane::EvaluatePane(QWidget* parent) : QWidget(parent) {
   layOut(drives, point, tables, buttons);
 }
 
+namespace {
+
+/// A scroll area's content that asks for no more than its minimum: the area
+/// then fits it to the viewport (the preview, which stretches, takes what is
+/// left) and scrolls only below the minimum. With the preview's 640×480 hint
+/// the column scrolled even at 1600×1000, the preview's lower part and caption
+/// out of sight.
+class FitToViewport : public QWidget {
+ public:
+  QSize sizeHint() const override { return minimumSizeHint(); }
+  // The wrapped captions make the height depend on the width; QScrollArea then
+  // sizes the content by heightForWidth(), which is the preferred height.
+  int heightForWidth(int width) const override {
+    return layout() ? layout()->totalMinimumHeightForWidth(width) : QWidget::heightForWidth(width);
+  }
+};
+
+}  // namespace
+
 void EvaluatePane::layOut(QGroupBox* drives, QGroupBox* point, QTabWidget* tables, QHBoxLayout* buttons) {
-  auto* left = new QWidget;
+  auto* left = new FitToViewport;
   auto* lv = new QVBoxLayout(left);
   lv->setContentsMargins(0, 0, 0, 0);
   lv->addWidget(drives);
