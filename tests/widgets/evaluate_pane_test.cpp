@@ -13,6 +13,10 @@
 #include <QStyle>
 #include <QTableWidget>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include "actions/workbench_settings.h"
 #include "drive/annotation_store.h"
@@ -37,6 +41,14 @@ using digihead::test::qpath;
 namespace {
 
 constexpr int kW = 64, kH = 48;
+
+/// This process's peak resident memory (VmHWM), in MiB; 0 where unknown.
+double peakResidentMiB() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024;
+  return 0;
+}
 
 /// A drive with 20 hand-annotated frames of varied classes and masks, so
 /// accuracy and completeness move with both sliders.
@@ -327,22 +339,39 @@ TEST(EvaluatePane, Figure_CostOfALiveSliderMove) {
   pane.setTestDrive(dir);
   pane.resize(1300, 850);
   pane.show();
+  bool tables = false;
+  QObject::connect(&pane, &EvaluatePane::tablesReady, [&] { tables = true; });
   QElapsedTimer load;
   load.start();
   ASSERT_GT(pane.load(), 0);
-  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isLoaded(); }, 120000));
+  // A drive given by DIGIHEAD_EVAL_DRIVE may be an hour long (108,000 frames: minutes to
+  // load); DIGIHEAD_EVAL_TIMEOUT_S bounds the wait, 3 hours unless set.
+  int loadTimeoutMs = 120000;
+  if (!env.isEmpty()) {
+    bool ok = false;
+    const int s = qEnvironmentVariableIntValue("DIGIHEAD_EVAL_TIMEOUT_S", &ok);
+    loadTimeoutMs = ok && s > 0 ? s * 1000 : 3 * 3600 * 1000;
+  }
+  const int stepTimeoutMs = env.isEmpty() ? 20000 : loadTimeoutMs;  // a move re-scores every test frame
+  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isLoaded(); }, loadTimeoutMs));
   const double loadMs = static_cast<double>(load.elapsed());
+  const double loadPeakMiB = peakResidentMiB();
+  if (!env.isEmpty()) {  // a long drive: the load's figures at once, before the minutes of slider moves
+    std::printf("[ measure  ] loaded %s in %.0f ms, peak resident memory (VmHWM) %.1f MiB\n", env.toStdString().c_str(),
+                loadMs, loadPeakMiB);
+    std::fflush(stdout);
+  }
   const Drive d = Drive::open(dir.toStdString());
   const QImage frame = toQImage(d.openFrames()->read(d.openFrames()->lastFrame(), FrameMode::Color));
   pane.setPreviewFrame(0, frame, 0.0);
-  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, 20000));
+  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, stepTimeoutMs));
   // GUI-thread time per move: the point, then the deferred curve + preview.
   double worstT = 0, sumT = 0, worstS = 0, sumS = 0, worstWait = 0, sumWait = 0;
   int nT = 0, nS = 0;
   for (int v = 50; v <= 99; v += 3) {
     pane.thresholdSlider()->setValue(v);
     const double sync = pane.lastUpdateMs();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, 20000));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, stepTimeoutMs));
     worstT = std::max(worstT, std::max(sync, pane.lastDeferredMs()));
     sumT += sync + pane.lastDeferredMs();
     ++nT;
@@ -352,7 +381,7 @@ TEST(EvaluatePane, Figure_CostOfALiveSliderMove) {
     wait.start();
     pane.subsampleSlider()->setValue(v);
     const double sync = pane.lastUpdateMs();
-    ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, 20000));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, stepTimeoutMs));
     const double shown = static_cast<double>(wait.nsecsElapsed()) / 1e6;
     worstS = std::max(worstS, std::max({sync, pane.lastUpdateMs(), pane.lastDeferredMs()}));
     sumS += sync + pane.lastUpdateMs() + pane.lastDeferredMs();
@@ -360,13 +389,24 @@ TEST(EvaluatePane, Figure_CostOfALiveSliderMove) {
     sumWait += shown;
     ++nS;
   }
+  // A given drive: the tables' sweep (started at load, in the background) is part of the
+  // pane's cost too, so its memory is in the peak.
+  if (!env.isEmpty()) {
+    ASSERT_TRUE(QTest::qWaitFor([&] { return tables; }, loadTimeoutMs));
+  }
+  const std::string tablesNote =
+      env.isEmpty() ? std::string()
+                    : QStringLiteral(" and the tables' sweep (tables %1 s after the load began)")
+                          .arg(static_cast<double>(load.elapsed()) / 1000, 0, 'f', 1)
+                          .toStdString();
   std::printf("[ measure  ] evaluate pane on %s: load %.0f ms (%zu train / %zu test frames, %d draws)\n"
               "[ measure  ]   threshold move: GUI thread %.2f ms mean, longest single step %.2f ms\n"
               "[ measure  ]   sub-sample move: GUI thread %.2f ms mean, longest single step %.2f ms; new draws shown after "
-              "%.1f ms mean, %.1f ms worst (background)\n",
+              "%.1f ms mean, %.1f ms worst (background)\n"
+              "[ measure  ]   peak resident memory (VmHWM) %.1f MiB at load, %.1f MiB after the slider moves%s\n",
               env.isEmpty() ? "the test drive" : env.toStdString().c_str(), loadMs, pane.data()->trainFrames().size(),
               pane.data()->testFrames().size(), pane.options().repeats, sumT / nT, worstT, sumS / nS, worstS, sumWait / nS,
-              worstWait);
+              worstWait, loadPeakMiB, peakResidentMiB(), tablesNote.c_str());
   jobs.cancelAll();
   jobs.waitForAll();
   EXPECT_GT(nS, 0);
