@@ -17,4 +17,10 @@ void tuneAllocatorForImages() {
 #endif
 }
 
+void releaseFreedMemory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 }  // namespace digihead

@@ -12,4 +12,9 @@ namespace digihead {
 /// cost is memory that stays reserved: tens of MiB, flat in drive length.
 void tuneAllocatorForImages();
 
+/// Returns freed heap memory to the system (glibc's malloc_trim; a no-op
+/// elsewhere): for after a large load whose temporaries are gone, since the
+/// tuning above keeps freed memory by default.
+void releaseFreedMemory();
+
 }  // namespace digihead

@@ -27,6 +27,8 @@ class CellCountRuns {
   std::uint64_t totalUnsafe() const;
   /// Memory held (shared runs counted in full by every copy).
   std::size_t bytes() const;
+  /// Whether this and `other` are copies of one encoding (hold the same runs).
+  bool sharesRunsWith(const CellCountRuns& other) const { return m_runs && m_runs == other.m_runs; }
 
  private:
   struct Runs {

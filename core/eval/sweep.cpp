@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -13,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "common/error.h"
+#include "common/image_allocator.h"
 #include "common/parallel_items.h"
 #include "drive/annotation_store.h"
 #include "drive/drive.h"
@@ -69,10 +71,12 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
     if (!train.empty())
       for (const auto& t : train) d.m_cameras.push_back({t.drive, true, driveCameraGeometryFor(d.m_reference, Drive::open(t.drive), {}, job), false});
   }
+  std::vector<bool> testAligned;
   for (std::size_t di = 0; di < test.size(); ++di) {
     CameraGeometry g = CameraGeometry::frameCentre(testSizes[di]);
     if (otherCamera) g = driveCameraGeometryFor(d.m_reference, Drive::open(test[di].drive), {}, job);
     const bool aligned = otherCamera && needsAlignment(d.m_reference, g);
+    testAligned.push_back(aligned);
     d.m_alignment.emplace_back(d.m_reference, aligned ? g : d.m_reference);
     if (otherCamera) d.m_cameras.push_back({test[di].drive, false, g, aligned});
   }
@@ -91,17 +95,32 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
     }
   const std::size_t n = d.cellArea.size();
 
+  // One mask to read and encode. Small: an hour of frames makes 216,000 of them.
   struct Job {
-    fs::path store;
+    std::uint32_t folder;  // into `folders`
     int frame;
     bool isTrain;
     std::size_t index;
     int testDrive = -1;
   };
+  std::vector<fs::path> folders;
+  auto folderIndex = [&folders](const fs::path& p) {
+    const auto it = std::find(folders.begin(), folders.end(), p);
+    if (it != folders.end()) return static_cast<std::uint32_t>(it - folders.begin());
+    folders.push_back(p);
+    return static_cast<std::uint32_t>(folders.size() - 1);
+  };
   std::vector<Job> jobs;
-  std::map<std::pair<std::string, int>, std::size_t> trainIndex;
+  std::vector<std::size_t> sharedGold;  // test frames whose gold is their training counts
+  std::map<std::string, int> driveIds;  // canonical drive name → id, so that a frame key holds no string
+  auto driveId = [&driveIds](const fs::path& drive) {
+    return driveIds.emplace(canonicalName(drive), static_cast<int>(driveIds.size())).first->second;
+  };
+  std::map<std::pair<int, int>, std::size_t> trainIndex;
   for (std::size_t di = 0; di < train.size(); ++di) {
     const auto& t = train[di];
+    const int id = driveId(t.drive);
+    const std::uint32_t folder = folderIndex(t.store);
     const AnnotationStore store(t.store);
     std::size_t missing = 0;
     for (const ClassifiedFrame& cf : classifyFrames(store.maskFrames(), t.classShifts, t.fallbackShifts, classifier,
@@ -110,14 +129,19 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
       tf.drive = static_cast<int>(di);
       tf.frame = cf.frame;
       tf.cls = cf.cls;
-      trainIndex[{canonicalName(t.drive), cf.frame}] = d.m_train.size();
-      jobs.push_back({t.store, cf.frame, true, d.m_train.size()});
+      trainIndex[{id, cf.frame}] = d.m_train.size();
+      jobs.push_back({folder, cf.frame, true, d.m_train.size()});
       d.m_train.push_back(std::move(tf));
     }
     d.trainWithoutClass += missing;
   }
+  std::vector<std::string> trainStoreNames;
+  for (const auto& t : train) trainStoreNames.push_back(canonicalName(t.store));
   for (std::size_t di = 0; di < test.size(); ++di) {
     const auto& t = test[di];
+    const int id = driveId(t.drive);
+    const std::uint32_t folder = folderIndex(t.gold);
+    const std::string goldName = canonicalName(t.gold);
     const AnnotationStore store(t.framesFrom);
     std::size_t missing = 0;
     // A test frame's shift is in its own drive's pixels.
@@ -127,9 +151,17 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
       tf.drive = static_cast<int>(di);
       tf.frame = cf.frame;
       tf.cls = cf.cls;
-      if (auto it = trainIndex.find({canonicalName(t.drive), cf.frame}); it != trainIndex.end())
+      if (auto it = trainIndex.find({id, cf.frame}); it != trainIndex.end())
         tf.trainIndex = static_cast<int>(it->second);
-      jobs.push_back({t.gold, cf.frame, false, d.m_test.size(), static_cast<int>(di)});
+      // A frame that also trains, scored against the very masks it trains from
+      // (same folder, same camera, unaligned): its gold is its training ROI
+      // counts, shared instead of read and encoded again. Training on the truth
+      // of every frame and scoring it held each frame's counts twice.
+      if (tf.trainIndex >= 0 && !testAligned[di] && testSizes[di] == d.m_size &&
+          trainStoreNames[static_cast<std::size_t>(d.m_train[static_cast<std::size_t>(tf.trainIndex)].drive)] == goldName)
+        sharedGold.push_back(d.m_test.size());
+      else
+        jobs.push_back({folder, cf.frame, false, d.m_test.size(), static_cast<int>(di)});
       d.m_test.push_back(std::move(tf));
     }
     d.testWithoutClass += missing;
@@ -137,10 +169,11 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
 
   forEachItemInParallel(jobs.size(), job, [&](std::size_t j) {
     const Job& jb = jobs[j];
+    const AnnotationStore store(folders[jb.folder]);
     const cv::Mat mask =
-        jb.isTrain ? AnnotationStore(jb.store).readMask(jb.frame, d.m_size)
+        jb.isTrain ? store.readMask(jb.frame, d.m_size)
                    : d.testAlignment(jb.testDrive)
-                         .maskToReference(AnnotationStore(jb.store).readMask(jb.frame, testSizes[static_cast<std::size_t>(jb.testDrive)]));
+                         .maskToReference(store.readMask(jb.frame, testSizes[static_cast<std::size_t>(jb.testDrive)]));
     std::vector<std::uint16_t> s(n, 0), u(n, 0), rs(n, 0), ru(n, 0);
     for (int y = d.r0 * options.cell; y < std::min(d.r1 * options.cell, d.m_size.height); ++y) {
       const unsigned char* m = mask.ptr<unsigned char>(y);
@@ -166,6 +199,13 @@ SweepData SweepData::load(const std::vector<SweepTrainDrive>& train, const std::
       d.m_test[jb.index].gold = CellCountRuns(rs.data(), ru.data(), n);
     }
   });
+  for (std::size_t i : sharedGold) d.m_test[i].gold = d.m_train[static_cast<std::size_t>(d.m_test[i].trainIndex)].roiCounts;
+  // The lists above and the workers' buffers are freed; hand the memory back
+  // (the allocator is tuned to keep what it has), so an hour-long drive's load
+  // does not stay at its peak.
+  std::vector<Job>().swap(jobs);
+  trainIndex.clear();
+  releaseFreedMemory();
   return d;
 }
 

@@ -523,9 +523,12 @@ int EvaluatePane::load() {
       [train, test, src, options, out](const JobControl& job) {
         const Drive trainDrive = Drive::open(train);
         const Drive testDrive = train == test ? trainDrive : Drive::open(test);
-        const SweepTrainDrive t = sweepTrainDrive(trainDrive, src, job);
-        const SweepTestDrive s = sweepTestDrive(testDrive, src, job);
-        *out = std::make_shared<const SweepData>(SweepData::load({t}, {s}, options, job));
+        // Moved in: their per-frame shift maps are tens of MB on an hour-long drive.
+        std::vector<SweepTrainDrive> t;
+        t.push_back(sweepTrainDrive(trainDrive, src, job));
+        std::vector<SweepTestDrive> s;
+        s.push_back(sweepTestDrive(testDrive, src, job));
+        *out = std::make_shared<const SweepData>(SweepData::load(t, s, options, job));
         return QVariant(static_cast<qulonglong>((*out)->trainFrames().size()));
       },
       [this, self = QPointer<EvaluatePane>(this), generation, options, out](const JobResult& r) {

@@ -110,5 +110,34 @@ TEST(Sweep, GoldFromAnotherStoreAndSingleMode) {
   EXPECT_EQ(r.points.front().mode, GridMode::Single);
 }
 
+TEST(Sweep, AFrameScoredAgainstTheMasksItTrainsFromSharesItsCountsAndAnotherGoldIsReadAgain) {
+  TinyDrive d;
+  const SweepOptions o = options();
+  const SweepData same = load(d, o);  // annotations train and are the gold
+  ASSERT_EQ(same.testFrames().size(), 2u);
+  for (const SweepData::TestFrame& tf : same.testFrames()) {
+    ASSERT_GE(tf.trainIndex, 0);
+    const SweepData::TrainFrame& train = same.trainFrames()[static_cast<std::size_t>(tf.trainIndex)];
+    EXPECT_TRUE(tf.gold.sharesRunsWith(train.roiCounts)) << tf.frame;
+  }
+  // Lower half (the ROI, 16 px): frame 3 all safe, frame 6 half and half.
+  EXPECT_EQ(same.testFrames()[0].gold.totalSafe(), 16u);
+  EXPECT_EQ(same.testFrames()[1].gold.totalSafe(), 8u);
+  EXPECT_EQ(same.testFrames()[1].gold.totalUnsafe(), 8u);
+  // Gold from another folder is its own: truth says frame 6's lower half is all safe.
+  cv::Mat t(4, 8, CV_8UC1, cv::Scalar(2));
+  t(cv::Rect(0, 2, 8, 2)).setTo(1);
+  AnnotationStore(d.dir / "truth").writeMask(3, t);
+  AnnotationStore(d.dir / "truth").writeMask(6, t);
+  const FrameShifts shifts = shiftsFromDots(AnnotationStore(d.dir / "annotations").readMovement(), {8, 4});
+  const SweepData other = SweepData::load({{d.dir.path(), d.dir / "annotations", shifts, {}}},
+                                          {{d.dir.path(), d.dir / "annotations", d.dir / "truth", shifts, {}}}, o, {});
+  for (const SweepData::TestFrame& tf : other.testFrames()) {
+    ASSERT_GE(tf.trainIndex, 0);
+    EXPECT_FALSE(tf.gold.sharesRunsWith(other.trainFrames()[static_cast<std::size_t>(tf.trainIndex)].roiCounts)) << tf.frame;
+    EXPECT_EQ(tf.gold.totalSafe(), 16u) << tf.frame;
+  }
+}
+
 }  // namespace
 }  // namespace digihead
