@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <QElapsedTimer>
 #include <QTimer>
 #include <algorithm>
@@ -330,6 +332,10 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
     else
       fs::copy(e.path(), to, fs::copy_options::recursive);
   }
+  // The copy (6,000 truth masks for a full drive) written back before the
+  // measurement: its writeback locked the new folders' directory blocks, and a
+  // mask lookup on the GUI thread waited up to 0.7 s behind it.
+  ::sync();
   MainWindow w(&f.settings);
   w.resize(1280, 860);
   w.show();
