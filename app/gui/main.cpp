@@ -6,15 +6,20 @@
 //                                            movement is detected, grids built and the
 //                                            evaluation loaded first (DRIVE2: the second
 //                                            drive of the grid comparison), so every pane has content
+//            [--grab-annotate grid] [--grab-propagate N]
+//                                            first run Review > Annotate Drive, or Edit > Propagate
+//                                            from frame N's mask (both write into DRIVE: grab a copy)
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QTextStream>
 #include <QThread>
+#include <QStatusBar>
 #include <QTimer>
 
 #include <filesystem>
 #include <vector>
 
+#include "annotate/frame_annotator.h"
 #include "common/error.h"
 #include "common/image_allocator.h"
 #include "common/opencv_threads.h"
@@ -41,7 +46,17 @@ int main(int argc, char** argv) {
                                    "Masks and classes the grids and the evaluation use for --grab-panes: annotations "
                                    "(hand) or truth (synthetic drives).",
                                    "annotations|truth", "annotations");
-  parser.addOptions({grab, frame, size, sources});
+  // The review loop's screenshots show what its jobs wrote, so the grab can run them first.
+  const QCommandLineOption annotate("grab-annotate",
+                                    "With --grab-panes: run Review > Annotate Drive with this annotator first "
+                                    "(writes DRIVE/auto: grab a copy of the drive).",
+                                    "grid|classifier|combined");
+  const QCommandLineOption propagate("grab-propagate",
+                                     "With --grab-panes: carry the --frame's mask over the next <n> frames first "
+                                     "(Edit > Propagate; writes their masks into DRIVE/annotations: grab a copy of the "
+                                     "drive), then show the last of them on the Regions tab.",
+                                     "n");
+  parser.addOptions({grab, frame, size, sources, annotate, propagate});
   parser.process(app);
   const QStringList args = parser.positionalArguments();
 
@@ -89,7 +104,40 @@ int main(int argc, char** argv) {
       QApplication::processEvents(QEventLoop::AllEvents, 20);
       QThread::msleep(5);
     }
-    if (parser.isSet(frame)) window.showFrame(parser.value(frame).toInt());
+    if (parser.isSet(annotate)) {
+      digihead::Annotator kind{};
+      try {
+        kind = digihead::annotatorFromName(parser.value(annotate).toStdString());
+      } catch (const std::invalid_argument& e) {
+        err << "error: --grab-annotate: " << e.what() << "\n";
+        return 1;
+      }
+      if (window.annotateDrive(kind) == 0) {
+        err << "error: --grab-annotate: " << window.statusBar()->currentMessage() << "\n";
+        return 1;
+      }
+      window.jobs()->waitForAll();
+    }
+    int shown = parser.isSet(frame) ? parser.value(frame).toInt() : window.currentFrame();
+    if (parser.isSet(propagate)) {
+      bool ok = false;
+      const int count = parser.value(propagate).toInt(&ok);
+      if (!ok || count < 1) {
+        err << "error: --grab-propagate: '" << parser.value(propagate) << "' is not a frame count of 1 or more\n";
+        return 1;
+      }
+      window.showFrame(shown);
+      window.waitForFrame();
+      if (window.propagateMask(count) == 0) {
+        err << "error: --grab-propagate: " << window.statusBar()->currentMessage() << "\n";
+        return 1;
+      }
+      window.jobs()->waitForAll();
+      QApplication::processEvents();  // the run's end: marks, status line
+      shown += count;  // showFrame() keeps it within the drive
+      window.showPane(digihead::MainWindow::kRegionsPane);
+    }
+    window.showFrame(shown);
     window.waitForFrame();
     QApplication::processEvents();
     const QStringList files = window.grabPanes(parser.value(grab));
