@@ -10,6 +10,8 @@
 #include <QElapsedTimer>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QGraphicsScene>
+#include <QGraphicsTextItem>
 #include <QLineSeries>
 #include <QSlider>
 #include <QStyle>
@@ -567,4 +569,53 @@ TEST(EvaluatePane, TheControlsColumnFitsTheWindowAndScrollsOnlyBelowItsMinimum) 
       EXPECT_EQ(scroll->widget()->height(), minimum) << at;  // scrolls, nothing below its minimum
     }
   }
+}
+
+TEST(EvaluatePane, EachChartsTitleNamesTheValueTheOtherParameterIsHeldAtAndFitsAt1024x700) {
+  EvalFixture fx;
+  digihead::test::TempDir tmp;
+  WorkbenchSettings settings(qpath(tmp / "s.ini"));
+  MainWindow w(&settings);
+  w.resize(1024, 700);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  w.showPane(MainWindow::kEvaluatePane);
+  EvaluatePane& pane = *w.evaluatePane();
+  QChart* byThreshold = pane.thresholdChart()->chart();
+  QChart* bySubsample = pane.subsampleChart()->chart();
+  // What the chart draws as its title: elided ("…") when it does not fit.
+  auto shownTitle = [](QChart* chart) {
+    digihead::test::settleLayouts();
+    for (QGraphicsItem* item : chart->scene()->items())
+      if (auto* text = dynamic_cast<QGraphicsTextItem*>(item);
+          text && text->sceneBoundingRect().bottom() <= chart->mapToScene(chart->plotArea().topLeft()).y())
+        return text->toPlainText().toStdString();
+    return std::string("(no title)");
+  };
+  auto fits = [&](QChart* chart, const char* where) { EXPECT_EQ(shownTitle(chart), chart->title().toStdString()) << where; };
+  EXPECT_EQ(byThreshold->title().toStdString(), "Against the threshold");
+  EXPECT_EQ(bySubsample->title().toStdString(), "Against the sub-sample rate");
+  fits(byThreshold, "nothing loaded");
+  fits(bySubsample, "nothing loaded");
+  pane.setSources(fx.sources);
+  pane.setRepeats(1);
+  pane.setCellSize(4);
+  pane.setTrainDrive(qpath(fx.drive));
+  pane.setTestDrive(qpath(fx.drive));
+  ASSERT_GT(pane.load(), 0);
+  // The sub-sample chart is drawn from the table, which comes after the load.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isLoaded() && pane.isUpToDate() && pane.tableResult(); }, 20000));
+  EXPECT_EQ(byThreshold->title().toStdString(), "At sub-sample rate 0.10");
+  EXPECT_EQ(bySubsample->title().toStdString(), "At threshold 0.90");
+  fits(byThreshold, "loaded");
+  fits(bySubsample, "loaded");
+  pane.thresholdSlider()->setValue(77);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, 10000));
+  EXPECT_EQ(bySubsample->title().toStdString(), "At threshold 0.77");
+  EXPECT_EQ(byThreshold->title().toStdString(), "At sub-sample rate 0.10");  // its curve did not change
+  pane.subsampleSlider()->setValue(100);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return pane.isUpToDate(); }, 10000));
+  EXPECT_EQ(byThreshold->title().toStdString(), "At sub-sample rate 1.00");
+  EXPECT_EQ(bySubsample->title().toStdString(), "At threshold 0.77");
+  fits(byThreshold, "the widest rate");
+  w.jobs()->waitForAll();
 }

@@ -362,14 +362,24 @@ QGroupBox* EvaluatePane::buildPointBox() {
   return point;
 }
 
+// Short enough for a chart a third of a 1024 px window wide: the axis names
+// the swept parameter, the title the value the other one is held at.
+QString EvaluatePane::thresholdChartTitle(std::optional<double> subsample) {
+  return subsample ? tr("At sub-sample rate %1").arg(*subsample, 0, 'f', 2) : tr("Against the threshold");
+}
+
+QString EvaluatePane::subsampleChartTitle(std::optional<double> threshold) {
+  return threshold ? tr("At threshold %1").arg(*threshold, 0, 'f', 2) : tr("Against the sub-sample rate");
+}
+
 void EvaluatePane::buildCharts() {
   // Figures 48–50.
   m_thresholdChartView =
-      makeChart(tr("Against the threshold (chosen sub-sample)"), tr("threshold"), 0.5, 0.99, m_tAcc, m_tComp, m_tMarker);
+      makeChart(thresholdChartTitle(std::nullopt), tr("threshold"), 0.5, 0.99, m_tAcc, m_tComp, m_tMarker);
   m_thresholdChartView->setObjectName("evalThresholdChart");
   m_thresholdChart = m_thresholdChartView->chart();
   m_subsampleChartView =
-      makeChart(tr("Against the sub-sample rate (chosen threshold)"), tr("sub-sample rate"), 0.0, 1.0, m_sAcc, m_sComp, m_sMarker);
+      makeChart(subsampleChartTitle(std::nullopt), tr("sub-sample rate"), 0.0, 1.0, m_sAcc, m_sComp, m_sMarker);
   m_subsampleChartView->setObjectName("evalSubsampleChart");
   m_subsampleChart = m_subsampleChartView->chart();
 }
@@ -731,8 +741,10 @@ void EvaluatePane::updateThresholdChart() {
   if (!m_points) {
     m_tAcc->clear();
     m_tComp->clear();
+    m_thresholdChart->setTitle(thresholdChartTitle(std::nullopt));
     return;
   }
+  m_thresholdChart->setTitle(thresholdChartTitle(subsample()));  // the rate of the curve drawn
   auto it = m_curves.find(rate);
   if (it == m_curves.end()) {  // draws made on this thread (preview of an uncached rate): compute here
     QList<QPointF> acc, comp;
@@ -759,6 +771,7 @@ void EvaluatePane::updateSubsampleChart() {
   }
   m_sAcc->replace(acc);
   m_sComp->replace(comp);
+  m_subsampleChart->setTitle(subsampleChartTitle(m_table ? std::optional<double>(threshold()) : std::nullopt));
   m_sMarker->replace({QPointF(subsample(), 0), QPointF(subsample(), 100)});
 }
 

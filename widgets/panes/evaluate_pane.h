@@ -148,6 +148,9 @@ class EvaluatePane : public QWidget {
   QGroupBox* buildDrivesBox();
   QGroupBox* buildPointBox();
   void buildCharts();
+  /// "At sub-sample rate 0.10" / "At threshold 0.90"; nullopt: nothing loaded.
+  static QString thresholdChartTitle(std::optional<double> subsample);
+  static QString subsampleChartTitle(std::optional<double> threshold);
   QTabWidget* buildTables();
   QHBoxLayout* buildExportButtons();
   /// The controls and preview on the left (scrolling), charts, tables and exports on the right.
