@@ -27,6 +27,18 @@ std::string hostName() {
   return buf;
 }
 
+// Linux: state Z (zombie) or X (dead) in /proc/PID/stat. Elsewhere, or when
+// it cannot be read, the process counts as running.
+bool processHasExited(long long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return false;
+  const std::size_t comm = stat.rfind(')');  // the name may hold spaces and ')'
+  if (comm == std::string::npos || comm + 2 >= stat.size()) return false;
+  const char state = stat[comm + 2];
+  return state == 'Z' || state == 'X';
+}
+
 std::string nowIso() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
@@ -125,7 +137,10 @@ bool DriveLock::isStale(const DriveLockOwner& owner) {
   if (owner.host != hostName()) return false;  // cannot tell: assume alive
   if (owner.pid <= 0 || owner.pid > 0x7fffffff) return true;
   // Signal 0 only checks existence; EPERM means it exists under another user.
-  return ::kill(static_cast<pid_t>(owner.pid), 0) != 0 && errno == ESRCH;
+  if (::kill(static_cast<pid_t>(owner.pid), 0) != 0) return errno == ESRCH;
+  // A holder that has exited but is not yet reaped (a zombie) still answers
+  // signal 0, yet it will never release the lock.
+  return processHasExited(owner.pid);
 }
 
 DriveLock DriveLock::acquire(const fs::path& driveDir, const std::string& program, bool force) {

@@ -110,6 +110,22 @@ TEST(DriveLock, StaleLockOfADeadProcessIsTakenOver) {
   EXPECT_EQ(DriveLock::readOwner(tmp.path())->pid, ::getpid());
 }
 
+TEST(DriveLock, AHolderThatExitedButIsNotYetReapedIsStale) {
+  TempDir tmp;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  // Wait for it to exit without reaping it: a zombie still answers kill(pid, 0).
+  siginfo_t info{};
+  ASSERT_EQ(::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOWAIT), 0);
+  ASSERT_EQ(::kill(child, 0), 0);
+  writeLock(tmp.path(), child, thisHost());
+  EXPECT_TRUE(DriveLock::isStale(*DriveLock::readOwner(tmp.path())));
+  writeLock(tmp.path(), ::getpid(), thisHost());
+  EXPECT_FALSE(DriveLock::isStale(*DriveLock::readOwner(tmp.path())));  // running
+  int status = 0;
+  ::waitpid(child, &status, 0);
+}
+
 TEST(DriveLock, KilledHolderLeavesAStaleLockThatIsTakenOver) {
   TempDir tmp;
   int ready[2];
