@@ -15,6 +15,7 @@ qt_add_library(digihead_widgets STATIC
   # What the panes are built from: frame views, the crayon canvas, overlays, the timeline.
   views/image_convert.cpp views/image_convert.h
   views/overlay_colors.h
+  views/counted_text.h
   views/frame_view.cpp views/frame_view.h
   views/movement_frame_view.cpp views/movement_frame_view.h
   views/crayon_canvas.cpp views/crayon_canvas.h

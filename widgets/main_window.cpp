@@ -56,6 +56,7 @@
 #include "views/frame_view.h"
 #include "views/image_convert.h"
 #include "views/timeline_widget.h"
+#include "views/counted_text.h"
 
 namespace digihead {
 
@@ -755,9 +756,9 @@ void MainWindow::updateGuidance() {
     return;
   }
   const std::size_t dots = m_session->framesDue(false).size(), regions = m_session->framesDue(true).size();
-  m_dueLabel->setText(tr("Due: %1 dots, %2 regions%3")
-                          .arg(dots)
-                          .arg(regions)
+  m_dueLabel->setText(tr("Due: %1, %2%3")
+                          .arg(counted(static_cast<long long>(dots), tr("%1 dot"), tr("%1 dots")),
+                               counted(static_cast<long long>(regions), tr("%1 region"), tr("%1 regions")))
                           .arg(m_session->detectedMovement().empty() ? tr(" (detect movement for the turns)") : QString()));
 }
 
@@ -1048,7 +1049,7 @@ int MainWindow::startLabelExport(const LabelExportParams& params) {
       [p](const JobControl& job) { return QVariant(static_cast<qulonglong>(exportLabels(p, job).frames)); },
       [this, out](const JobResult& r) {
         if (r.outcome == JobResult::Outcome::Finished)
-          statusBar()->showMessage(tr("Exported %1 masks into %2").arg(r.value.toULongLong()).arg(out), 10000);
+          statusBar()->showMessage(tr("Exported %1 into %2").arg(counted(r.value.toLongLong(), tr("%1 mask"), tr("%1 masks")), out), 10000);
         else if (r.outcome == JobResult::Outcome::Failed) reportError(r.error);
       });
 }
@@ -1069,7 +1070,7 @@ int MainWindow::startLabelImport(const LabelImportParams& params) {
         if (r.outcome == JobResult::Outcome::Finished) {
           updateMarkers();
           refreshFrames();  // the current mask was saved before: this reloads it from disk
-          statusBar()->showMessage(tr("Imported %1 masks").arg(r.value.toULongLong()), 10000);
+          statusBar()->showMessage(counted(r.value.toLongLong(), tr("Imported %1 mask"), tr("Imported %1 masks")), 10000);
         } else if (r.outcome == JobResult::Outcome::Failed) {
           reportError(r.error);
         }

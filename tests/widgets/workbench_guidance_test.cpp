@@ -60,6 +60,29 @@ void writePanDrive(const std::filesystem::path& dir, int count) {
 
 }  // namespace
 
+TEST(WorkbenchGuidance, OneOfAThingIsSingular) {
+  Fixture f;
+  digihead::test::writeImageDrive(f.drive, 0, 150, cv::Size(kW, kH));
+  AnnotationStore store(f.drive / "annotations");
+  MovementDots dots;
+  dots.set({20, 31.5, 20, {}});
+  store.writeMovement(dots);
+  store.writeMask(100, cv::Mat::ones(kH, kW, CV_8UC1));
+  MainWindow w(&f.settings);
+  ASSERT_TRUE(digihead::test::showActive(w));
+  ASSERT_TRUE(w.openDrive(qpath(f.drive), true));
+  // Due without a detection: dots on frame 100, regions on frame 0.
+  EXPECT_EQ(w.guidanceText().toStdString(), "Due: 1 dot, 1 region (detect movement for the turns)");
+  auto* info = w.movementPane()->findChild<QLabel*>("movementInfo");
+  ASSERT_NE(info, nullptr);
+  EXPECT_TRUE(info->text().endsWith("·  1 frame annotated")) << info->text().toStdString();
+  w.showFrame(100);
+  ASSERT_TRUE(w.waitForFrame());
+  w.movementPane()->placeDot({35.5, 20});
+  EXPECT_TRUE(info->text().endsWith("·  2 frames annotated")) << info->text().toStdString();
+  EXPECT_EQ(w.guidanceText().toStdString(), "Due: 0 dots, 1 region (detect movement for the turns)");
+}
+
 TEST(WorkbenchGuidance, NextFrameDueFollowsTheThesisSamplingForDotsAndRegions) {
   Fixture f;
   digihead::test::writeImageDrive(f.drive, 0, 250, cv::Size(kW, kH));

@@ -46,6 +46,7 @@
 #include "movement/movement_evaluation.h"
 #include "views/frame_view.h"
 #include "views/label_overlay.h"
+#include "views/counted_text.h"
 
 namespace digihead {
 
@@ -65,9 +66,6 @@ QString percent(const SweepStat& s) {
   if (s.n > 1) t += QStringLiteral(" ± %1").arg(100 * s.std, 0, 'f', 2);
   return t;
 }
-
-/// "1 frame" / "2 frames" (tr's %n plural needs a translator loaded; there is none).
-QString counted(qsizetype n, const QString& one, const QString& many) { return (n == 1 ? one : many).arg(n); }
 
 QStringList toQStringList(const std::vector<std::string>& names) {
   QStringList list;

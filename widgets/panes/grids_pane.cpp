@@ -23,6 +23,7 @@
 #include "views/frame_view.h"
 #include "views/image_convert.h"
 #include "views/label_overlay.h"
+#include "views/counted_text.h"
 
 namespace digihead {
 
@@ -277,7 +278,7 @@ std::uint32_t GridsPane::framesBehind(MovementClass c) const { return m_a ? m_a-
 QString GridsPane::classCaption(MovementClass c) const {
   if (!m_a) return {};
   const MovementClassifier& k = m_a->classifier();
-  QString text = tr("%1 · %2 frames").arg(QString::fromStdString(k.name(c))).arg(framesBehind(c));
+  QString text = tr("%1 · %2").arg(QString::fromStdString(k.name(c)), counted(framesBehind(c), tr("%1 frame"), tr("%1 frames")));
   if (m_a->mode() == GridMode::Thesis && framesBehind(c) == 0) {
     const std::optional<MovementClass> s = m_a->servingClass(c);
     text += s ? tr("\n(uses %1)").arg(QString::fromStdString(k.name(*s))) : tr("\n(no data)");

@@ -12,6 +12,7 @@
 #include "commands/movement_dot_command.h"
 #include "common/image_geometry.h"
 #include "session/drive_session.h"
+#include "views/counted_text.h"
 
 namespace digihead {
 
@@ -33,6 +34,7 @@ MovementPane::MovementPane(DriveSession* session, QWidget* parent) : QWidget(par
   split->setChildrenCollapsible(false);
 
   m_info = new QLabel(this);
+  m_info->setObjectName("movementInfo");
   m_info->setTextInteractionFlags(Qt::TextSelectableByMouse);
   m_bandsBox = new QCheckBox(tr("Class bands"), this);
   m_bandsBox->setObjectName("movementShowBands");
@@ -210,7 +212,7 @@ void MovementPane::refresh() {
   }
   if (it != m_suggestions.end() && it->second.estimate.valid())
     text += tr("  ·  suggestion %1 px (A accepts)").arg(it->second.estimate.shiftX, 0, 'f', 1);
-  text += tr("  ·  %n frame(s) annotated", nullptr, static_cast<int>(dots.size()));
+  text += QStringLiteral("  ·  ") + counted(static_cast<long long>(dots.size()), tr("%1 frame annotated"), tr("%1 frames annotated"));
   m_info->setText(text);
 }
 

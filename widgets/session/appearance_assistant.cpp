@@ -11,6 +11,7 @@
 #include "drive/annotation_store.h"
 #include "drive/frame_source.h"
 #include "jobs/job_runner.h"
+#include "views/counted_text.h"
 
 namespace digihead {
 
@@ -161,8 +162,8 @@ void AppearanceAssistant::start(bool retrain) {
         if (!out->message.isEmpty())
           emit statusChanged(out->message);
         else if (m_model)
-          emit statusChanged(tr("Classifier: trained on %1 frames, %2 safe / %3 unsafe samples (%4 s).")
-                                 .arg(m_stats.frames)
+          emit statusChanged(tr("Classifier: trained on %1, %2 safe / %3 unsafe samples (%4 s).")
+                                 .arg(counted(m_stats.frames, tr("%1 frame"), tr("%1 frames")))
                                  .arg(m_stats.safeKept)
                                  .arg(m_stats.unsafeKept)
                                  .arg(m_trainSeconds, 0, 'f', 2));
@@ -203,7 +204,7 @@ int AppearanceAssistant::relearnFromDrive() {
         m_stats = out->stats;
         m_trainSeconds = out->trainSeconds;
         ++m_trained;
-        emit relearnFinished(true, tr("Classifier: retrained on %1 hand frames (%2 s).").arg(m_stats.frames).arg(m_trainSeconds, 0, 'f', 2));
+        emit relearnFinished(true, tr("Classifier: retrained on %1 (%2 s).").arg(counted(m_stats.frames, tr("%1 hand frame"), tr("%1 hand frames"))).arg(m_trainSeconds, 0, 'f', 2));
       });
   return m_relearnJob;
 }

@@ -19,6 +19,7 @@
 #include "movement/detection_file.h"
 #include "movement/drive_movement_detection.h"
 #include "movement/movement_evaluation.h"
+#include "views/counted_text.h"
 
 namespace digihead {
 
@@ -327,12 +328,12 @@ void DriveSession::recalibrateDetection() {
         ++m_recalibrations;
         setDetectedMovement(result->second);
         const MovementCalibration& c = result->first;
-        emit message(tr("Movement on %1 frames (%2: gains %3 / %4 from %5 dots).")
+        emit message(tr("Movement on %1 frames (%2: gains %3 / %4 from %5).")
                              .arg(result->second.size())
                              .arg(QString::fromStdString(m_detectMethod))
                              .arg(c.rotationGain(), 0, 'f', 3)
                              .arg(c.parallaxGain(), 0, 'f', 3)
-                             .arg(c.dots()) +
+                             .arg(counted(c.dots(), tr("%1 dot"), tr("%1 dots"))) +
                          m_skippedNote,
                      m_skippedNote.isEmpty() ? 5000 : 15000);
       });
