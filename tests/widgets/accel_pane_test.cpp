@@ -82,10 +82,43 @@ TEST(AccelPane, SaysWhyItIsEmptyWithoutAZeroLineThroughTheMessage) {
   pane.setStream(AccelStream{});  // a drive without accel.csv
   EXPECT_EQ(pane.message(), "This drive has no accelerometer data (accel.csv).");
   EXPECT_EQ(whiteOnBaseline(), 0);
-  pane.setStream(stream(30, [](int) { return 0.0; }));
+  pane.setStream(stream(30, [](int) { return 1.0; }));  // off the zero line, which it would hide
   EXPECT_TRUE(pane.message().isEmpty());
   EXPECT_GT(whiteOnBaseline(), 100);  // with data the zero line is back
   pane.clear("Loading accel.csv…");
   EXPECT_EQ(pane.message(), "Loading accel.csv…");
   EXPECT_EQ(whiteOnBaseline(), 0);
+}
+
+TEST(AccelPane, AShortStreamFillsThePlotAndNearAnEndTheWindowStaysOnTheStream) {
+  AccelPane pane;
+  pane.resize(600, 200);
+  pane.show();
+  const QRectF r = pane.plotRect();
+  // 160 frames in a 300-frame window: the whole stream, edge to edge, at any frame.
+  pane.setStream(stream(160, [](int) { return 0.3; }));
+  for (int current : {0, 80, 159}) {
+    pane.setCurrent(current);
+    EXPECT_EQ(pane.shownFrames(), std::make_pair(0.0, 159.0)) << current;
+    EXPECT_DOUBLE_EQ(pane.xOfFrame(0), r.left()) << current;
+    EXPECT_DOUBLE_EQ(pane.xOfFrame(159), r.right()) << current;
+  }
+  // 1,000 frames, ±100: centred in the middle, kept on the stream near the ends.
+  pane.setStream(stream(1000, [](int) { return 0.3; }));
+  pane.setHalfWindow(100);
+  pane.setCurrent(500);
+  EXPECT_EQ(pane.shownFrames(), std::make_pair(400.0, 600.0));
+  EXPECT_DOUBLE_EQ(pane.xOfFrame(500), r.center().x());
+  pane.setCurrent(20);
+  EXPECT_EQ(pane.shownFrames(), std::make_pair(0.0, 200.0));
+  pane.setCurrent(990);
+  EXPECT_EQ(pane.shownFrames(), std::make_pair(799.0, 999.0));
+  // A click still asks for the frame under the cursor, off centre as it is.
+  int requested = -1;
+  QObject::connect(&pane, &AccelPane::frameRequested, [&](int f) { requested = f; });
+  QTest::mouseClick(&pane, Qt::LeftButton, {}, QPoint(static_cast<int>(std::round(pane.xOfFrame(950))), 100));
+  EXPECT_EQ(requested, 950);
+  // A current frame beyond the stream stays in view.
+  pane.setCurrent(1100);
+  EXPECT_EQ(pane.shownFrames(), std::make_pair(900.0, 1100.0));
 }

@@ -65,9 +65,22 @@ void AccelPane::setHalfWindow(int frames) {
 
 QRectF AccelPane::plotRect() const { return QRectF(48, 10, std::max(10, width() - 60), std::max(10, height() - 34)); }
 
+std::pair<double, double> AccelPane::shownFrames() const {
+  const double span = 2.0 * m_half;
+  if (m_frames.empty()) return {m_current - m_half, m_current + m_half};
+  // Near either end of the stream the window stays on it and the marker moves
+  // off centre, rather than half the plot showing nothing; a stream shorter
+  // than the window fills the plot. The current frame is always in view.
+  const double lo = std::min<double>(m_frames.front(), m_current), hi = std::max<double>(m_frames.back(), m_current);
+  if (hi - lo <= span) return {lo, std::max(hi, lo + 1.0)};
+  const double first = std::clamp(static_cast<double>(m_current - m_half), lo, hi - span);
+  return {first, first + span};
+}
+
 double AccelPane::xOfFrame(double frame) const {
   const QRectF r = plotRect();
-  return r.left() + (frame - (m_current - m_half)) * r.width() / (2.0 * m_half);
+  const auto [first, last] = shownFrames();
+  return r.left() + (frame - first) * r.width() / (last - first);
 }
 
 double AccelPane::yOfValue(double v) const {
@@ -83,8 +96,10 @@ void AccelPane::paintEvent(QPaintEvent*) {
 
   // Grid: a line every "nice" number of frames and m/s².
   p.setPen(QPen(kGrid, 1));
-  const int frameStep = m_half <= 30 ? 5 : m_half <= 75 ? 10 : m_half <= 150 ? 25 : m_half <= 400 ? 50 : 250;
-  for (int f = (m_current - m_half) / frameStep * frameStep; f <= m_current + m_half; f += frameStep) {
+  const auto [firstShown, lastShown] = shownFrames();
+  const double half = (lastShown - firstShown) / 2;
+  const int frameStep = half <= 30 ? 5 : half <= 75 ? 10 : half <= 150 ? 25 : half <= 400 ? 50 : 250;
+  for (int f = static_cast<int>(std::floor(firstShown / frameStep)) * frameStep; f <= lastShown; f += frameStep) {
     const double x = xOfFrame(f);
     if (x < r.left() || x > r.right()) continue;
     p.setPen(QPen(kGrid, 1));
@@ -114,8 +129,8 @@ void AccelPane::paintEvent(QPaintEvent*) {
   p.setPen(QPen(kBaselineColor, 1.5));
   p.drawLine(QPointF(r.left(), yOfValue(0)), QPointF(r.right(), yOfValue(0)));
 
-  const auto lo = std::lower_bound(m_frames.begin(), m_frames.end(), m_current - m_half - 1) - m_frames.begin();
-  const auto hi = std::upper_bound(m_frames.begin(), m_frames.end(), m_current + m_half + 1) - m_frames.begin();
+  const auto lo = std::lower_bound(m_frames.begin(), m_frames.end(), firstShown - 1) - m_frames.begin();
+  const auto hi = std::upper_bound(m_frames.begin(), m_frames.end(), lastShown + 1) - m_frames.begin();
   p.setRenderHint(QPainter::Antialiasing, true);
   // Several samples may share a frame: spread them across it so each is seen.
   auto xOfSample = [&](std::ptrdiff_t i) {
@@ -155,7 +170,8 @@ void AccelPane::paintEvent(QPaintEvent*) {
 void AccelPane::mousePressEvent(QMouseEvent* e) {
   if (e->button() != Qt::LeftButton) return;
   const QRectF r = plotRect();
-  const double f = (m_current - m_half) + (e->position().x() - r.left()) * (2.0 * m_half) / r.width();
+  const auto [first, last] = shownFrames();
+  const double f = first + (e->position().x() - r.left()) * (last - first) / r.width();
   emit frameRequested(static_cast<int>(std::lround(f)));
 }
 

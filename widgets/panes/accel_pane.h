@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QWidget>
+#include <utility>
 #include <vector>
 
 #include "drive/accel_stream.h"
@@ -29,7 +30,8 @@ class AccelPane : public QWidget {
   QString message() const { return m_message; }
   void setCurrent(int frame);
   int current() const { return m_current; }
-  /// Frames shown either side of the current frame.
+  /// Frames shown either side of the current frame: the window is twice this
+  /// wide, or the whole stream when that is shorter.
   void setHalfWindow(int frames);
   int halfWindow() const { return m_half; }
   std::size_t sampleCount() const { return m_frames.size(); }
@@ -39,6 +41,9 @@ class AccelPane : public QWidget {
   /// Plot geometry (widget px) for tests and clicks.
   QRectF plotRect() const;
   double xOfFrame(double frame) const;
+  /// The first and last frame the plot spans: centred on the current frame,
+  /// but kept on the stream near its ends.
+  std::pair<double, double> shownFrames() const;
   double yOfValue(double v) const;
 
   QSize sizeHint() const override { return {800, 200}; }
