@@ -454,11 +454,7 @@ TEST(EvaluatePane, EveryControlKeepsAClickableSizeAt1024x700WithTheAccelerometer
   digihead::test::TempDir tmp;
   WorkbenchSettings settings(qpath(tmp / "s.ini"));
   MainWindow w(&settings);
-  w.resize(1024, 700);
-  ASSERT_TRUE(digihead::test::showActive(w));
-  w.showPane(MainWindow::kEvaluatePane);
-  digihead::test::settleLayouts();  // the pane's layouts settle once it is shown
-  ASSERT_EQ(w.size(), QSize(1024, 700));
+  ASSERT_TRUE(digihead::test::showAt(w, QSize(1024, 700), MainWindow::kEvaluatePane));
   auto* dock = w.findChild<QDockWidget*>("accelDock");
   ASSERT_NE(dock, nullptr);
   ASSERT_TRUE(dock->isVisible());
@@ -546,10 +542,7 @@ TEST(EvaluatePane, TheControlsColumnFitsTheWindowAndScrollsOnlyBelowItsMinimum) 
     digihead::test::TempDir tmp;
     WorkbenchSettings settings(qpath(tmp / "s.ini"));
     MainWindow w(&settings);
-    w.resize(size);
-    ASSERT_TRUE(digihead::test::showActive(w));
-    w.showPane(MainWindow::kEvaluatePane);
-    digihead::test::settleLayouts();
+    ASSERT_TRUE(digihead::test::showAt(w, size, MainWindow::kEvaluatePane));
     auto* preview = w.evaluatePane()->findChild<QWidget*>("evalPreview");
     auto* caption = w.evaluatePane()->findChild<QWidget*>("evalPreviewInfo");
     auto* scroll = w.evaluatePane()->findChild<QScrollArea*>("evalControlsScroll");
@@ -576,9 +569,7 @@ TEST(EvaluatePane, EachChartsTitleNamesTheValueTheOtherParameterIsHeldAtAndFitsA
   digihead::test::TempDir tmp;
   WorkbenchSettings settings(qpath(tmp / "s.ini"));
   MainWindow w(&settings);
-  w.resize(1024, 700);
-  ASSERT_TRUE(digihead::test::showActive(w));
-  w.showPane(MainWindow::kEvaluatePane);
+  ASSERT_TRUE(digihead::test::showAt(w, QSize(1024, 700), MainWindow::kEvaluatePane));
   EvaluatePane& pane = *w.evaluatePane();
   QChart* byThreshold = pane.thresholdChart()->chart();
   QChart* bySubsample = pane.subsampleChart()->chart();

@@ -145,9 +145,7 @@ TEST(GridsPane, At1024x700TheThumbnailsFitTheirColumnAndTheLegendIsNotCovered) {
   digihead::test::TempDir tmp;
   WorkbenchSettings settings(qpath(tmp / "s.ini"));
   MainWindow w(&settings);
-  w.resize(1024, 700);
-  ASSERT_TRUE(digihead::test::showActive(w));
-  w.showPane(MainWindow::kGridsPane);
+  ASSERT_TRUE(digihead::test::showAt(w, QSize(1024, 700), MainWindow::kGridsPane));
   w.gridsPane()->setGrids(centreSet(2));
   ASSERT_TRUE(QTest::qWaitFor([&] { return !w.gridsPane()->findChildren<QLabel*>(QRegularExpression("^gridsThumb")).isEmpty(); }, 10000));
   digihead::test::settleLayouts();  // the pane's layouts settle once it is shown

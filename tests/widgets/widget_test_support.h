@@ -3,6 +3,7 @@
 #include <QCoreApplication>
 #include <QEvent>
 #include <QImage>
+#include <QSize>
 #include <QString>
 #include <QTest>
 #include <QWidget>
@@ -40,6 +41,17 @@ inline bool showActive(QWidget& w) {
   w.show();
   w.activateWindow();
   return QTest::qWaitForWindowActive(&w);
+}
+
+/// Shows the window `w` at `size` (1024×700: a small laptop's screen) on tab
+/// `pane`, active and with its layouts settled; false unless it got that size.
+template <typename Window>
+bool showAt(Window& w, QSize size, int pane) {
+  w.resize(size);
+  if (!showActive(w)) return false;
+  w.showPane(pane);
+  settleLayouts();
+  return w.size() == size;
 }
 
 /// Opens `drive` in the window `w` quietly (asking nothing) and waits until its first frame is shown.
