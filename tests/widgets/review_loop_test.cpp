@@ -347,8 +347,17 @@ TEST(ReviewLoop, ASavedCorrectionRebuildsTheGridsAndReannotatesInTheBackground) 
 
 TEST(ReviewLoop, OpeningAnotherDriveEndsAnAnnotateDriveRunBeforeItWritesIntoTheOldOne) {
   digihead::test::WorkbenchFixture f;
-  constexpr int kMany = 400, kBigW = 320, kBigH = 240;  // long enough that the open lands mid-run
-  digihead::test::writeImageDrive(f.drive, 0, kMany, cv::Size(kBigW, kBigH));
+  // Long enough that the open lands mid-run even on a loaded machine, where the
+  // GUI thread may take seconds to see the run's first progress: 3,000 frames,
+  // hard links to 10 images (written quickly; each is still decoded).
+  constexpr int kMany = 3000, kImages = 10, kBigW = 320, kBigH = 240;
+  digihead::test::writeImageDrive(f.drive, 0, kImages, cv::Size(kBigW, kBigH));
+  for (int i = kImages; i < kMany; ++i) {
+    char from[32], to[32];
+    std::snprintf(from, sizeof from, "%06d.png", i % kImages);
+    std::snprintf(to, sizeof to, "%06d.png", i);
+    fs::create_hard_link(f.drive / "frames" / from, f.drive / "frames" / to);
+  }
   const fs::path other = f.tmp / "other";
   digihead::test::writeImageDrive(other, 0, 10, cv::Size(kBigW, kBigH));
   MainWindow w(&f.settings);
