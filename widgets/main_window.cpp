@@ -52,11 +52,11 @@
 #include "session/drive_session.h"
 #include "session/mask_propagation_run.h"
 #include "session/review_queue.h"
+#include "views/counted_text.h"
 #include "views/crayon_canvas.h"
 #include "views/frame_view.h"
 #include "views/image_convert.h"
 #include "views/timeline_widget.h"
-#include "views/counted_text.h"
 
 namespace digihead {
 

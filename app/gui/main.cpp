@@ -11,9 +11,9 @@
 //                                            from frame N's mask (both write into DRIVE: grab a copy)
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QStatusBar>
 #include <QTextStream>
 #include <QThread>
-#include <QStatusBar>
 #include <QTimer>
 
 #include <filesystem>

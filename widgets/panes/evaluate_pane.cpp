@@ -44,9 +44,9 @@
 #include "jobs/job_runner.h"
 #include "movement/calibrated_drive_movement.h"
 #include "movement/movement_evaluation.h"
+#include "views/counted_text.h"
 #include "views/frame_view.h"
 #include "views/label_overlay.h"
-#include "views/counted_text.h"
 
 namespace digihead {
 

@@ -20,10 +20,10 @@
 #include "eval/grid_training.h"
 #include "jobs/job_runner.h"
 #include "jobs/thread_priority.h"
+#include "views/counted_text.h"
 #include "views/frame_view.h"
 #include "views/image_convert.h"
 #include "views/label_overlay.h"
-#include "views/counted_text.h"
 
 namespace digihead {
 
