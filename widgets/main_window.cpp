@@ -10,6 +10,7 @@
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QEventLoop>
+#include <QElapsedTimer>
 #include <QTimer>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -29,6 +30,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/core/version.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 
 #include "actions/workbench_actions.h"
@@ -100,6 +102,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
 
   m_assistant = new AppearanceAssistant(m_jobs, this);
   m_review = new ReviewQueue(m_jobs, this);
+  m_autoLane = m_jobs->addLane(QStringLiteral("auto layer"));
   m_suggester = new SuggestionLoader(m_jobs, this);
   // After m_jobs, so deleted after it: the runner's destructor waits for the
   // session's jobs, whose callbacks hold the session.
@@ -164,7 +167,7 @@ MainWindow::MainWindow(WorkbenchSettings* settings, QWidget* parent)
   updateStatus();
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() { m_jobs->removeLane(m_autoLane); }
 
 const Drive* MainWindow::drive() const { return m_session->drive(); }
 
@@ -344,6 +347,7 @@ void MainWindow::wireActions() {
     std::map<int, double> doubt;
     for (const FrameDoubt& d : m_review->queue()) doubt.emplace(d.frame, d.score);
     m_timeline->setDoubt(std::move(doubt));
+    m_autoLayerFrame = -1;  // a run may have rewritten the frame's files: read them again
     updateAutoLayer();
   });
   connect(a->learnFromCorrections, &QAction::toggled, m_review, &ReviewQueue::setLearnFromCorrections);
@@ -530,6 +534,8 @@ bool MainWindow::lockDrive(PendingDrive& pending, bool quiet) {
 void MainWindow::endDriveJobs() {
   // Each stops at the next frame or file, written whole: the wait is short.
   m_review->endRun();
+  m_jobs->cancelLane(m_autoLane);
+  m_autoLayerPending = m_autoLayerFrame = -1;
   if (m_propagateJob) m_jobs->cancelAndWait(m_propagateJob);
   while (!m_importJobs.empty()) {
     const auto [key, id] = *m_importJobs.begin();
@@ -669,6 +675,7 @@ void MainWindow::refreshFrames() {
   if (!ready(frame) || !ready(before)) {
     // Keep showing the previous frame; the loader calls back when these arrive.
     m_loader->request({frame, before}, guesses);
+    if (m_autoLayerFrame != frame && wantsAutoLayer(frame)) requestAutoLayer(frame);  // beside the decode
     return;
   }
   const QImage current = m_loader->cached(frame);
@@ -774,16 +781,24 @@ bool MainWindow::startMaskFromGrid() {
 }
 
 bool MainWindow::waitForFrame(int timeoutMs) {
-  if (!framePending()) return true;
-  QEventLoop loop;
-  QTimer timer;
-  timer.setSingleShot(true);
-  connect(&timer, &QTimer::timeout, &loop, &QEventLoop::quit);
-  connect(this, &MainWindow::frameShown, &loop, [this, &loop] {
-    if (!framePending()) loop.quit();
-  });
-  timer.start(timeoutMs);
-  loop.exec();
+  QElapsedTimer clock;
+  clock.start();
+  if (framePending()) {
+    QEventLoop loop;
+    QTimer timer;
+    timer.setSingleShot(true);
+    connect(&timer, &QTimer::timeout, &loop, &QEventLoop::quit);
+    connect(this, &MainWindow::frameShown, &loop, [this, &loop] {
+      if (!framePending()) loop.quit();
+    });
+    timer.start(timeoutMs);
+    loop.exec();
+  }
+  // The frame's auto layer arrives from its lane just after.
+  while (!m_jobs->laneIdle(m_autoLane) && clock.elapsed() < timeoutMs) {
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    QThread::msleep(1);
+  }
   return !framePending();
 }
 
@@ -816,16 +831,46 @@ void MainWindow::updateMarkers() {
   m_review->setHandFrames(std::move(masks));
 }
 
+bool MainWindow::wantsAutoLayer(int frame) const {
+  // A hand mask always wins: where one is saved, the auto layer is not shown.
+  return m_session->isOpen() && m_actions->showAutoLayer->isChecked() && m_review->hasAuto(frame) &&
+         !std::filesystem::exists(m_session->annotations().maskPath(frame));
+}
+
 void MainWindow::updateAutoLayer() {
   CrayonCanvas* canvas = m_crayon->canvas();
   const int frame = m_crayon->frame();
-  // A hand mask always wins: where one is saved, the auto layer is not shown.
-  if (!m_session->isOpen() || !m_actions->showAutoLayer->isChecked() || !m_review->hasAuto(frame) ||
-      std::filesystem::exists(m_session->annotations().maskPath(frame))) {
-    canvas->setAutoLayer({}, {});
+  if (!wantsAutoLayer(frame)) {
+    canvas->setAutoLayerImage({});
     return;
   }
-  canvas->setAutoLayer(m_review->autoMask(frame), m_review->autoConfidence(frame));
+  if (m_autoLayerFrame == frame) {
+    canvas->setAutoLayerImage(m_autoLayer);
+    return;
+  }
+  // Until it is read the canvas shows none (setFrame() cleared another
+  // frame's), or this frame's from before a run rewrote it.
+  requestAutoLayer(frame);
+}
+
+void MainWindow::requestAutoLayer(int frame) {
+  if (m_autoLayerPending == frame) return;
+  const auto files = m_review->autoFiles(frame);
+  if (!files) return;
+  m_autoLayerPending = frame;
+  m_jobs->startLatest(
+      m_autoLane,
+      [files = *files](const JobControl&) {
+        return QVariant::fromValue(autoLayerImage(cv::imread(files.first.string(), cv::IMREAD_GRAYSCALE),
+                                                  cv::imread(files.second.string(), cv::IMREAD_GRAYSCALE)));
+      },
+      [this, frame](const JobResult& r) {
+        m_autoLayerPending = -1;
+        if (r.outcome != JobResult::Outcome::Finished) return;
+        m_autoLayer = r.value.value<QImage>();
+        m_autoLayerFrame = frame;
+        if (m_crayon->frame() == frame && m_shownFrame == frame) updateAutoLayer();
+      });
 }
 
 std::vector<Annotator> MainWindow::availableAnnotators() const {

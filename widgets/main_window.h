@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QImage>
 #include <QMainWindow>
 #include <QMessageBox>
 #include <atomic>
@@ -203,6 +204,10 @@ class MainWindow : public QMainWindow {
   static QString driveDirOf(const QMimeData* mime);
   /// Shows the review queue's auto mask under the painting when the frame has no hand mask.
   void updateAutoLayer();
+  /// Whether `frame` shows an auto layer: it has an auto mask, no hand mask, and the layer is on.
+  bool wantsAutoLayer(int frame) const;
+  /// Reads and draws `frame`'s auto layer on a lane, then shows it if the frame still is.
+  void requestAutoLayer(int frame);
   /// The Annotate Drive action: asks which annotator when more than one is ready.
   void chooseAnnotator();
   /// The Propagate action: asks N (the last N of this session, first 10).
@@ -248,6 +253,12 @@ class MainWindow : public QMainWindow {
   ReviewQueue* m_review = nullptr;
   int m_propagateCount = 10;
   int m_propagateJob = 0;  // the running propagation's job id, 0 when none
+  // The shown frame's auto layer: its two PNGs read and drawn on a lane beside
+  // the frame's decode (≈ 10 ms a step kept off the GUI thread).
+  int m_autoLane = 0;
+  int m_autoLayerFrame = -1;    // the frame m_autoLayer was drawn for (-1: none)
+  QImage m_autoLayer;
+  int m_autoLayerPending = -1;  // the frame being read on the lane (-1: none)
   std::map<int, int> m_importJobs;  // the running label imports' job ids, by order of start
   int m_nextImport = 0;
 };

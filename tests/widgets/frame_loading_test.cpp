@@ -18,10 +18,12 @@
 #include "jobs/job_runner.h"
 #include "jobs/suggestion_loader.h"
 #include "main_window.h"
+#include "panes/crayon_pane.h"
 #include "panes/evaluate_pane.h"
 #include "panes/grids_pane.h"
 #include "session/review_queue.h"
 #include "test_support.h"
+#include "views/crayon_canvas.h"
 #include "views/frame_view.h"
 #include "views/timeline_widget.h"
 #include "widget_test_support.h"
@@ -363,8 +365,10 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
 
   QTimer reviewer;
   reviewer.setInterval(50);
-  int reviewed = 0;
+  int reviewed = 0, layered = 0;
   QObject::connect(&reviewer, &QTimer::timeout, &w, [&] {
+    // The auto layer is read and drawn off the GUI thread: was it there before the next step?
+    if (reviewed > 0 && w.crayonPane()->canvas()->hasAutoLayer()) ++layered;
     if (w.goToDoubtful(1)) ++reviewed;
   });
   meter.start();
@@ -390,7 +394,8 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
   std::cout << "[ measure  ] annotate drive (grids), " << frames << " frames: " << runMs << " ms; longest stall "
             << runStall << " ms (GUI CPU " << runCpu << " ms), " << steps << " steps\n";
   std::cout << "[ measure  ] review queue walk (D every 50 ms, auto layer): longest stall " << reviewStall << " ms (GUI CPU "
-            << reviewCpu << " ms), " << reviewed << " frames\n";
+            << reviewCpu << " ms), " << reviewed << " frames, the auto layer shown on " << layered << " of "
+            << reviewed - 1 << " before the next step\n";
   std::cout << "[ measure  ] cancel to end of the run: " << cancelMs << " ms" << (started ? "" : " (the run ended first)") << "\n";
   RecordProperty("stall_annotate_ms", std::to_string(runStall));
   RecordProperty("cancel_ms", std::to_string(cancelMs));

@@ -180,6 +180,40 @@ TEST(ReviewLoop, TheAutoLayerShowsWithItsConfidenceWhereNoHandMaskExists) {
   EXPECT_TRUE(canvas->hasAutoLayer());
 }
 
+TEST(ReviewLoop, TheAutoLayerReadOffTheGuiThreadIsNeverAnotherFramesLayer) {
+  Fixture f;
+  f.open();
+  f.annotate();
+  // Frame 7's auto mask differs from the others': unsafe everywhere.
+  ASSERT_TRUE(cv::imwrite((f.autoDir() / "regions" / "000007.png").string(), cv::Mat(kH, kW, CV_8UC1, cv::Scalar(kUnsafe))));
+  const QRgb safe = qPremultiply(qRgba(kAutoSafeColor.red(), kAutoSafeColor.green(), kAutoSafeColor.blue(), 140));
+  const QRgb unsafe = qPremultiply(qRgba(kAutoUnsafeColor.red(), kAutoUnsafeColor.green(), kAutoUnsafeColor.blue(), 140));
+  CrayonCanvas* canvas = f.w->crayonPane()->canvas();
+  f.w->showPane(MainWindow::kRegionsPane);
+  f.w->showFrame(7);  // now decoded and cached, so showing it again is at once
+  ASSERT_TRUE(f.w->waitForFrame());
+  ASSERT_TRUE(canvas->hasAutoLayer());
+  EXPECT_EQ(canvas->autoLayerPixel(40, 5), unsafe);
+  f.w->showFrame(5);
+  ASSERT_TRUE(f.w->waitForFrame());
+  ASSERT_TRUE(canvas->hasAutoLayer());
+  EXPECT_EQ(canvas->autoLayerPixel(40, 5), safe);
+  // When frame 7 shows again, its layer is there or none is: never frame 5's.
+  std::vector<QRgb> atShow;
+  QObject::connect(f.w.get(), &MainWindow::frameShown, f.w.get(),
+                   [&](int frame) { atShow.push_back(frame == 7 && canvas->hasAutoLayer() ? canvas->autoLayerPixel(40, 5) : 0); });
+  f.w->showFrame(7);
+  ASSERT_TRUE(f.w->waitForFrame());
+  ASSERT_EQ(atShow.size(), 1u);
+  EXPECT_NE(atShow.front(), safe);
+  ASSERT_TRUE(canvas->hasAutoLayer());
+  EXPECT_EQ(canvas->autoLayerPixel(40, 5), unsafe);
+  // Back on frame 5, read again: safe.
+  f.w->showFrame(5);
+  ASSERT_TRUE(f.w->waitForFrame());
+  EXPECT_EQ(canvas->autoLayerPixel(40, 5), safe);
+}
+
 TEST(ReviewLoop, TheQueueGoesMostDoubtfulFirstAndAcceptMakesAHandMask) {
   Fixture f;
   f.open();

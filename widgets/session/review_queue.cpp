@@ -288,14 +288,20 @@ void ReviewQueue::reorder() {
   emit changed();
 }
 
+std::optional<std::pair<std::filesystem::path, std::filesystem::path>> ReviewQueue::autoFiles(int frame) const {
+  if (!m_drive || !hasAuto(frame)) return std::nullopt;
+  const std::string name = frameFileName(frame, "png");
+  return std::make_pair(autoDir(*m_drive) / "regions" / name, autoDir(*m_drive) / "confidence" / name);
+}
+
 cv::Mat ReviewQueue::autoMask(int frame) const {
-  if (!m_drive || !hasAuto(frame)) return {};
-  return cv::imread((autoDir(*m_drive) / "regions" / frameFileName(frame, "png")).string(), cv::IMREAD_GRAYSCALE);
+  const auto files = autoFiles(frame);
+  return files ? cv::imread(files->first.string(), cv::IMREAD_GRAYSCALE) : cv::Mat();
 }
 
 cv::Mat ReviewQueue::autoConfidence(int frame) const {
-  if (!m_drive || !hasAuto(frame)) return {};
-  return cv::imread((autoDir(*m_drive) / "confidence" / frameFileName(frame, "png")).string(), cv::IMREAD_GRAYSCALE);
+  const auto files = autoFiles(frame);
+  return files ? cv::imread(files->second.string(), cv::IMREAD_GRAYSCALE) : cv::Mat();
 }
 
 std::optional<FrameDoubt> ReviewQueue::doubtOf(int frame) const {

@@ -87,6 +87,9 @@ class ReviewQueue : public QObject {
   /// The frame's auto mask (CV_8UC1 RegionLabel) or confidence (CV_8UC1, 255 = safe); empty if none.
   cv::Mat autoMask(int frame) const;
   cv::Mat autoConfidence(int frame) const;
+  /// The files autoMask() and autoConfidence() read, for a reader off the GUI
+  /// thread; nullopt when the frame has no auto mask.
+  std::optional<std::pair<std::filesystem::path, std::filesystem::path>> autoFiles(int frame) const;
 
   /// Frames without a hand mask, most doubtful first.
   const std::vector<FrameDoubt>& queue() const { return m_queue; }

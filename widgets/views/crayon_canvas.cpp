@@ -4,6 +4,7 @@
 #include <QPainter>
 #include <QWheelEvent>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -166,28 +167,43 @@ void CrayonCanvas::setPrediction(const cv::Mat& labels) {
   update();
 }
 
+QImage autoLayerImage(const cv::Mat& labels, const cv::Mat& confidence) {
+  if (labels.empty() || labels.type() != CV_8UC1 ||
+      (!confidence.empty() && (confidence.size() != labels.size() || confidence.type() != CV_8UC1)))
+    return {};
+  // One colour per confidence byte and label: a table, not a division and a
+  // rounding per pixel.
+  std::array<QRgb, 256> safe{}, unsafe{};
+  for (int c = 0; c < 256; ++c) {
+    const int alpha = static_cast<int>(std::lround(30 + 110 * std::abs(2.0 * c / 255.0 - 1.0)));
+    safe[static_cast<std::size_t>(c)] = qPremultiply(qRgba(kAutoSafeColor.red(), kAutoSafeColor.green(), kAutoSafeColor.blue(), alpha));
+    unsafe[static_cast<std::size_t>(c)] =
+        qPremultiply(qRgba(kAutoUnsafeColor.red(), kAutoUnsafeColor.green(), kAutoUnsafeColor.blue(), alpha));
+  }
+  QImage image(labels.cols, labels.rows, QImage::Format_ARGB32_Premultiplied);
+  for (int y = 0; y < labels.rows; ++y) {
+    const uchar* l = labels.ptr<uchar>(y);
+    const uchar* c = confidence.empty() ? nullptr : confidence.ptr<uchar>(y);
+    auto* out = reinterpret_cast<QRgb*>(image.scanLine(y));
+    for (int x = 0; x < labels.cols; ++x) {
+      const std::size_t sure = c ? c[x] : 255;
+      out[x] = l[x] == kSafe ? safe[sure] : l[x] == kUnsafe ? unsafe[sure] : 0;
+    }
+  }
+  return image;
+}
+
 void CrayonCanvas::setAutoLayer(const cv::Mat& labels, const cv::Mat& confidence) {
-  if (labels.empty() || m_mask.empty() || labels.size() != m_mask.size() || labels.type() != CV_8UC1 ||
-      (!confidence.empty() && (confidence.size() != labels.size() || confidence.type() != CV_8UC1))) {
+  setAutoLayerImage(autoLayerImage(labels, confidence));
+}
+
+void CrayonCanvas::setAutoLayerImage(QImage image) {
+  if (image.isNull() || m_mask.empty() || image.width() != m_mask.cols || image.height() != m_mask.rows) {
     if (!m_autoImage.isNull()) update();
     m_autoImage = QImage();
     return;
   }
-  m_autoImage = QImage(labels.cols, labels.rows, QImage::Format_ARGB32_Premultiplied);
-  for (int y = 0; y < labels.rows; ++y) {
-    const uchar* l = labels.ptr<uchar>(y);
-    const uchar* c = confidence.empty() ? nullptr : confidence.ptr<uchar>(y);
-    auto* out = reinterpret_cast<QRgb*>(m_autoImage.scanLine(y));
-    for (int x = 0; x < labels.cols; ++x) {
-      if (l[x] != kSafe && l[x] != kUnsafe) {
-        out[x] = 0;
-        continue;
-      }
-      const double sure = c ? std::abs(2.0 * c[x] / 255.0 - 1.0) : 1.0;
-      const QColor& k = l[x] == kSafe ? kAutoSafeColor : kAutoUnsafeColor;
-      out[x] = qPremultiply(qRgba(k.red(), k.green(), k.blue(), static_cast<int>(std::lround(30 + 110 * sure))));
-    }
-  }
+  m_autoImage = std::move(image);
   update();
 }
 

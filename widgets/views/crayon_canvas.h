@@ -59,6 +59,9 @@ class CrayonCanvas : public FrameView {
   /// (alpha 30 + 110 · |2P − 1|, so the frame shows through), unsure pixels clear — unlike the hand
   /// mask's blue and red. Empty clears it; cleared by setFrame().
   void setAutoLayer(const cv::Mat& labels, const cv::Mat& confidence);
+  /// The same layer made by autoLayerImage() (off the GUI thread); a null
+  /// image, or one not of the mask's size, clears it.
+  void setAutoLayerImage(QImage image);
   bool hasAutoLayer() const { return !m_autoImage.isNull(); }
   /// The layer's colour at a frame pixel (tests, grabs).
   QRgb autoLayerPixel(int x, int y) const { return m_autoImage.pixel(x, y); }
@@ -108,5 +111,10 @@ class CrayonCanvas : public FrameView {
   std::vector<QPointF> m_strokePoints;
   std::optional<QPointF> m_cursor;
 };
+
+/// The auto layer's picture (CrayonCanvas::setAutoLayer) of `labels` and
+/// `confidence`; null unless both are CV_8UC1 of one size (confidence may be
+/// empty: fully sure). Pure, so any thread may make it.
+QImage autoLayerImage(const cv::Mat& labels, const cv::Mat& confidence);
 
 }  // namespace digihead
