@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QCoreApplication>
+#include <QLabel>
 #include <QSlider>
 #include <QTabWidget>
 #include <QToolBar>
@@ -54,6 +55,32 @@ TEST(CrayonPane, SavesTheMaskAsAValidRegionPng) {
   EXPECT_EQ(cv::countNonZero(saved != f.pane.canvas()->mask()), 0);
   EXPECT_EQ(saved.at<uchar>(40, 50), kSafe);
   EXPECT_EQ(f.store.maskFrames(), std::vector<int>{7});
+}
+
+TEST(CrayonPane, TheStatusSaysWhatWasLoadedOrSavedWithoutLookingAtTheDiskAgain) {
+  PaneFixture f;
+  auto* status = f.pane.findChild<QLabel*>("crayonStatus");
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->text().toStdString(), "Frame 7 · no mask yet");
+  EXPECT_FALSE(f.pane.hasSavedMask());
+  // A mask written by someone else after the frame was shown is not on the
+  // canvas, so the status does not claim it (it looked once, at setFrame()).
+  f.store.writeMask(7, cv::Mat(80, 120, CV_8UC1, cv::Scalar(kUnsafe)));
+  f.stroke({10, 40}, {100, 40});
+  EXPECT_EQ(status->text().toStdString(), "Frame 7 · unsaved changes");
+  f.pane.undoStack()->undo();
+  EXPECT_EQ(status->text().toStdString(), "Frame 7 · no mask yet");
+  EXPECT_FALSE(f.pane.hasSavedMask());
+  f.stroke({10, 40}, {100, 40});
+  ASSERT_TRUE(f.pane.save());
+  EXPECT_EQ(status->text().toStdString(), "Frame 7 · mask saved");
+  EXPECT_TRUE(f.pane.hasSavedMask());
+  f.pane.setFrame(8, f.frame);
+  EXPECT_FALSE(f.pane.hasSavedMask());
+  EXPECT_EQ(status->text().toStdString(), "Frame 8 · no mask yet");
+  f.pane.setFrame(7, f.frame);
+  EXPECT_TRUE(f.pane.hasSavedMask());
+  EXPECT_EQ(status->text().toStdString(), "Frame 7 · mask saved");
 }
 
 TEST(CrayonPane, MovingToAnotherFrameSavesAndComingBackLoads) {

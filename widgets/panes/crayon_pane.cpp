@@ -102,6 +102,7 @@ void CrayonPane::setStore(std::optional<AnnotationStore> store, std::optional<An
   m_store = std::move(store);
   m_recovery = std::move(recovery);
   m_frameSize = frameSize;
+  m_maskSaved = false;
   m_canvas->setFrame({}, {});
   updateInfo();
 }
@@ -116,7 +117,9 @@ void CrayonPane::setFrame(int frame, const QImage& image) {
   m_frame = frame;
   m_recoveryOwned = false;
   cv::Mat mask;
-  if (m_store && !image.isNull() && std::filesystem::exists(m_store->maskPath(frame))) {
+  // The one look at the disk for this frame's hand mask; the rest ask m_maskSaved.
+  m_maskSaved = m_store && !image.isNull() && std::filesystem::exists(m_store->maskPath(frame));
+  if (m_maskSaved) {
     try {
       mask = m_store->readMask(frame, cv::Size(image.width(), image.height()));
     } catch (const std::exception& e) {
@@ -139,6 +142,7 @@ bool CrayonPane::save() {
     return false;
   }
   undoStack()->setClean();
+  m_maskSaved = true;
   removeRecoveryFile(m_frame);
   emit masksChanged();
   updateInfo();
@@ -249,9 +253,8 @@ void CrayonPane::updateInfo() {
     m_info->setText(tr("Open a drive to paint regions."));
     return;
   }
-  const bool saved = std::filesystem::exists(m_store->maskPath(m_frame));
   m_info->setText(hasUnsavedChanges() ? tr("Frame %1 · unsaved changes").arg(m_frame)
-                  : saved             ? tr("Frame %1 · mask saved").arg(m_frame)
+                  : m_maskSaved       ? tr("Frame %1 · mask saved").arg(m_frame)
                                       : tr("Frame %1 · no mask yet").arg(m_frame));
 }
 

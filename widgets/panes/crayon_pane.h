@@ -43,6 +43,9 @@ class CrayonPane : public QWidget {
   QSlider* opacitySlider() const { return m_opacity; }
 
   bool hasUnsavedChanges() const;
+  /// The frame's hand mask is on disk as this pane last loaded or saved it
+  /// (the status line and the auto layer ask this, not the disk, at each step).
+  bool hasSavedMask() const { return m_maskSaved; }
   /// Writes the mask of the current frame; false (and saveFailed()) on error.
   bool save();
   bool saveIfModified() { return hasUnsavedChanges() ? save() : true; }
@@ -89,6 +92,7 @@ class CrayonPane : public QWidget {
   int m_frame = 0;
   bool m_recoveryWritten = false;
   bool m_recoveryOwned = false;  // this pane wrote the current frame's recovery copy
+  bool m_maskSaved = false;      // hasSavedMask()
   CrayonCanvas* m_canvas;
   QToolBar* m_toolBar;
   QSpinBox* m_brush;
