@@ -44,6 +44,7 @@
 #include "jobs/job_runner.h"
 #include "jobs/job_status_widget.h"
 #include "jobs/suggestion_loader.h"
+#include "jobs/thread_priority.h"
 #include "movement/calibrated_drive_movement.h"
 #include "panes/accel_pane.h"
 #include "panes/crayon_pane.h"
@@ -675,7 +676,8 @@ void MainWindow::refreshFrames() {
   if (!ready(frame) || !ready(before)) {
     // Keep showing the previous frame; the loader calls back when these arrive.
     m_loader->request({frame, before}, guesses);
-    if (m_autoLayerFrame != frame && wantsAutoLayer(frame)) requestAutoLayer(frame);  // beside the decode
+    // Beside the decode; whether the frame has a hand mask is known once it shows.
+    if (m_autoLayerFrame != frame && m_actions->showAutoLayer->isChecked() && m_review->hasAuto(frame)) requestAutoLayer(frame);
     return;
   }
   const QImage current = m_loader->cached(frame);
@@ -833,8 +835,10 @@ void MainWindow::updateMarkers() {
 
 bool MainWindow::wantsAutoLayer(int frame) const {
   // A hand mask always wins: where one is saved, the auto layer is not shown.
-  return m_session->isOpen() && m_actions->showAutoLayer->isChecked() && m_review->hasAuto(frame) &&
-         !std::filesystem::exists(m_session->annotations().maskPath(frame));
+  // The crayon pane looked for it when the frame was shown (no second look at the disk).
+  if (!m_session->isOpen() || !m_actions->showAutoLayer->isChecked() || !m_review->hasAuto(frame)) return false;
+  return frame == m_crayon->frame() ? !m_crayon->hasSavedMask()
+                                    : !std::filesystem::exists(m_session->annotations().maskPath(frame));
 }
 
 void MainWindow::updateAutoLayer() {
@@ -861,6 +865,7 @@ void MainWindow::requestAutoLayer(int frame) {
   m_jobs->startLatest(
       m_autoLane,
       [files = *files](const JobControl&) {
+        lowerThisThreadsPriority(1);  // as the frame decoder: behind the GUI thread
         return QVariant::fromValue(autoLayerImage(cv::imread(files.first.string(), cv::IMREAD_GRAYSCALE),
                                                   cv::imread(files.second.string(), cv::IMREAD_GRAYSCALE)));
       },

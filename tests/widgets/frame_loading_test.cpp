@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <QElapsedTimer>
+#include <QEventLoop>
 #include <QTimer>
 #include <algorithm>
 #include <cstdlib>
@@ -46,8 +47,11 @@ int shownNumber(const MainWindow& w) {
 /// thread waiting for a core (other processes), not work it did.
 class StallMeter : public QObject {
  public:
-  StallMeter() {
-    m_timer.setInterval(0);
+  /// `intervalMs` 0: a tick whenever the loop is idle (it spins); 1: a precise
+  /// 1 ms tick, so a loop left to sleep in exec() costs next to nothing.
+  explicit StallMeter(int intervalMs = 0) {
+    m_timer.setTimerType(Qt::PreciseTimer);
+    m_timer.setInterval(intervalMs);
     connect(&m_timer, &QTimer::timeout, this, [this] {
       const qint64 now = m_clock.nsecsElapsed(), cpu = threadCpuNs();
       if (m_last >= 0 && now - m_last > m_longest) {
@@ -255,7 +259,7 @@ TEST(FrameLoading, Figure_LongestStallOfEveryWorkbenchJob) {
   ASSERT_TRUE(w.waitForFrame());
   w.jobs()->waitForAll();
   const int first = w.currentFrame();
-  StallMeter meter;
+  StallMeter meter(1);
   QTimer stepper;
   stepper.setInterval(50);
   int steps = 0;
@@ -338,6 +342,14 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
   // measurement: its writeback locked the new folders' directory blocks, and a
   // mask lookup on the GUI thread waited up to 0.7 s behind it.
   ::sync();
+  // The loop runs as the workbench's does, in exec(): QTest::qWaitFor sleeps
+  // 10 ms between its passes, time no workbench event could be handled in.
+  auto runLoopUntil = [](auto&& connectQuit, int timeoutMs) {
+    QEventLoop loop;
+    QTimer::singleShot(timeoutMs, &loop, &QEventLoop::quit);
+    connectQuit(loop);
+    loop.exec();
+  };
   MainWindow w(&f.settings);
   w.resize(1280, 860);
   w.show();
@@ -357,7 +369,9 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
   QElapsedTimer clock;
   clock.start();
   ASSERT_GT(w.annotateDrive(Annotator::Grid), 0);
-  ASSERT_TRUE(QTest::qWaitFor([&] { return !w.reviewQueue()->running(); }, 600000));
+  runLoopUntil([&](QEventLoop& loop) { QObject::connect(w.reviewQueue(), &ReviewQueue::annotateFinished, &loop, &QEventLoop::quit); },
+               600000);
+  ASSERT_FALSE(w.reviewQueue()->running());
   stepper.stop();
   const double runMs = static_cast<double>(clock.nsecsElapsed()) / 1e6;
   const double runStall = meter.stop(), runCpu = meter.longestCpuMs();
@@ -366,14 +380,17 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
   QTimer reviewer;
   reviewer.setInterval(50);
   int reviewed = 0, layered = 0;
+  QEventLoop* walk = nullptr;
   QObject::connect(&reviewer, &QTimer::timeout, &w, [&] {
     // The auto layer is read and drawn off the GUI thread: was it there before the next step?
     if (reviewed > 0 && w.crayonPane()->canvas()->hasAutoLayer()) ++layered;
     if (w.goToDoubtful(1)) ++reviewed;
+    if (reviewed >= 40 && walk) walk->quit();
   });
   meter.start();
   reviewer.start();
-  (void)QTest::qWaitFor([&] { return reviewed >= 40; }, 10000);
+  runLoopUntil([&](QEventLoop& loop) { walk = &loop; }, 10000);
+  walk = nullptr;
   reviewer.stop();
   const double reviewStall = meter.stop(), reviewCpu = meter.longestCpuMs();
 
