@@ -44,7 +44,6 @@
 #include "jobs/job_runner.h"
 #include "jobs/job_status_widget.h"
 #include "jobs/suggestion_loader.h"
-#include "jobs/thread_priority.h"
 #include "movement/calibrated_drive_movement.h"
 #include "panes/accel_pane.h"
 #include "panes/crayon_pane.h"
@@ -348,7 +347,8 @@ void MainWindow::wireActions() {
     std::map<int, double> doubt;
     for (const FrameDoubt& d : m_review->queue()) doubt.emplace(d.frame, d.score);
     m_timeline->setDoubt(std::move(doubt));
-    m_autoLayerFrame = -1;  // a run may have rewritten the frame's files: read them again
+    // A run may have rewritten the frame's files: read them again, not a read begun before.
+    m_autoLayerFrame = m_autoLayerPending = -1;
     updateAutoLayer();
   });
   connect(a->learnFromCorrections, &QAction::toggled, m_review, &ReviewQueue::setLearnFromCorrections);
@@ -865,7 +865,6 @@ void MainWindow::requestAutoLayer(int frame) {
   m_jobs->startLatest(
       m_autoLane,
       [files = *files](const JobControl&) {
-        lowerThisThreadsPriority(1);  // as the frame decoder: behind the GUI thread
         return QVariant::fromValue(autoLayerImage(cv::imread(files.first.string(), cv::IMREAD_GRAYSCALE),
                                                   cv::imread(files.second.string(), cv::IMREAD_GRAYSCALE)));
       },

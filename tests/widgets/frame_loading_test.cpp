@@ -259,7 +259,7 @@ TEST(FrameLoading, Figure_LongestStallOfEveryWorkbenchJob) {
   ASSERT_TRUE(w.waitForFrame());
   w.jobs()->waitForAll();
   const int first = w.currentFrame();
-  StallMeter meter(1);
+  StallMeter meter;
   QTimer stepper;
   stepper.setInterval(50);
   int steps = 0;
@@ -359,7 +359,7 @@ TEST(FrameLoading, Figure_LongestStallOfAnnotateDriveAndReview) {
   ASSERT_TRUE(w.gridsPane()->grids().has_value());
   w.showPane(MainWindow::kRegionsPane);
   const int first = w.currentFrame();
-  StallMeter meter;
+  StallMeter meter(1);  // a spinning 0 ms tick would keep the loop from ever sleeping in exec()
   QTimer stepper;
   stepper.setInterval(50);
   int steps = 0;

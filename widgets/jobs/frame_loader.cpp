@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "jobs/job_runner.h"
-#include "jobs/thread_priority.h"
 #include "views/image_convert.h"
 
 namespace digihead {
@@ -56,12 +55,7 @@ void FrameLoader::request(const std::vector<int>& needed, const std::vector<int>
     queued.push_back(f);
     m_jobs->enqueue(
         m_lane,
-        [source = m_source, f](const JobControl&) {
-          // Just behind the GUI thread: a run of prefetched decodes kept it
-          // waiting for its core up to 32 ms (perf sched, Annotate Drive running).
-          lowerThisThreadsPriority(1);
-          return QVariant::fromValue(toQImage(source->read(f, FrameMode::Color)));
-        },
+        [source = m_source, f](const JobControl&) { return QVariant::fromValue(toQImage(source->read(f, FrameMode::Color))); },
         [this, f](const JobResult& r) {
           if (r.outcome == JobResult::Outcome::Cancelled) return;
           deliver(f, r.value.value<QImage>(), r.outcome == JobResult::Outcome::Failed ? r.error : QString());
